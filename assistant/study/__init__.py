@@ -1,0 +1,3 @@
+"""Simulated users, the seed corpus, and the paper's experiments, on the public API only."""
+
+from __future__ import annotations
