@@ -21,7 +21,7 @@ from assistant.errors import AssistantError
 _LOGGER = logging.getLogger(__name__)
 
 SUBCOMMAND_MODULES: tuple[str, ...] = (
-    "assistant.dialogue.cli",  # run
+    "assistant.tui.cli",  # run
     "assistant.language.cli",  # parse
     "assistant.speech.cli",  # replay, devices, models
     "assistant.study.cli",  # corpus, experiment

@@ -1,0 +1,112 @@
+"""The one place that builds concrete parts and wires them into an ``Assistant`` (STYLE.md, 24).
+
+Front ends (the typed prompt, speech replay, the corpus generator) call ``build_assistant``;
+tests that need a fake part construct ``Assistant`` directly.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from pathlib import Path
+from typing import Any
+
+from assistant import paths
+from assistant.dialogue.assistant import Assistant
+from assistant.dialogue.types import DialogueConfig
+from assistant.robot.types import Robot
+from assistant.sessions.store import SessionWriter, new_session_id, user_sessions_dir
+
+_LOGGER = logging.getLogger(__name__)
+
+LEARNER_MODES = ("off", "offline", "online")
+
+
+def build_assistant(
+    *,
+    object_name: str = "spoon",
+    user: str = "guest",
+    group: str | None = None,
+    robot: Robot | None = None,
+    gui: bool = False,
+    seed: int | None = None,
+    sessions_dir: Path | None = None,
+    session_path: Path | None = None,
+    record: bool = True,
+    learner: str = "off",
+    models_dir: Path | None = None,
+    confirm_autonomous: bool = False,
+    simulated: bool = False,
+    users_dir: Path | None = None,
+    extra_start: dict[str, Any] | None = None,
+) -> Assistant:
+    """Build a ready ``Assistant``: the arm reset with ``object_name`` as the target.
+
+    Args:
+        robot: an arm to use; default a new ``PyBulletArm`` (DIRECT, or GUI with ``gui``).
+        sessions_dir: where the log goes (``<dir>/<user>/<session-id>.jsonl``); default
+            ``recordings/sessions``. ``session_path`` names the file exactly instead.
+        record: False writes no log (``replay`` without ``--record``).
+        learner: ``off``, ``offline`` (the saved tables, kept and extended) or ``online``
+            (cleared for each session).
+        simulated: a simulated user; the log's clock is then the simulation clock, so a seeded
+            run reproduces its log byte for byte.
+    """
+    from assistant.language.parser import CommandParser
+    from assistant.language.phrasebook import PhraseBook
+
+    if learner not in LEARNER_MODES:
+        raise ValueError(f"expected learner in {LEARNER_MODES}, actually: {learner!r}")
+    if robot is None:
+        from assistant.robot.pybullet_arm import PyBulletArm
+
+        robot = PyBulletArm(gui=gui, seed=seed)
+    robot.reset(seed=seed, object_name=object_name)
+
+    phrasebook = None if simulated else PhraseBook.load(user, users_dir or paths.USERS_DIR)
+    parser = CommandParser(phrasebook=phrasebook)
+
+    intent = None
+    if learner != "off":
+        from assistant.learning.intent import IntentEngine
+
+        intent = IntentEngine.load(models_dir or paths.MODELS_DIR, mode=learner)
+
+    writer = None
+    session_id = None
+    if record:
+        if session_path is None:
+            session_id = new_session_id(user, object_name)
+            session_path = user_sessions_dir(sessions_dir or paths.SESSIONS_DIR, user) / (
+                f"{session_id}.jsonl"
+            )
+        else:
+            session_id = Path(session_path).stem
+        arm = robot
+        clock = (lambda: arm.state().sim_time_s) if simulated else time.monotonic
+        writer = SessionWriter(session_path, clock=clock)
+
+    info: dict[str, Any] = {
+        "session_id": session_id,
+        "user": user,
+        "group": group,
+        "object": object_name,
+        "learner_mode": learner,
+        "simulated": simulated,
+        "seed": seed,
+        "started_at": None
+        if simulated
+        else time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+        "object_xyz": [round(v, 5) for v in robot.object_position()],
+        "start_pose": robot.state().to_dict(),
+        **(extra_start or {}),
+    }
+    return Assistant(
+        robot=robot,
+        parser=parser,
+        config=DialogueConfig(object_name=object_name, confirm_autonomous=confirm_autonomous),
+        writer=writer,
+        intent=intent,
+        phrasebook=phrasebook,
+        session_info=info,
+    )

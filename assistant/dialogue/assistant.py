@@ -1,0 +1,313 @@
+"""The runner: carries out the dialogue manager's effects on the robot, the log and the learner.
+
+``Assistant`` is what every front end drives — the typed prompt, speech replay, the simulated
+users of the corpus — so a human's typed session and a simulated one go through the same code
+and produce the same log format. It holds no terminal or audio code: it returns a ``Reply`` with
+the sentences to show, and front ends render them.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import threading
+from collections import deque
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+from typing import Any, Protocol
+
+from assistant.dialogue import prompts
+from assistant.dialogue.manager import transition
+from assistant.dialogue.types import (
+    ActionCompleted,
+    DialogueConfig,
+    DialogueState,
+    Effect,
+    Event,
+    Execute,
+    Finish,
+    Intent,
+    IntentInferred,
+    ObserveIntent,
+    Record,
+    Say,
+    StopMotion,
+    Teach,
+    UtteranceHeard,
+)
+from assistant.language.types import ParseResult
+from assistant.robot.types import ActionResult, Robot
+from assistant.sessions.store import SessionWriter
+
+_LOGGER = logging.getLogger(__name__)
+
+
+class TextParser(Protocol):
+    def parse(self, text: str | bytes) -> ParseResult: ...
+
+
+class IntentSource(Protocol):
+    """What the runner needs from the learner (``assistant.learning.intent.IntentEngine``)."""
+
+    def reset(self) -> None: ...
+
+    def observe(self, primitive: str) -> Any: ...
+
+
+@dataclass(frozen=True, slots=True)
+class Message:
+    """One thing to show the user: the key (for styling) and its sentence."""
+
+    key: str
+    text: str
+    params: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True, slots=True)
+class Reply:
+    """What came of one utterance."""
+
+    parse: ParseResult
+    results: tuple[ActionResult, ...]
+    messages: tuple[Message, ...]
+    grasped: bool
+    done: bool
+
+    @property
+    def lines(self) -> tuple[str, ...]:
+        return tuple(m.text for m in self.messages)
+
+
+class Assistant:
+    """One session: a user, an object, an arm, a log, and optionally a learner.
+
+    Args:
+        robot: any ``Robot``; already reset with the target object.
+        parser: text → ``ParseResult`` (``CommandParser``).
+        config: the dialogue's settings (target object, confirm mode...).
+        writer: where the session log goes; None records nothing.
+        intent: the learner; None runs without predictions or autonomous moves.
+        phrasebook: where taught phrases go; None refuses teaching.
+        session_info: the ``session_start`` fields (user, group, object, learner_mode...).
+    """
+
+    def __init__(
+        self,
+        *,
+        robot: Robot,
+        parser: TextParser,
+        config: DialogueConfig,
+        writer: SessionWriter | None = None,
+        intent: IntentSource | None = None,
+        phrasebook: Any | None = None,
+        session_info: dict[str, Any] | None = None,
+    ):
+        self.robot = robot
+        self.parser = parser
+        self.config = config
+        self.writer = writer
+        self.intent = intent
+        self.phrasebook = phrasebook
+        self.state = DialogueState()
+        self._lock = threading.RLock()
+        self._moving = threading.Event()
+        self._ended = False
+        self.end_reason: str | None = None
+        self.on_message: Callable[[Message], None] | None = None
+        """Called with each message as soon as it is produced (e.g. announce before a move)."""
+        if intent is not None:
+            intent.reset()
+        if writer is not None:
+            writer.write("session_start", **(session_info or {}))
+
+    # --- public API -----------------------------------------------------------------------
+
+    @property
+    def done(self) -> bool:
+        return self.state.finished
+
+    @property
+    def grasped(self) -> bool:
+        return self.end_reason == "grasped"
+
+    @property
+    def moving(self) -> bool:
+        """True while an action is executing (another thread may then call ``stop_now``)."""
+        return self._moving.is_set()
+
+    def handle_text(
+        self,
+        text: str | bytes,
+        *,
+        source: str = "typed",
+        stage: str | None = None,
+        utterance: dict[str, Any] | None = None,
+    ) -> Reply:
+        """Parse a typed (or simulated) line and act on it."""
+        return self.handle_parse(
+            self.parser.parse(text), source=source, stage=stage, utterance=utterance
+        )
+
+    def handle_heard(self, heard: Any, *, stage: str | None = None) -> Reply:
+        """Act on a recognised utterance (``assistant.speech.types.Heard``)."""
+        fields = heard.to_dict() if hasattr(heard, "to_dict") else {}
+        fields.pop("parse", None)
+        source = fields.pop("source", "microphone")
+        return self.handle_parse(heard.parse, source=source, stage=stage, utterance=fields)
+
+    def handle_parse(
+        self,
+        parse: ParseResult,
+        *,
+        source: str = "typed",
+        stage: str | None = None,
+        utterance: dict[str, Any] | None = None,
+    ) -> Reply:
+        """Act on an already parsed utterance; records it, executes it, returns the reply."""
+        with self._lock:
+            self._record(
+                "utterance",
+                {
+                    "source": source,
+                    "text": parse.text,
+                    **(utterance or {}),
+                    "parse": parse.to_dict(),
+                },
+            )
+            robot_state = self.robot.state()
+            event = UtteranceHeard(
+                parse=parse,
+                robot=robot_state,
+                object_xyz=self.robot.object_position(),
+                stage=stage,
+            )
+            results: list[ActionResult] = []
+            messages: list[Message] = []
+            self._run(event, results, messages)
+            return Reply(
+                parse=parse,
+                results=tuple(results),
+                messages=tuple(messages),
+                grasped=self.grasped,
+                done=self.done,
+            )
+
+    def stop_now(self) -> None:
+        """Halt the arm at once; safe from any thread, also while ``handle_*`` is running."""
+        self.robot.stop()
+
+    def finish(self, reason: str = "quit") -> None:
+        """End the session: writes ``session_end`` once and closes the log."""
+        if self._ended:
+            return
+        self._ended = True
+        self.end_reason = self.end_reason or reason
+        self.state = replace(self.state, finished=True)
+        self._record(
+            "session_end",
+            {
+                "reason": self.end_reason,
+                "commands": self.state.commands_executed,
+                "autonomous_moves": self.state.autonomous_moves,
+                "grasped": self.end_reason == "grasped",
+            },
+        )
+        if self.writer is not None:
+            self.writer.close()
+
+    # --- the effect loop ------------------------------------------------------------------
+
+    def _run(self, first: Event, results: list[ActionResult], messages: list[Message]) -> None:
+        events: deque[Event] = deque([first])
+        while events:
+            event = events.popleft()
+            self.state, effects = transition(self.config, self.state, event)
+            for effect in effects:
+                follow = self._carry_out(effect, results, messages)
+                if follow is not None:
+                    events.append(follow)
+
+    def _carry_out(
+        self, effect: Effect, results: list[ActionResult], messages: list[Message]
+    ) -> Event | None:
+        if isinstance(effect, Say):
+            self._say(effect.key, effect.params, messages)
+        elif isinstance(effect, Record):
+            self._record(effect.event_type, effect.fields)
+        elif isinstance(effect, StopMotion):
+            self.robot.stop()
+        elif isinstance(effect, Execute):
+            self._moving.set()
+            try:
+                result = self.robot.execute(effect.action)
+            finally:
+                self._moving.clear()
+            results.append(result)
+            return ActionCompleted(
+                action=effect.action,
+                result=result,
+                command=effect.command,
+                autonomous=effect.autonomous,
+                stage=effect.stage,
+                object_xyz=self.robot.object_position(),
+            )
+        elif isinstance(effect, ObserveIntent):
+            if self.intent is None:
+                return None
+            raw = self.intent.observe(effect.primitive)
+            return IntentInferred(
+                intent=_as_intent(raw),
+                robot=self.robot.state(),
+                object_xyz=self.robot.object_position(),
+            )
+        elif isinstance(effect, Teach):
+            self._teach(effect, messages)
+        elif isinstance(effect, Finish):
+            self.end_reason = effect.reason
+            self.finish(effect.reason)
+        return None
+
+    def _say(self, key: str, params: dict[str, Any], messages: list[Message]) -> None:
+        message = Message(key=key, text=prompts.render(key, params), params=params)
+        messages.append(message)
+        if self.on_message is not None:
+            self.on_message(message)
+
+    def _record(self, event_type: str, fields: dict[str, Any]) -> None:
+        if self.writer is not None and not (self._ended and event_type != "session_end"):
+            self.writer.write(event_type, **_json_safe(fields))
+
+    def _teach(self, effect: Teach, messages: list[Message]) -> None:
+        params = {"phrase": effect.phrase, "meaning": effect.meaning}
+        if self.phrasebook is None:
+            self._say("teach_refused", params, messages)
+            return
+        outcome = self.phrasebook.teach(effect.phrase, effect.meaning, self.parser)
+        if outcome.accepted:
+            self._say("taught", params, messages)
+        else:
+            self._say("teach_refused", params, messages)
+
+
+def _as_intent(raw: Any) -> Intent:
+    """Accept the learner's own Intent type (same field names) or ours."""
+    if isinstance(raw, Intent):
+        return raw
+    return Intent(
+        next_command=getattr(raw, "next_command", None),
+        next_probability=float(getattr(raw, "next_probability", 0.0) or 0.0),
+        stage=getattr(raw, "stage", None),
+        stage_probability=float(getattr(raw, "stage_probability", 0.0) or 0.0),
+        approach=bool(getattr(raw, "approach", False)),
+    )
+
+
+def _json_safe(value: Any) -> Any:
+    """Make floats finite and tuples lists so every event serialises as strict JSON."""
+    if isinstance(value, dict):
+        return {k: _json_safe(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_json_safe(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value

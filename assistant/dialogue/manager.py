@@ -1,0 +1,325 @@
+"""The dialogue manager: a pure state machine from what was heard to what the arm should do.
+
+``transition(config, state, event) -> (state, effects)`` has no I/O, clock or randomness, so
+every path (rejections, stop, undo, compound commands, autonomous moves) is testable with plain
+values. Two safety rules live here: a rejected utterance never yields a motion, and an autonomous
+move is always preceded by a ``Say("announce_autonomous")`` (or an offer awaiting "yes").
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+from assistant.dialogue.types import (
+    ActionCompleted,
+    DialogueConfig,
+    DialogueState,
+    Effect,
+    Event,
+    Execute,
+    Finish,
+    IntentInferred,
+    ObserveIntent,
+    PendingMove,
+    Record,
+    Say,
+    StopMotion,
+    Teach,
+    UtteranceHeard,
+)
+from assistant.language.types import Command, ParseResult
+from assistant.robot.motion import plan
+from assistant.robot.types import ActionResult, RobotAction, RobotState, Vec3
+
+Transition = tuple[DialogueState, tuple[Effect, ...]]
+
+
+def transition(config: DialogueConfig, state: DialogueState, event: Event) -> Transition:
+    """React to one event; returns the new state and the effects to carry out, in order."""
+    if isinstance(event, UtteranceHeard):
+        return _on_heard(config, state, event)
+    if isinstance(event, ActionCompleted):
+        return _on_completed(config, state, event)
+    if isinstance(event, IntentInferred):
+        return _on_intent(config, state, event)
+    raise TypeError(f"expected a dialogue event, actually: {event!r}")
+
+
+# --- utterances -------------------------------------------------------------------------------
+
+
+def _on_heard(config: DialogueConfig, state: DialogueState, event: UtteranceHeard) -> Transition:
+    parse = event.parse
+    if parse.kind == "meta" and parse.meta is not None and parse.meta.name == "stop":
+        # Stop is honoured in every state, finished or not, before anything else.
+        state = replace(state, queued=(), pending=None)
+        return state, (StopMotion(), Record("meta", {"name": "stop"}), Say("stopped"))
+    if state.finished:
+        return state, (Say("finished"),)
+    if parse.kind == "rejected":
+        return state, (_say_rejected(parse),)
+    if parse.kind == "meta" and parse.meta is not None:
+        return _on_meta(config, state, event)
+    if not parse.commands:  # a "command" parse always has commands; be safe anyway
+        return state, (Say("rejected", {"suggestions": [], "reason": "no_match"}),)
+    if state.in_flight:
+        return state, (Say("busy"),)
+    # A new command supersedes an offered autonomous move (the user carried on: an implicit no).
+    effects: list[Effect] = []
+    if state.pending is not None:
+        effects.append(_record_autonomous(state.pending, accepted=False))
+        state = replace(state, pending=None)
+    first, *rest = parse.commands
+    state = replace(
+        state,
+        queued=tuple(rest),
+        queued_stage=event.stage,
+        last_commands=parse.commands,
+        in_flight=state.in_flight + 1,
+    )
+    effects.append(_execute(first, event.robot, event.object_xyz, event.stage))
+    return state, tuple(effects)
+
+
+def _say_rejected(parse: ParseResult) -> Say:
+    return Say("rejected", {"suggestions": list(parse.suggestions), "reason": parse.reason})
+
+
+def _execute(command: Command, robot: RobotState, object_xyz: Vec3, stage: str | None) -> Execute:
+    return Execute(plan(command, robot, object_xyz), command=command, stage=stage)
+
+
+def _on_meta(config: DialogueConfig, state: DialogueState, event: UtteranceHeard) -> Transition:
+    meta = event.parse.meta
+    assert meta is not None
+    record = Record("meta", {"name": meta.name, "argument": meta.argument})
+    if meta.name == "quit":
+        return replace(state, finished=True), (record, Say("goodbye"), Finish("quit"))
+    if meta.name == "help":
+        return state, (Say("help"),)
+    if meta.name == "teach":
+        arg = meta.argument or {}
+        return state, (record, Teach(arg.get("phrase", ""), arg.get("meaning", "")))
+    if state.in_flight:
+        return state, (Say("busy"),)
+    if meta.name == "undo":
+        if not state.undo_stack:
+            return state, (Say("nothing_to_undo"),)
+        *rest, inverse = state.undo_stack
+        state = replace(state, undo_stack=tuple(rest), in_flight=state.in_flight + 1)
+        return state, (record, Say("undoing"), Execute(inverse))
+    if meta.name == "repeat":
+        if not state.last_commands:
+            return state, (Say("nothing_to_repeat"),)
+        heard = replace(
+            event,
+            parse=ParseResult(
+                text=event.parse.text,
+                kind="command",
+                commands=state.last_commands,
+                confidence=1.0,
+            ),
+        )
+        new_state, effects = _on_heard(config, state, heard)
+        return new_state, (record, Say("repeating"), *effects)
+    if meta.name in ("yes", "no"):
+        if state.pending is None:
+            return state, (Say("nothing_to_confirm"),)
+        pending = state.pending
+        state = replace(state, pending=None)
+        if meta.name == "no":
+            return state, (_record_autonomous(pending, accepted=False), Say("declined"))
+        state = replace(state, in_flight=state.in_flight + 1)
+        return state, (
+            Say("announce_autonomous", _target_params(pending.action)),
+            Execute(pending.action, autonomous=True),
+        )
+    return state, (Say("help"),)
+
+
+# --- completed actions ------------------------------------------------------------------------
+
+
+def _on_completed(config: DialogueConfig, state: DialogueState, event: ActionCompleted) -> Transition:
+    result = event.result
+    state = replace(state, in_flight=max(0, state.in_flight - 1))
+    effects: list[Effect] = []
+    if event.command is not None:
+        effects.append(Record("command", _command_fields(state, event)))
+        state = replace(state, commands_executed=state.commands_executed + 1, last_prediction=None)
+    elif event.autonomous:
+        effects.append(
+            Record(
+                "autonomous_move",
+                {
+                    "reason": "approach_stage",
+                    "target_xyz": _list(event.action.target_xyz),
+                    "announced": True,
+                    "accepted": True,
+                    "ok": result.ok,
+                    "stopped": result.reason == "stopped",
+                    "refusal": None if result.ok else result.reason,
+                    "pose_before": result.before.to_dict(),
+                    "pose_after": result.after.to_dict(),
+                },
+            )
+        )
+        state = replace(state, autonomous_moves=state.autonomous_moves + 1)
+    if result.ok and event.command is not None:
+        inverse = _inverse(event.action, result)
+        if inverse is not None:
+            stack = (*state.undo_stack, inverse)[-config.max_undo :]
+            state = replace(state, undo_stack=stack)
+    effects.append(_say_result(event))
+
+    holding = result.after.holding
+    if holding is not None and holding == config.object_name:
+        state = replace(state, finished=True, queued=())
+        effects += [
+            Record("grasp", {"success": True, "object": holding}),
+            Say("grasped", {"object": holding}),
+            Finish("grasped"),
+        ]
+        return state, tuple(effects)
+
+    if event.command is not None:
+        effects.append(ObserveIntent(event.command.primitive))
+    if state.queued:
+        if result.ok:
+            nxt, *rest = state.queued
+            state = replace(state, queued=tuple(rest), in_flight=state.in_flight + 1)
+            effects.append(_execute(nxt, result.after, event.object_xyz, state.queued_stage))
+        else:
+            state = replace(state, queued=())
+            effects.append(Say("rest_cancelled"))
+    return state, tuple(effects)
+
+
+def _command_fields(state: DialogueState, event: ActionCompleted) -> dict[str, object]:
+    command = event.command
+    assert command is not None
+    result = event.result
+    return {
+        "index": state.commands_executed,
+        "primitive": command.primitive,
+        "magnitude": command.magnitude.value,
+        "factor": command.factor,
+        "distance_m": command.distance_m,
+        "angle_deg": command.angle_deg,
+        "action": event.action.to_dict(),
+        "ok": result.ok,
+        "reason": result.reason,
+        "detail": result.detail,
+        "duration_s": round(result.duration_s, 4),
+        "pose_before": result.before.to_dict(),
+        "pose_after": result.after.to_dict(),
+        "stage": event.stage,
+        "prediction": state.last_prediction,
+    }
+
+
+def _say_result(event: ActionCompleted) -> Say:
+    result = event.result
+    params = {
+        "action": event.action.kind,
+        "primitive": None if event.command is None else event.command.primitive,
+        "reason": result.reason,
+        "detail": result.detail,
+        "autonomous": event.autonomous,
+    }
+    if result.ok:
+        return Say("moved", params)
+    if result.reason == "stopped":
+        return Say("halted", params)
+    return Say("refused", params)
+
+
+def _inverse(action: RobotAction, result: ActionResult) -> RobotAction | None:
+    """The action that undoes ``action`` as it was actually executed."""
+    before, after = result.before, result.after
+    if action.kind in ("translate", "move_to"):
+        return RobotAction(kind="move_to", target_xyz=before.tool_xyz)
+    if action.kind == "rotate":
+        if action.joint == "roll":
+            return RobotAction(kind="rotate", joint="roll", delta_deg=before.roll_deg - after.roll_deg)
+        return RobotAction(kind="rotate", joint="pitch", delta_deg=before.pitch_deg - after.pitch_deg)
+    if action.kind == "open":
+        return RobotAction(kind="close")
+    if action.kind == "close":
+        return RobotAction(kind="open")
+    return None
+
+
+# --- the learner's view -----------------------------------------------------------------------
+
+
+def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferred) -> Transition:
+    intent = event.intent
+    effects: list[Effect] = []
+    if intent.next_command is not None:
+        prediction = {"command": intent.next_command, "probability": round(intent.next_probability, 4)}
+        state = replace(state, last_prediction=prediction)
+        effects.append(Say("prediction", dict(prediction)))
+    if (
+        not intent.approach
+        or state.finished
+        or state.in_flight
+        or state.queued
+        or state.pending is not None
+        or event.robot.holding is not None
+    ):
+        return state, tuple(effects)
+    target = endpoint(event.object_xyz, config.endpoint_offset_m)
+    to_object = _dist(event.robot.tool_xyz, event.object_xyz)
+    if (
+        _dist(event.robot.tool_xyz, target) <= config.trigger_margin_m
+        or to_object <= config.endpoint_offset_m + config.trigger_margin_m
+    ):
+        # Activated too late: the gripper is already at or past the endpoint (paper, IV-C).
+        return state, tuple(effects)
+    action = RobotAction(kind="move_to", target_xyz=target)
+    params = {**_target_params(action), "stage_probability": round(intent.stage_probability, 3)}
+    if config.confirm_autonomous:
+        state = replace(state, pending=PendingMove(action=action, reason="approach_stage"))
+        effects.append(Say("offer_autonomous", params))
+        return state, tuple(effects)
+    state = replace(state, in_flight=state.in_flight + 1)
+    effects += [Say("announce_autonomous", params), Execute(action, autonomous=True)]
+    return state, tuple(effects)
+
+
+def endpoint(object_xyz: Vec3, offset_m: float = 0.023) -> Vec3:
+    """The paper's target endpoint: directly above the object's geometric centre.
+
+    >>> endpoint((0.4, 0.0, 0.01))
+    (0.4, 0.0, 0.033)
+    """
+    x, y, z = object_xyz
+    return (x, y, round(z + offset_m, 6))
+
+
+def _record_autonomous(pending: PendingMove, *, accepted: bool) -> Record:
+    return Record(
+        "autonomous_move",
+        {
+            "reason": pending.reason,
+            "target_xyz": _list(pending.action.target_xyz),
+            "announced": True,
+            "accepted": accepted,
+            "ok": False,
+            "stopped": False,
+        },
+    )
+
+
+def _target_params(action: RobotAction) -> dict[str, object]:
+    return {"target_xyz": _list(action.target_xyz)}
+
+
+def _list(xyz: Vec3 | None) -> list[float] | None:
+    return None if xyz is None else [round(v, 4) for v in xyz]
+
+
+def _dist(a: Vec3, b: Vec3) -> float:
+    return math.dist(a, b)

@@ -1,0 +1,122 @@
+"""Every word the assistant says to its user, keyed by message or reason code (STYLE.md, 16).
+
+Library code returns codes (``ActionResult.reason``, ``ParseResult.reason``); only this module
+turns them into sentences, so the wording can be changed, translated or spoken in one place.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+PRIMITIVE_NAMES: dict[str, str] = {
+    "L": "move left",
+    "R": "move right",
+    "F": "move forward",
+    "B": "move back",
+    "U": "move up",
+    "D": "move down",
+    "RL": "rotate left",
+    "RR": "rotate right",
+    "TU": "tilt up",
+    "TD": "tilt down",
+    "O": "open the gripper",
+    "C": "close the gripper",
+}
+
+REFUSALS: dict[str, str] = {
+    "out_of_reach": "I can't reach that: it is beyond the arm's reach.",
+    "joint_limit": "I can't do that: a joint would go past its limit.",
+    "singular": "I can't do that: the arm would be at a singular pose.",
+    "table_collision": "I can't do that: the gripper would hit the table.",
+    "blocked": "Something blocked the arm before it got there.",
+    "no_object": "There is no such object on the table.",
+    "invalid": "That move is not valid.",
+    "stopped": "Stopped.",
+}
+
+REJECTIONS: dict[str, str] = {
+    "empty": "I didn't hear a command.",
+    "too_long": "That is too long to be a command.",
+    "no_match": "I didn't understand that.",
+    "low_confidence": "I didn't catch that.",
+    "out_of_grammar": "I didn't catch that.",
+    "out_of_range": "That distance or angle is more than I will move in one go.",
+    "ambiguous": "I'm not sure which command you meant.",
+}
+
+HELP = (
+    "Say or type a move: move left/right/forward/back/up/down, rotate left/right, tilt up/down, "
+    "open or close the gripper. Add how much: 'a little', 'more', 'a lot', or a distance "
+    "('two centimetres'). Also: stop, undo, repeat, yes, no, help, quit. "
+    "Teach me your words: 'when I say scoot, I mean move left'."
+)
+
+
+def _fmt_xyz(xyz: Any) -> str:
+    if not xyz:
+        return "?"
+    return "(" + ", ".join(f"{v * 100:.1f}" for v in xyz) + ") cm"
+
+
+def render(key: str, params: dict[str, Any] | None = None) -> str:
+    """The sentence for a message key and its parameters.
+
+    >>> render("refused", {"reason": "out_of_reach"})
+    "I can't reach that: it is beyond the arm's reach."
+    >>> render("rejected", {"reason": "no_match", "suggestions": ["move left"]})
+    "I didn't understand that. Did you mean: 'move left'?"
+    """
+    p = params or {}
+    if key == "rejected":
+        text = REJECTIONS.get(str(p.get("reason")), REJECTIONS["no_match"])
+        suggestions = [s for s in p.get("suggestions") or [] if s]
+        if suggestions:
+            text += " Did you mean: " + ", ".join(f"'{s}'" for s in suggestions[:3]) + "?"
+        return text
+    if key == "refused":
+        text = REFUSALS.get(str(p.get("reason")), "I can't do that.")
+        if p.get("autonomous"):
+            text = "I won't move on my own after all: " + text[0].lower() + text[1:]
+        return text
+    if key == "halted":
+        return "Stopped. The arm holds where it is."
+    if key == "moved":
+        if p.get("autonomous"):
+            return "I moved above the object. Carry on when you're ready."
+        if p.get("primitive"):
+            return f"Done: {PRIMITIVE_NAMES.get(p['primitive'], p['primitive'])}."
+        return "Done."
+    if key == "prediction":
+        name = PRIMITIVE_NAMES.get(str(p.get("command")), str(p.get("command")))
+        return f"I think you'll say '{name}' next ({float(p.get('probability', 0)) * 100:.0f}%)."
+    if key == "announce_autonomous":
+        return (
+            f"Heads up: I'm moving on my own to just above the object {_fmt_xyz(p.get('target_xyz'))}."
+            " Say 'stop' to halt."
+        )
+    if key == "offer_autonomous":
+        return (
+            "You seem to be approaching the object. Shall I move to just above it "
+            f"{_fmt_xyz(p.get('target_xyz'))}? (yes/no)"
+        )
+    if key == "taught":
+        return f"Got it: '{p.get('phrase')}' means '{p.get('meaning')}'."
+    if key == "teach_refused":
+        return f"I can't learn that: '{p.get('meaning')}' is not a command I know."
+    if key == "grasped":
+        return f"Grasped the {p.get('object', 'object')}! Well done."
+    fixed = {
+        "stopped": "Stopped.",
+        "finished": "This session is over. Type 'quit' to leave.",
+        "goodbye": "Goodbye.",
+        "help": HELP,
+        "busy": "I'm still moving. Say 'stop' to halt me.",
+        "nothing_to_undo": "There is nothing to undo.",
+        "nothing_to_repeat": "There is nothing to repeat yet.",
+        "nothing_to_confirm": "There is nothing to say yes or no to.",
+        "undoing": "Undoing the last move.",
+        "repeating": "Repeating.",
+        "declined": "All right, I'll stay here.",
+        "rest_cancelled": "I didn't carry out the rest of that command.",
+    }
+    return fixed.get(key, key)

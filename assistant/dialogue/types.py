@@ -1,0 +1,165 @@
+"""The dialogue's vocabulary: the state it keeps, the events it reacts to, the effects it asks for.
+
+The dialogue manager (``assistant/dialogue/manager.py``) is a pure function
+``transition(state, event) -> (state, effects)``; the runner (``assistant/dialogue/assistant.py``)
+carries effects out against the robot, the session recorder and the learner, and feeds what
+happened back as events. Nothing here does I/O.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from assistant.language.types import Command, ParseResult
+from assistant.robot.types import ActionResult, RobotAction, RobotState, Vec3
+
+
+@dataclass(frozen=True, slots=True)
+class Intent:
+    """What the learner believes after the latest command (paper, Phases I and II)."""
+
+    next_command: str | None = None
+    """The predicted next primitive, when its probability reaches the threshold."""
+    next_probability: float = 0.0
+    stage: str | None = None
+    """R, T, G or M, when a window is long enough to classify."""
+    stage_probability: float = 0.0
+    approach: bool = False
+    """True when the approach stage T is detected: the cue for an autonomous move."""
+
+
+@dataclass(frozen=True, slots=True)
+class PendingMove:
+    """An autonomous move waiting for the user's yes (confirm mode only)."""
+
+    action: RobotAction
+    reason: str
+
+
+@dataclass(frozen=True, slots=True)
+class DialogueConfig:
+    """How the dialogue behaves; fixed for a session."""
+
+    object_name: str
+    confirm_autonomous: bool = False
+    """Ask "shall I?" before an autonomous move (beyond the paper; the paper only announced)."""
+    endpoint_offset_m: float = 0.023
+    """The target endpoint's height above the object's geometric centre (paper, III-B-3)."""
+    trigger_margin_m: float = 0.015
+    """An autonomous move is only worth making when the tool is this much farther away."""
+    max_undo: int = 50
+
+
+@dataclass(frozen=True, slots=True)
+class DialogueState:
+    """What the dialogue remembers between utterances."""
+
+    last_commands: tuple[Command, ...] = ()
+    """The last executed command group, for "repeat"."""
+    undo_stack: tuple[RobotAction, ...] = ()
+    """Executed actions, newest last, for "undo"."""
+    pending: PendingMove | None = None
+    queued: tuple[Command, ...] = ()
+    """The rest of a compound command ("down and left"), planned one at a time."""
+    queued_stage: str | None = None
+    in_flight: int = 0
+    """Executes issued whose completion has not come back yet."""
+    last_prediction: dict[str, Any] | None = None
+    """What the learner last showed ({"command", "probability"}), logged with the next command."""
+    commands_executed: int = 0
+    autonomous_moves: int = 0
+    finished: bool = False
+
+
+# --- events (past tense: what happened) -------------------------------------------------------
+
+
+@dataclass(frozen=True, slots=True)
+class UtteranceHeard:
+    """A parsed utterance, with the arm's state at that moment (so planning stays pure)."""
+
+    parse: ParseResult
+    robot: RobotState
+    object_xyz: Vec3
+    stage: str | None = None
+    """The stage label when the speaker knows it (simulated users); None for people."""
+
+
+@dataclass(frozen=True, slots=True)
+class ActionCompleted:
+    """The runner executed (or the robot refused) an action."""
+
+    action: RobotAction
+    result: ActionResult
+    command: Command | None
+    """The user's command it came from; None for undo and autonomous moves."""
+    autonomous: bool = False
+    stage: str | None = None
+    object_xyz: Vec3 = (0.0, 0.0, 0.0)
+
+
+@dataclass(frozen=True, slots=True)
+class IntentInferred:
+    """The learner's view after a command; may trigger an autonomous move."""
+
+    intent: Intent
+    robot: RobotState
+    object_xyz: Vec3
+
+
+Event = UtteranceHeard | ActionCompleted | IntentInferred
+
+
+# --- effects (imperative: what the runner must do) ----------------------------------------------
+
+
+@dataclass(frozen=True, slots=True)
+class Say:
+    """Show (or speak) a message; ``key`` indexes ``prompts.MESSAGES``."""
+
+    key: str
+    params: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True, slots=True)
+class Execute:
+    action: RobotAction
+    command: Command | None = None
+    autonomous: bool = False
+    stage: str | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class StopMotion:
+    """Halt the arm at once."""
+
+
+@dataclass(frozen=True, slots=True)
+class Record:
+    """Append one event to the session log."""
+
+    event_type: str
+    fields: dict[str, Any]
+
+
+@dataclass(frozen=True, slots=True)
+class Teach:
+    phrase: str
+    meaning: str
+
+
+@dataclass(frozen=True, slots=True)
+class ObserveIntent:
+    """Tell the learner the user's latest command and ask what it now believes."""
+
+    primitive: str
+
+
+@dataclass(frozen=True, slots=True)
+class Finish:
+    reason: str
+    """grasped | quit | gave_up | error"""
+
+
+Effect = Say | Execute | StopMotion | Record | Teach | ObserveIntent | Finish

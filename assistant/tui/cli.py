@@ -1,0 +1,78 @@
+"""``grasp-assistant run``: the main job — a session in which a user grasps an object."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+OBJECTS = ("comb", "spoon", "tweezers", "key", "clip")
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "run",
+        help="start a session: command the arm until it grasps the object",
+        description=(
+            "Start a session: type (or say) commands such as 'move down a little' until the "
+            "simulated CRS A255 grasps the object. The session is logged as JSONL."
+        ),
+    )
+    p.add_argument("--typed", action="store_true", help="type commands at a prompt (default)")
+    p.add_argument("--object", default="spoon", choices=OBJECTS, help="what to grasp")
+    p.add_argument("--user", default="guest", help="your name: taught phrases and logs are yours")
+    p.add_argument(
+        "--group",
+        choices=("beginner", "intermediate", "advanced"),
+        default=None,
+        help="your experience, recorded with the session",
+    )
+    p.add_argument(
+        "--learner",
+        choices=("off", "offline", "online"),
+        default="off",
+        help="predict your next command and move on its own when you approach (default off)",
+    )
+    p.add_argument(
+        "--confirm", action="store_true", help="ask before an autonomous move instead of announcing"
+    )
+    p.add_argument("--gui", action="store_true", help="show the PyBullet window (needs a display)")
+    p.add_argument("--seed", type=int, default=0, help="simulation seed (default 0)")
+    p.add_argument(
+        "--sessions-dir", type=Path, default=None, help="where logs go (recordings/sessions)"
+    )
+    p.add_argument("--no-record", action="store_true", help="do not write a session log")
+    p.set_defaults(func=_run)
+
+
+def _run(args: argparse.Namespace) -> int:
+    from rich.console import Console
+
+    from assistant.app import build_assistant
+    from assistant.tui.prompt import TypedPrompt
+
+    console = Console(highlight=False)
+    assistant = build_assistant(
+        object_name=args.object,
+        user=args.user,
+        group=args.group,
+        gui=args.gui,
+        seed=args.seed,
+        sessions_dir=args.sessions_dir,
+        record=not args.no_record,
+        learner=args.learner,
+        confirm_autonomous=args.confirm,
+    )
+    try:
+        console.print(
+            f"[bold]Grasp Assistant[/bold] — grasp the [bold]{args.object}[/bold]. "
+            "Type a command ('move down a little'), 'help', or 'quit'.",
+        )
+        if assistant.writer is not None:
+            console.print(f"Logging this session to {assistant.writer.path}", style="dim")
+        return TypedPrompt(assistant, console=console).run()
+    finally:
+        assistant.finish("quit")
+        assistant.robot.close()
+        if assistant.writer is not None and assistant.writer.path.exists():
+            outcome = "grasped" if assistant.grasped else "ended"
+            console.print(f"Session {outcome}; log: {assistant.writer.path}", style="dim")
