@@ -29,6 +29,7 @@ def build_assistant(
     group: str | None = None,
     robot: Robot | None = None,
     gui: bool = False,
+    realtime: bool = False,
     seed: int | None = None,
     sessions_dir: Path | None = None,
     session_path: Path | None = None,
@@ -43,7 +44,8 @@ def build_assistant(
     """Build a ready ``Assistant``: the arm reset with ``object_name`` as the target.
 
     Args:
-        robot: an arm to use; default a new ``PyBulletArm`` (DIRECT, or GUI with ``gui``).
+        robot: an arm to use; default a new ``PyBulletArm`` (DIRECT, or GUI with ``gui``);
+            ``realtime`` paces it to the wall clock so a person can stop a move midway.
         sessions_dir: where the log goes (``<dir>/<user>/<session-id>.jsonl``); default
             ``recordings/sessions``. ``session_path`` names the file exactly instead.
         record: False writes no log (``replay`` without ``--record``).
@@ -60,7 +62,7 @@ def build_assistant(
     if robot is None:
         from assistant.robot.pybullet_arm import PyBulletArm
 
-        robot = PyBulletArm(gui=gui, seed=seed)
+        robot = PyBulletArm(gui=gui, seed=seed, realtime=realtime)
     robot.reset(seed=seed, object_name=object_name)
 
     phrasebook = None if simulated else PhraseBook.load(user, users_dir or paths.USERS_DIR)
@@ -94,9 +96,7 @@ def build_assistant(
         "learner_mode": learner,
         "simulated": simulated,
         "seed": seed,
-        "started_at": None
-        if simulated
-        else time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
+        "started_at": None if simulated else time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
         "object_xyz": [round(v, 5) for v in robot.object_position()],
         "start_pose": robot.state().to_dict(),
         **(extra_start or {}),

@@ -286,7 +286,7 @@ class Assistant:
         if outcome.accepted:
             self._say("taught", params, messages)
         else:
-            self._say("teach_refused", params, messages)
+            self._say("teach_refused", {**params, "reason": outcome.reason}, messages)
 
 
 def _as_intent(raw: Any) -> Intent:

@@ -141,7 +141,9 @@ def _on_meta(config: DialogueConfig, state: DialogueState, event: UtteranceHeard
 # --- completed actions ------------------------------------------------------------------------
 
 
-def _on_completed(config: DialogueConfig, state: DialogueState, event: ActionCompleted) -> Transition:
+def _on_completed(
+    config: DialogueConfig, state: DialogueState, event: ActionCompleted
+) -> Transition:
     result = event.result
     state = replace(state, in_flight=max(0, state.in_flight - 1))
     effects: list[Effect] = []
@@ -242,8 +244,12 @@ def _inverse(action: RobotAction, result: ActionResult) -> RobotAction | None:
         return RobotAction(kind="move_to", target_xyz=before.tool_xyz)
     if action.kind == "rotate":
         if action.joint == "roll":
-            return RobotAction(kind="rotate", joint="roll", delta_deg=before.roll_deg - after.roll_deg)
-        return RobotAction(kind="rotate", joint="pitch", delta_deg=before.pitch_deg - after.pitch_deg)
+            return RobotAction(
+                kind="rotate", joint="roll", delta_deg=before.roll_deg - after.roll_deg
+            )
+        return RobotAction(
+            kind="rotate", joint="pitch", delta_deg=before.pitch_deg - after.pitch_deg
+        )
     if action.kind == "open":
         return RobotAction(kind="close")
     if action.kind == "close":
@@ -258,7 +264,10 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
     intent = event.intent
     effects: list[Effect] = []
     if intent.next_command is not None:
-        prediction = {"command": intent.next_command, "probability": round(intent.next_probability, 4)}
+        prediction = {
+            "command": intent.next_command,
+            "probability": round(intent.next_probability, 4),
+        }
         state = replace(state, last_prediction=prediction)
         effects.append(Say("prediction", dict(prediction)))
     if (

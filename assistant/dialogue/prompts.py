@@ -31,6 +31,7 @@ REFUSALS: dict[str, str] = {
     "blocked": "Something blocked the arm before it got there.",
     "no_object": "There is no such object on the table.",
     "invalid": "That move is not valid.",
+    "self_collision": "I can't do that: the gripper would hit the robot's own base.",
     "stopped": "Stopped.",
 }
 
@@ -42,6 +43,25 @@ REJECTIONS: dict[str, str] = {
     "out_of_grammar": "I didn't catch that.",
     "out_of_range": "That distance or angle is more than I will move in one go.",
     "ambiguous": "I'm not sure which command you meant.",
+    "no_direction": "Which way? Say a direction, like 'move down' or 'rotate left'.",
+    "negated": "I won't guess what you don't want. Tell me what to do instead.",
+    "mixed": "Please say that on its own, separately from a move.",
+    "bad_combination": "That verb and direction don't go together (try 'move forward', 'tilt up').",
+    "no_unit": "How far? Say a unit, like 'two centimetres'.",
+    "unit_mismatch": "Use a distance for moves and degrees for rotations.",
+    "too_many": "That is too many moves at once; say them one or two at a time.",
+    "teach_meaning_unknown": "I can't learn that: the meaning is not a command I know.",
+    "bad_teach": "To teach me a phrase, say 'when I say <phrase>, I mean <command>'.",
+    "internal_error": "Something went wrong understanding that; please say it again.",
+}
+
+TEACH_REFUSALS: dict[str, str] = {
+    "teach_empty": "I can't learn an empty phrase.",
+    "teach_too_long": "That phrase is too long to learn; keep it to a few words.",
+    "teach_not_words": "I can only learn words you can say, without digits or symbols.",
+    "teach_reserved": "I can't learn that: 'stop' always means stop.",
+    "teach_known": "I already know that phrase; it means something else.",
+    "teach_meaning_unknown": "I can't learn that: the meaning is not a command I know.",
 }
 
 HELP = (
@@ -90,10 +110,8 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
         name = PRIMITIVE_NAMES.get(str(p.get("command")), str(p.get("command")))
         return f"I think you'll say '{name}' next ({float(p.get('probability', 0)) * 100:.0f}%)."
     if key == "announce_autonomous":
-        return (
-            f"Heads up: I'm moving on my own to just above the object {_fmt_xyz(p.get('target_xyz'))}."
-            " Say 'stop' to halt."
-        )
+        where = _fmt_xyz(p.get("target_xyz"))
+        return f"Heads up: I'm moving on my own to just above the object {where}. Say 'stop'."
     if key == "offer_autonomous":
         return (
             "You seem to be approaching the object. Shall I move to just above it "
@@ -102,7 +120,10 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
     if key == "taught":
         return f"Got it: '{p.get('phrase')}' means '{p.get('meaning')}'."
     if key == "teach_refused":
-        return f"I can't learn that: '{p.get('meaning')}' is not a command I know."
+        return TEACH_REFUSALS.get(
+            str(p.get("reason")),
+            f"I can't learn that: '{p.get('meaning')}' is not a command I know.",
+        )
     if key == "grasped":
         return f"Grasped the {p.get('object', 'object')}! Well done."
     fixed = {

@@ -165,4 +165,3 @@ class ParseResult:
             suggestions=tuple(data.get("suggestions", [])),
             reason=data.get("reason"),
         )
-

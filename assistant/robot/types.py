@@ -21,6 +21,7 @@ REASONS: dict[str, str] = {
     "joint_limit": "the move would take a joint past its limit",
     "singular": "the target is at or too near a singular pose",
     "table_collision": "the move would hit the table",
+    "self_collision": "the move would hit the robot's own base",
     "stopped": "the motion was stopped",
     "blocked": "the arm was blocked before reaching the target",
     "no_object": "there is no such object in the scene",
@@ -47,6 +48,8 @@ class RobotState:
     """Distance between the finger pads, metres."""
     holding: str | None = None
     """The object both fingers touch and that rises with the gripper, if any."""
+    gripping: str | None = None
+    """The object both finger pads touch, lifted or not (a closed grasp before the lift)."""
     sim_time_s: float = 0.0
     """Simulated seconds since reset."""
 
@@ -58,6 +61,7 @@ class RobotState:
             "roll_deg": round(self.roll_deg, 4),
             "opening_m": round(self.opening_m, 5),
             "holding": self.holding,
+            "gripping": self.gripping,
             "sim_time_s": round(self.sim_time_s, 4),
         }
 
@@ -70,6 +74,7 @@ class RobotState:
             roll_deg=data["roll_deg"],
             opening_m=data["opening_m"],
             holding=data.get("holding"),
+            gripping=data.get("gripping"),
             sim_time_s=data.get("sim_time_s", 0.0),
         )
 
@@ -94,7 +99,9 @@ class RobotAction:
             "delta_xyz": [round(v, 5) for v in self.delta_xyz],
             "joint": self.joint,
             "delta_deg": round(self.delta_deg, 4),
-            "target_xyz": None if self.target_xyz is None else [round(v, 5) for v in self.target_xyz],
+            "target_xyz": None
+            if self.target_xyz is None
+            else [round(v, 5) for v in self.target_xyz],
         }
 
 
@@ -121,6 +128,29 @@ class ActionResult:
             "duration_s": round(self.duration_s, 4),
             "before": self.before.to_dict(),
             "after": self.after.to_dict(),
+        }
+
+
+@dataclass(frozen=True, slots=True)
+class GraspStatus:
+    """Whether the gripper physically holds an object (both pads touch it and it has risen)."""
+
+    object: str | None
+    """The object judged: the target for ``grasp_status()``; for ``state().holding``, whichever
+    object both pads touch (None if none)."""
+    both_fingers: bool
+    """Both finger pads are in contact with the object."""
+    lifted_m: float
+    """How far the object's centre is above its rest height, metres."""
+    success: bool
+    """``both_fingers`` and lifted at least 1 cm."""
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "object": self.object,
+            "both_fingers": self.both_fingers,
+            "lifted_m": round(self.lifted_m, 5),
+            "success": self.success,
         }
 
 

@@ -36,6 +36,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--confirm", action="store_true", help="ask before an autonomous move instead of announcing"
     )
     p.add_argument("--gui", action="store_true", help="show the PyBullet window (needs a display)")
+    p.add_argument(
+        "--fast",
+        action="store_true",
+        help="run the simulation as fast as it goes instead of in real time",
+    )
     p.add_argument("--seed", type=int, default=0, help="simulation seed (default 0)")
     p.add_argument(
         "--sessions-dir", type=Path, default=None, help="where logs go (recordings/sessions)"
@@ -56,6 +61,7 @@ def _run(args: argparse.Namespace) -> int:
         user=args.user,
         group=args.group,
         gui=args.gui,
+        realtime=not args.fast,
         seed=args.seed,
         sessions_dir=args.sessions_dir,
         record=not args.no_record,

@@ -12,8 +12,10 @@ def describe_state(state: RobotState, object_xyz: Vec3, object_name: str) -> str
 
     >>> from assistant.robot.types import RobotState
     >>> s = RobotState((0, 45, -45, -90, 0), (0.30, 0.0, 0.10), -90.0, 0.0, 0.05)
-    >>> describe_state(s, (0.30, 0.0, 0.0), "spoon")
-    'gripper at x 30.0 y 0.0 z 10.0 cm, pitch -90°, roll 0°, open 5.0 cm | spoon 10.0 cm away: 10.0 cm below'
+    >>> for part in describe_state(s, (0.30, 0.0, 0.0), "spoon").split(" | "):
+    ...     print(part)
+    gripper at x 30.0 y 0.0 z 10.0 cm, pitch -90°, roll 0°, open 5.0 cm
+    spoon 10.0 cm away: 10.0 cm below
     """
     x, y, z = state.tool_xyz
     ox, oy, oz = object_xyz

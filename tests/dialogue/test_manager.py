@@ -46,15 +46,21 @@ def kinds(effects) -> list[str]:
     return [type(e).__name__ for e in effects]
 
 
-def completed(action: RobotAction, cmd: Command | None, *, ok=True, after=None, reason=None, autonomous=False):
+def completed(
+    action: RobotAction, cmd: Command | None, *, ok=True, after=None, reason=None, autonomous=False
+):
     after = after or replace(ROBOT, tool_xyz=(0.30, 0.0, 0.18))
     result = ActionResult(ok=ok, before=ROBOT, after=after if ok else ROBOT, reason=reason)
-    return ActionCompleted(action=action, result=result, command=cmd, autonomous=autonomous, object_xyz=OBJECT)
+    return ActionCompleted(
+        action=action, result=result, command=cmd, autonomous=autonomous, object_xyz=OBJECT
+    )
 
 
 @pytest.mark.parametrize("reason", ["no_match", "low_confidence", "empty", "too_long"])
 def test_a_rejection_never_yields_a_motion(reason):
-    parse = ParseResult(text="make me a sandwich", kind="rejected", suggestions=("move down",), reason=reason)
+    parse = ParseResult(
+        text="make me a sandwich", kind="rejected", suggestions=("move down",), reason=reason
+    )
     state, effects = transition(CONFIG, DialogueState(), heard(parse))
     assert kinds(effects) == ["Say"]
     assert effects[0].key == "rejected" and effects[0].params["suggestions"] == ["move down"]
@@ -98,7 +104,9 @@ def test_compound_commands_run_one_after_the_other_from_the_new_pose():
 def test_a_refused_first_part_cancels_the_rest():
     down, left = Command("D"), Command("L")
     state, (first,) = transition(CONFIG, DialogueState(), heard(command(down, left)))
-    state, effects = transition(CONFIG, state, completed(first.action, down, ok=False, reason="table_collision"))
+    state, effects = transition(
+        CONFIG, state, completed(first.action, down, ok=False, reason="table_collision")
+    )
     assert not any(isinstance(e, Execute) for e in effects)
     assert [e.key for e in effects if isinstance(e, Say)] == ["refused", "rest_cancelled"]
     assert state.queued == () and state.undo_stack == ()
@@ -112,7 +120,7 @@ def test_stop_halts_in_every_state_and_clears_what_was_queued():
 
 
 def test_commands_while_moving_are_refused_not_queued_silently():
-    state, effects = transition(CONFIG, DialogueState(in_flight=1), heard(command(Command("D"))))
+    _state, effects = transition(CONFIG, DialogueState(in_flight=1), heard(command(Command("D"))))
     assert kinds(effects) == ["Say"] and effects[0].key == "busy"
 
 
@@ -122,7 +130,9 @@ def test_undo_moves_back_to_the_pose_before():
     state, _ = transition(CONFIG, state, completed(execute.action, cmd))
     state, effects = transition(CONFIG, state, heard(meta("undo")))
     undo = effects[-1]
-    assert isinstance(undo, Execute) and undo.action == RobotAction("move_to", target_xyz=ROBOT.tool_xyz)
+    assert isinstance(undo, Execute) and undo.action == RobotAction(
+        "move_to", target_xyz=ROBOT.tool_xyz
+    )
     assert state.undo_stack == ()
     _, effects = transition(CONFIG, replace(state, in_flight=0), heard(meta("undo")))
     assert effects[-1].key == "nothing_to_undo"
@@ -141,21 +151,31 @@ def test_quit_help_and_teach():
     assert state.finished and isinstance(effects[-1], Finish)
     _, effects = transition(CONFIG, DialogueState(), heard(meta("help")))
     assert effects[0].key == "help"
-    _, effects = transition(CONFIG, DialogueState(), heard(meta("teach", phrase="scoot", meaning="move left")))
+    _, effects = transition(
+        CONFIG, DialogueState(), heard(meta("teach", phrase="scoot", meaning="move left"))
+    )
     assert Teach("scoot", "move left") in effects
 
 
 def test_grasp_finishes_the_session():
     cmd = Command("U")
     after = replace(ROBOT, holding="spoon")
-    state, effects = transition(CONFIG, DialogueState(in_flight=1), completed(RobotAction("translate"), cmd, after=after))
+    state, effects = transition(
+        CONFIG, DialogueState(in_flight=1), completed(RobotAction("translate"), cmd, after=after)
+    )
     assert state.finished
     assert any(isinstance(e, Record) and e.event_type == "grasp" for e in effects)
     assert isinstance(effects[-1], Finish) and effects[-1].reason == "grasped"
 
 
 def approach(probability=0.9) -> Intent:
-    return Intent(next_command="D", next_probability=0.8, stage="T", stage_probability=probability, approach=True)
+    return Intent(
+        next_command="D",
+        next_probability=0.8,
+        stage="T",
+        stage_probability=probability,
+        approach=True,
+    )
 
 
 def test_an_autonomous_move_is_announced_before_it_starts():
@@ -165,9 +185,9 @@ def test_an_autonomous_move_is_announced_before_it_starts():
     execute = effects[-1]
     assert isinstance(execute, Execute) and execute.autonomous
     assert execute.action.target_xyz == endpoint(OBJECT) == (0.35, 0.0, 0.028)
-    assert kinds(effects).index("Execute") > [type(e).__name__ + getattr(e, "key", "") for e in effects].index(
-        "Sayannounce_autonomous"
-    )
+    assert kinds(effects).index("Execute") > [
+        type(e).__name__ + getattr(e, "key", "") for e in effects
+    ].index("Sayannounce_autonomous")
     assert state.in_flight == 1 and state.last_prediction == {"command": "D", "probability": 0.8}
 
 
@@ -193,7 +213,9 @@ def test_confirm_mode_offers_and_waits_for_yes():
 def test_an_autonomous_move_is_logged_with_its_outcome():
     action = RobotAction("move_to", target_xyz=endpoint(OBJECT))
     state, effects = transition(
-        CONFIG, DialogueState(in_flight=1), completed(action, None, autonomous=True, ok=False, reason="stopped")
+        CONFIG,
+        DialogueState(in_flight=1),
+        completed(action, None, autonomous=True, ok=False, reason="stopped"),
     )
     record = effects[0]
     assert record.event_type == "autonomous_move"

@@ -86,7 +86,7 @@ def test_session_accessors(tmp_path):
 def test_a_file_that_is_not_a_session_is_refused_with_its_name(tmp_path):
     bad = tmp_path / "notes.jsonl"
     bad.write_text("hello\n")
-    with pytest.raises(SessionFormatError, match="notes.jsonl"):
+    with pytest.raises(SessionFormatError, match=r"notes\.jsonl"):
         load_session(bad)
     empty = tmp_path / "empty.jsonl"
     empty.write_bytes(b"")

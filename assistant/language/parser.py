@@ -1,0 +1,381 @@
+"""Text → ``ParseResult``: motion commands, a meta command, or a rejection with suggestions.
+
+The parser never raises and never guesses a motion. Any input (typed, recognized, bytes, 10 kB,
+invalid UTF-8) becomes a ``ParseResult``; an utterance is accepted only when its words match the
+grammar with a confidence of at least ``threshold``, and every refusal carries a ``reason`` code
+(``REJECTION_REASONS``) and the three closest commands.
+
+How an utterance is read (``grammar/*.toml`` holds the words):
+
+1. Teaching frames ("when I say scoot I mean move left") become ``Meta("teach")`` once the meaning
+   parses; a user's taught phrases are matched before the grammar.
+2. Words are corrected fuzzily and cut into lexicon entries (``lexer.Lexer``).
+3. A stop word anywhere halts: "stop" is never read as a motion, whatever else was said.
+4. Phrases with two readings ("drop it") are refused as ``ambiguous``; negated motions ("don't
+   move left") as ``negated``.
+5. The rest is split into clauses, one command each: a verb class (move, rotate, tilt) plus a
+   direction, or a gripper word, plus an optional magnitude or explicit amount. Clauses break at
+   "and"/"then"/punctuation, or where a second direction starts ("down left"). A clause without
+   its own verb takes the previous one's ("rotate left and down" is RL, TD), and a magnitude at
+   the end of such a run applies to all of it ("move down and left a little": both a little).
+
+>>> p = CommandParser()
+>>> [c.primitive for c in p.parse("mvoe dwn a littel").commands]
+['D']
+>>> p.parse("make me a sandwich").kind
+'rejected'
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import re
+from collections.abc import Sequence
+from dataclasses import replace
+from typing import Any
+
+from rapidfuzz import fuzz, process
+
+from assistant.language.clauses import (
+    MAX_COMMANDS,
+    Clause,
+    Rejected,
+    build_commands,
+    confidence,
+    fold_amounts,
+)
+from assistant.language.grammar import Grammar, Lexeme, load_grammar
+from assistant.language.lexer import Item, Lexer
+from assistant.language.normalize import BREAK, decode, tokenize, words
+from assistant.language.types import (
+    MAGNITUDE_FACTORS,
+    PRIMITIVES,
+    ROTATIONS,
+    TRANSLATIONS,
+    Command,
+    Magnitude,
+    Meta,
+    ParseResult,
+)
+
+_LOGGER = logging.getLogger(__name__)
+
+ACCEPT_THRESHOLD = 0.75
+"""Accept an utterance when its confidence is at least this (0..1).
+
+The confidence is the character-weighted mean similarity of the utterance's words to grammar
+words (1 exact, ``lexer.similarity`` when corrected, 0 unknown; fillers weigh half, unknown
+words three times), over the whole utterance and over each clause, the weakest counting.
+
+Chosen by measurement: ``python -m benchmarks parse`` sweeps 0.60..0.90 over 1966 seeded
+grammar phrases with one typo, 440 nonsense sentences and word salads, and 500 grammar phrases
+with an everyday word slipped in. From 0.65 to 0.80 the rates are flat (typos read as meant
+90.6%, read as something else 0.05%, nonsense accepted 0%, intruders 0.2%); at 0.60 intruders
+get through (2.6%), at 0.90 typos start to be refused (87.7% read). 0.75 sits in that plateau
+and is exactly one edit in a four-letter word ("town" → "down"), so a lone one-edit word is
+accepted and anything looser is not.
+"""
+
+MAX_TEXT_CHARS = 500
+"""Longer input is refused as ``too_long`` before any work: no spoken command is this long."""
+
+MAX_TOKENS = 60
+TAUGHT_MIN_SIMILARITY = 0.85
+"""A whole utterance this close to a taught phrase (fuzz.ratio) takes its meaning."""
+
+REJECTION_REASONS: dict[str, str] = {
+    "empty": "no words at all",
+    "too_long": f"longer than {MAX_TEXT_CHARS} characters or {MAX_TOKENS} words",
+    "no_match": "no command words",
+    "low_confidence": "the words match the grammar too loosely",
+    "no_direction": 'a verb or amount without a direction ("go", "rotate a bit")',
+    "negated": 'a negated motion ("don\'t move left")',
+    "mixed": "a motion together with undo, help or quit",
+    "ambiguous": 'the words have more than one reading ("drop it")',
+    "bad_combination": 'a verb and direction that make no primitive ("rotate forward")',
+    "no_unit": 'a number without a unit ("move down two")',
+    "unit_mismatch": "a distance on a rotation or an angle on a translation",
+    "out_of_range": "an explicit amount of zero or beyond the cap",
+    "too_many": f"more than {MAX_COMMANDS} commands at once",
+    "teach_meaning_unknown": "a taught phrase whose meaning is not a command",
+    "bad_teach": "a teaching sentence the grammar's patterns do not fit",
+    "internal_error": "a bug in the parser (logged)",
+}
+"""Every ``ParseResult.reason`` this module returns, with a gloss for logs (not user words)."""
+
+_PASSIVE_METAS = frozenset({"yes", "no", "repeat"})
+_TEACH_WORDS = frozenset({"say", "mean", "means"})
+
+
+class CommandParser:
+    """Parses utterances against a grammar, a threshold, and optionally a user's phrase book.
+
+    Args:
+        grammar: the grammar; default ``load_grammar()``.
+        threshold: the acceptance confidence (see ``ACCEPT_THRESHOLD``).
+        phrasebook: a ``PhraseBook`` whose taught phrases are matched before the grammar; it is
+            re-read whenever it changes.
+    """
+
+    def __init__(
+        self,
+        grammar: Grammar | None = None,
+        *,
+        threshold: float = ACCEPT_THRESHOLD,
+        phrasebook: Any | None = None,
+    ):
+        self.grammar = grammar if grammar is not None else load_grammar()
+        self.threshold = threshold
+        self.phrasebook = phrasebook
+        self._base = Lexer(self.grammar)
+        self._taught_lexer = self._base
+        self._taught_version: object = None
+        self._taught: dict[str, str] = {}
+        self._teach_res = [_pattern_re(p) for p in self.grammar.teach_patterns]
+        choices = []
+        for code in PRIMITIVES:
+            for mag in (Magnitude.DEFAULT, Magnitude.VERY_SMALL, Magnitude.MORE, Magnitude.A_LOT):
+                choices.append(self.grammar.canonical(code, mag))
+        choices.extend(self.grammar.meta[name][0] for name in self.grammar.meta)
+        self._choices = choices
+
+    # --- public ----------------------------------------------------------------------------
+
+    def parse(self, text: str | bytes, *, use_phrasebook: bool = True) -> ParseResult:
+        """Read one utterance. Never raises; see the module docstring for how it reads.
+
+        Args:
+            text: what was typed or recognized; bytes are decoded as UTF-8, errors replaced.
+            use_phrasebook: False ignores taught phrases (the phrase book checks new phrases
+                against the grammar alone).
+        """
+        shown = ""
+        try:
+            raw = decode(text)
+            shown = raw if len(raw) <= MAX_TEXT_CHARS else raw[:MAX_TEXT_CHARS] + "…"
+            if len(raw) > MAX_TEXT_CHARS:
+                return ParseResult(text=shown, kind="rejected", reason="too_long")
+            return self._parse(shown, use_phrasebook=use_phrasebook, allow_teach=True)
+        except Exception:  # the contract is "never raises"; a bug is logged and refused
+            _LOGGER.exception("parser failed on %r", shown[:80])
+            return ParseResult(text=shown, kind="rejected", reason="internal_error")
+
+    # --- the steps -------------------------------------------------------------------------
+
+    def _parse(self, shown: str, *, use_phrasebook: bool, allow_teach: bool) -> ParseResult:
+        tokens = tokenize(shown)
+        said = [t for t in tokens if t != BREAK]
+        if not said:
+            return ParseResult(text=shown, kind="rejected", reason="empty")
+        if len(tokens) > MAX_TOKENS:
+            return ParseResult(text=shown, kind="rejected", reason="too_long")
+        if allow_teach and _TEACH_WORDS.intersection(said):
+            taught = self._teach(shown, said)
+            if taught is not None:
+                return taught
+        lexer = self._lexer(use_phrasebook)
+        items = _expand_taught(lexer.lex(tokens))
+        for item in items:
+            if item.kind == "meta" and item.value == "stop" and item.similarity == 1.0:
+                return ParseResult(text=shown, kind="meta", meta=Meta("stop"), confidence=1.0)
+        if use_phrasebook and self._taught and any(i.kind == "unknown" for i in items):
+            fuzzy = self._fuzzy_taught(shown, said)
+            if fuzzy is not None:
+                return fuzzy
+        content = [i for i in items if i.kind not in {"filler", "unknown"}]
+        try:
+            outcome, clauses = self._interpret(content)
+        except Rejected as e:
+            reason = e.reason
+            if confidence(tokens, items, ()) < self.threshold:
+                # too few words understood to blame the structure ("make me a sandwich")
+                targets = {i.kind for i in content} & {"dir", "implied", "grip", "meta"}
+                reason = "low_confidence" if targets else "no_match"
+            first = e.suggestions or tuple(self._partial(content))
+            return self._reject(shown, said, reason, first)
+        score = confidence(tokens, items, clauses)
+        if isinstance(outcome, Meta):
+            if score < self.threshold:
+                return self._reject(shown, said, "low_confidence", (self._meta_words(outcome),))
+            return ParseResult(text=shown, kind="meta", meta=outcome, confidence=score)
+        if score < self.threshold:
+            guess = tuple(self.grammar.describe(c) for c in outcome)
+            return self._reject(shown, said, "low_confidence", guess, confidence=score)
+        _LOGGER.debug("parsed %r as %s (%.3f)", shown, outcome, score)
+        return ParseResult(text=shown, kind="command", commands=outcome, confidence=score)
+
+    def _lexer(self, use_phrasebook: bool) -> Lexer:
+        if not use_phrasebook or self.phrasebook is None:
+            return self._base
+        version = self.phrasebook.version
+        if version != self._taught_version:
+            self._taught = dict(self.phrasebook.phrases())
+            entries: dict[tuple[str, ...], Lexeme] = {}
+            for phrase, meaning in self._taught.items():
+                meant = tuple(
+                    i
+                    for i in self._base.lex(tokenize(meaning))
+                    if i.kind not in {"filler", "unknown"}
+                )
+                if words(phrase) and meant:
+                    entries[tuple(words(phrase))] = Lexeme("taught", meant)
+            self._taught_lexer = Lexer(self.grammar, entries) if entries else self._base
+            self._taught_version = version
+        return self._taught_lexer
+
+    def _fuzzy_taught(self, shown: str, said: list[str]) -> ParseResult | None:
+        found = process.extractOne(
+            " ".join(said),
+            list(self._taught),
+            scorer=fuzz.ratio,
+            score_cutoff=TAUGHT_MIN_SIMILARITY * 100,
+        )
+        if found is None:
+            return None
+        meaning = self._parse(self._taught[found[0]], use_phrasebook=False, allow_teach=False)
+        if not meaning.accepted:
+            return None
+        return replace(meaning, text=shown, confidence=min(meaning.confidence, found[1] / 100))
+
+    def _teach(self, shown: str, said: list[str]) -> ParseResult | None:
+        joined = " ".join(said)
+        for pattern in self._teach_res:
+            match = pattern.match(joined)
+            if match is None:
+                continue
+            phrase, meaning = match["phrase"].strip(), match["meaning"].strip()
+            parsed = self._parse(meaning, use_phrasebook=False, allow_teach=False)
+            if not parsed.accepted:
+                return self._reject(shown, said, "teach_meaning_unknown", parsed.suggestions)
+            argument = {"phrase": phrase, "meaning": meaning}
+            return ParseResult(
+                text=shown, kind="meta", meta=Meta("teach", argument=argument), confidence=1.0
+            )
+        if "say" in said and ("mean" in said or "means" in said):
+            return self._reject(shown, said, "bad_teach", ())
+        return None
+
+    def _interpret(self, content: list[Item]) -> tuple[Meta | tuple[Command, ...], list[Clause]]:
+        kinds = {i.kind for i in content}
+        if "not_command" in kinds:
+            raise Rejected("no_match")
+        for item in content:
+            if item.kind == "ambiguous":
+                raise Rejected("ambiguous", item.value)  # type: ignore[arg-type]
+        metas = [str(i.value) for i in content if i.kind == "meta"]
+        if "stop" in metas:  # a stop word that was corrected, not exact: confidence decides
+            return Meta("stop"), []
+        content = fold_amounts(content)
+        negated = "neg" in kinds
+        if kinds & {"dir", "implied", "grip"}:
+            if negated:
+                raise Rejected("negated")
+            if set(metas) - _PASSIVE_METAS:
+                raise Rejected("mixed")
+            return build_commands([i for i in content if i.kind != "meta"], self.grammar)
+        return self._meta(metas, content, negated), []
+
+    def _meta(self, metas: list[str], content: list[Item], negated: bool) -> Meta:
+        stray = {i.kind for i in content} - {"meta", "conj", "break", "neg"}
+        if not metas:
+            if negated and not stray:
+                return Meta("no")
+            raise Rejected("no_direction" if stray & {"verb", "mag", "amount"} else "no_match")
+        names = set(metas)
+        strong = names - {"yes", "no"}
+        if len(strong) > 1 or names == {"yes", "no"}:
+            raise Rejected("ambiguous", [self.grammar.meta[n][0] for n in sorted(names)])
+        name = strong.pop() if strong else names.pop()
+        if stray:
+            raise Rejected("mixed")
+        if negated and name != "no":
+            raise Rejected("negated")
+        return Meta(name)
+
+    # --- refusals --------------------------------------------------------------------------
+
+    def _reject(
+        self,
+        shown: str,
+        said: Sequence[str],
+        reason: str,
+        first: Sequence[str] = (),
+        *,
+        confidence: float = 0.0,
+    ) -> ParseResult:
+        query = " ".join(said)[:200]
+        found = process.extract(query, self._choices, scorer=fuzz.WRatio, limit=6)
+        suggestions = list(dict.fromkeys([*first, *(c for c, _, _ in found)]))[:3]
+        return ParseResult(
+            text=shown,
+            kind="rejected",
+            confidence=confidence,
+            suggestions=tuple(suggestions),
+            reason=reason,
+        )
+
+    def _partial(self, content: list[Item]) -> list[str]:
+        """Commands that fit the words that were understood ("rotate a bit" → "rotate left a
+        little"...), to offer first when the whole did not make a command."""
+        with contextlib.suppress(Rejected):
+            content = fold_amounts(content)
+        verbs = {i.value for i in content if i.kind == "verb"}
+        verbs |= {i.value[0] for i in content if i.kind == "implied"}  # type: ignore[index]
+        dirs = {i.value for i in content if i.kind == "dir"}
+        dirs |= {i.value[1] for i in content if i.kind == "implied"}  # type: ignore[index]
+        codes = [str(i.value) for i in content if i.kind == "grip"]
+        mags = [Magnitude(i.value) for i in content if i.kind == "mag"]
+        amounts = [i.value for i in content if i.kind in {"amount", "unit"}]
+        if not (verbs or dirs or codes or mags or amounts):
+            return []
+        classes = [v for v in ("move", "rotate", "tilt") if v in verbs]
+        if not classes:
+            angles = any(a[0] == "angle" for a in amounts)  # type: ignore[index]
+            classes = ["move"] if dirs else ["rotate", "tilt"] if angles else ["move", "rotate"]
+        for verb in classes:
+            for direction, code in self.grammar.resolve[verb].items():
+                if not dirs or direction in dirs:
+                    codes.append(code)
+        out = []
+        for code in dict.fromkeys(codes):
+            command = Command(code, mags[0] if mags else Magnitude.DEFAULT)
+            if mags:
+                command = replace(command, factor=MAGNITUDE_FACTORS[mags[0]])
+            if amounts:
+                kind, size = amounts[0]  # type: ignore[misc]
+                cap = (
+                    self.grammar.max_distance_m if kind == "length" else self.grammar.max_angle_deg
+                )
+                if not 0 < size <= cap:
+                    pass  # never suggest the amount that was refused
+                elif kind == "length" and code in TRANSLATIONS:
+                    command = Command(code, Magnitude.EXPLICIT, None, distance_m=size)
+                elif kind == "angle" and code in ROTATIONS:
+                    command = Command(code, Magnitude.EXPLICIT, None, angle_deg=size)
+            out.append(self.grammar.describe(command))
+        return out
+
+    def _meta_words(self, meta: Meta) -> str:
+        return self.grammar.meta[meta.name][0]
+
+
+def _pattern_re(pattern: str) -> re.Pattern[str]:
+    marked = pattern.replace("{phrase}", "qqphraseqq").replace("{meaning}", "qqmeaningqq")
+    body = re.escape(" ".join(words(marked)))
+    body = body.replace("qqphraseqq", r"(?P<phrase>.+?)").replace("qqmeaningqq", r"(?P<meaning>.+)")
+    return re.compile(f"^{body}$")
+
+
+def _expand_taught(items: list[Item]) -> list[Item]:
+    """Replace each taught phrase by its meaning's items, keeping the phrase's place and match."""
+    if not any(i.kind == "taught" for i in items):
+        return items
+    out: list[Item] = []
+    for item in items:
+        if item.kind != "taught":
+            out.append(item)
+            continue
+        for meant in item.value:  # type: ignore[attr-defined]
+            out.append(replace(meant, start=item.start, end=item.end, similarity=item.similarity))
+    return out

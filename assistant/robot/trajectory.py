@@ -1,0 +1,239 @@
+"""Plan a whole motion before anything moves: joint waypoints, their timing, or a refusal.
+
+Every Cartesian move is a straight tool-space line cut into short steps; each step is solved with
+the analytic IK and checked for joint limits, singularity and clearance (the gripper's corners
+above the table, clear of the robot's own base). If any waypoint fails, the move is refused with
+the first failure's reason, and the arm is not touched. Pure maths: no simulator here.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass
+
+from assistant.robot import kinematics as kin
+from assistant.robot.types import Vec3
+
+_LOGGER = logging.getLogger(__name__)
+
+LINE_STEP_M = 0.004
+"""Spacing of the waypoints along a straight tool line."""
+ANGLE_STEP_DEG = 2.0
+"""Spacing of the checks along a joint rotation."""
+FINGERTIP_CLEARANCE_M = 0.001
+"""The fingertips may come this close to the table (so thin objects can be pinched)."""
+BODY_CLEARANCE_M = 0.008
+"""Every other part of the arm stays this far above the table."""
+BASE_KEEP_OUT_RADIUS_M = 0.11
+"""No part of the gripper may come within this radius of the J1 axis ..."""
+BASE_KEEP_OUT_HEIGHT_M = 0.29
+"""... below this height (the pedestal and turret)."""
+FOREARM_HALF_THICKNESS_M = 0.03
+"""The forearm and wrist housing below their axis line."""
+SMOOTHING_PEAK = 1.5
+"""Peak/average speed of the smoothstep time scaling (3τ² − 2τ³)."""
+
+
+@dataclass(frozen=True, slots=True)
+class JointPath:
+    """A checked motion: joint waypoints (CRS degrees) and the path time of each, seconds."""
+
+    waypoints: tuple[tuple[float, ...], ...]
+    times_s: tuple[float, ...]
+    """Cumulative time at each waypoint at the speed limits (before smoothing)."""
+
+    @property
+    def duration_s(self) -> float:
+        """Wall-clock duration of the smoothed motion (peak speed = the limits)."""
+        return self.times_s[-1] * SMOOTHING_PEAK
+
+    def at(self, t_s: float) -> tuple[float, ...]:
+        """Joint targets at real time ``t_s`` along the smoothed motion."""
+        total = self.duration_s
+        if total <= 0.0 or t_s >= total:
+            return self.waypoints[-1]
+        tau = max(0.0, t_s / total)
+        path_t = self.times_s[-1] * (3.0 * tau * tau - 2.0 * tau**3)
+        times = self.times_s
+        lo, hi = 0, len(times) - 1
+        while hi - lo > 1:
+            mid = (lo + hi) // 2
+            if times[mid] <= path_t:
+                lo = mid
+            else:
+                hi = mid
+        span = times[hi] - times[lo]
+        u = 0.0 if span <= 0.0 else (path_t - times[lo]) / span
+        a, b = self.waypoints[lo], self.waypoints[hi]
+        return tuple(x + (y - x) * u for x, y in zip(a, b, strict=True))
+
+
+@dataclass(frozen=True, slots=True)
+class Refusal:
+    """Why a motion cannot be made; nothing has moved."""
+
+    reason: str
+    detail: str = ""
+
+
+def gripper_points(
+    joints_deg: tuple[float, ...], opening_m: float
+) -> tuple[list[Vec3], list[Vec3]]:
+    """World corner points of the fingertips and of the rest of the gripper (fingers and palm).
+
+    Returns:
+        (fingertip corners, other corners): the first may go down to ``FINGERTIP_CLEARANCE_M``.
+    """
+    pose = kin.forward(joints_deg)
+    a, j, s = pose.axis, pose.jaw, pose.side
+    w = pose.wrist_xyz
+
+    def at(hx: float, hy: float, hz: float) -> Vec3:
+        # hz along the tool axis from the wrist-pitch axis, hy along the jaw, hx the third axis.
+        return (
+            w[0] + hx * s[0] + hy * j[0] + hz * a[0],
+            w[1] + hx * s[1] + hy * j[1] + hz * a[1],
+            w[2] + hx * s[2] + hy * j[2] + hz * a[2],
+        )
+
+    half = opening_m / 2.0
+    outer = half + kin.FINGER_THICKNESS_M
+    hw = kin.FINGER_WIDTH_M / 2.0
+    tip = kin.TOOL_LENGTH_M
+    root = kin.WRIST_TO_FLANGE_M + kin.PALM_LENGTH_M
+    tips = [(at(hx, hy, tip)) for hx in (-hw, hw) for hy in (-outer, -half, half, outer)]
+    others = [at(hx, hy, root) for hx in (-hw, hw) for hy in (-outer, outer)]
+    flange = kin.WRIST_TO_FLANGE_M
+    others += [
+        at(hx, hy, hz) for hx in (-0.015, 0.015) for hy in (-0.045, 0.045) for hz in (flange, root)
+    ]
+    return tips, others
+
+
+def check_pose(joints_deg: tuple[float, ...], opening_m: float) -> Refusal | None:
+    """None when the pose is clear of the table and of the robot's base, else the refusal."""
+    tips, others = gripper_points(joints_deg, opening_m)
+    pose = kin.forward(joints_deg)
+    wrist = pose.wrist_xyz
+    housing = [
+        (wrist[0] + k * pose.side[0], wrist[1] + k * pose.side[1], wrist[2] + k * pose.side[2])
+        for k in (-0.03, 0.03)
+    ]
+    low_tip = min(p[2] for p in tips)
+    if low_tip < FINGERTIP_CLEARANCE_M - 1e-9:
+        return Refusal("table_collision", f"fingertips {low_tip * 1000:.1f} mm above the table")
+    low_body = min(p[2] for p in others + housing)
+    low_body = min(low_body, wrist[2] - FOREARM_HALF_THICKNESS_M)
+    if low_body < BODY_CLEARANCE_M:
+        return Refusal(
+            "table_collision", f"the wrist or hand {low_body * 1000:.1f} mm above the table"
+        )
+    # The wrist housing itself may pass close in front of the turret (the singular zone is
+    # reachable within the soft limits and refused as such); the hand and fingers may not.
+    for p in tips + others:
+        if p[2] < BASE_KEEP_OUT_HEIGHT_M and math.hypot(p[0], p[1]) < BASE_KEEP_OUT_RADIUS_M:
+            return Refusal("self_collision", "the gripper would hit the robot's base")
+    return None
+
+
+def _timed(
+    waypoints: list[tuple[float, ...]],
+    tcp: list[Vec3],
+    linear_speed_m_s: float,
+    joint_speeds_deg_s: tuple[float, ...],
+) -> JointPath:
+    times = [0.0]
+    for k in range(1, len(waypoints)):
+        a, b = waypoints[k - 1], waypoints[k]
+        dt = math.dist(tcp[k - 1], tcp[k]) / linear_speed_m_s
+        for i in range(5):
+            dt = max(dt, abs(b[i] - a[i]) / joint_speeds_deg_s[i])
+        times.append(times[-1] + dt)
+    return JointPath(tuple(waypoints), tuple(times))
+
+
+def _solve(
+    start_joints: tuple[float, ...], start_xyz: Vec3, delta_xyz: Vec3, u: float, compensation: float
+) -> kin.IKSolution:
+    """IK of the point a fraction ``u`` along the line, pitch held, roll compensated."""
+    target = (
+        start_xyz[0] + u * delta_xyz[0],
+        start_xyz[1] + u * delta_xyz[1],
+        start_xyz[2] + u * delta_xyz[2],
+    )
+    j1 = math.degrees(math.atan2(target[1], target[0]))
+    roll = start_joints[4] - kin.wrap_deg(j1 - start_joints[0]) * compensation
+    return kin.inverse(target, start_joints[3], roll)
+
+
+def plan_line(
+    start_joints: tuple[float, ...],
+    delta_xyz: Vec3,
+    opening_m: float,
+    *,
+    linear_speed_m_s: float,
+    joint_speeds_deg_s: tuple[float, ...],
+) -> JointPath | Refusal:
+    """A straight tool-space line from the current pose, pitch held, jaw direction kept.
+
+    The pitch (absolute J4) is held. Turning the base (J1) would turn the jaw with it; when the
+    gripper points down that is undone by J5 (ΔJ5 = −ΔJ1 · max(0, −sin pitch)), so a user who has
+    lined the fingers up with an object keeps them lined up while translating.
+    """
+    start = kin.forward(start_joints)
+    length = math.sqrt(sum(d * d for d in delta_xyz))
+    n = max(1, math.ceil(length / LINE_STEP_M))
+    compensation = max(0.0, -math.sin(math.radians(start_joints[3])))
+    # The end first: a target beyond reach is refused as such, not as the first limit on the way.
+    end = _solve(start_joints, start.xyz, delta_xyz, 1.0, compensation)
+    if not end.ok:
+        return Refusal(end.reason or "invalid", f"{end.detail} (at the target)")
+    waypoints: list[tuple[float, ...]] = [tuple(start_joints)]
+    tcp: list[Vec3] = [start.xyz]
+    for k in range(1, n + 1):
+        u = k / n
+        sol = _solve(start_joints, start.xyz, delta_xyz, u, compensation)
+        target = tuple(start.xyz[i] + u * delta_xyz[i] for i in range(3))
+        if not sol.ok:
+            where = f"at {u * length * 1000:.0f} of {length * 1000:.0f} mm"
+            return Refusal(sol.reason or "invalid", f"{sol.detail} ({where})")
+        assert sol.joints_deg is not None
+        refusal = check_pose(sol.joints_deg, opening_m)
+        if refusal is not None:
+            where = f"at {u * length * 1000:.0f} of {length * 1000:.0f} mm"
+            return Refusal(refusal.reason, f"{refusal.detail} ({where})")
+        waypoints.append(sol.joints_deg)
+        tcp.append(target)  # type: ignore[arg-type]
+    return _timed(waypoints, tcp, linear_speed_m_s, joint_speeds_deg_s)
+
+
+def plan_joint(
+    start_joints: tuple[float, ...],
+    joint_index: int,
+    delta_deg: float,
+    opening_m: float,
+    *,
+    linear_speed_m_s: float,
+    joint_speeds_deg_s: tuple[float, ...],
+) -> JointPath | Refusal:
+    """Turn one joint by ``delta_deg`` (the wrist pitch or roll), the others held."""
+    end = list(start_joints)
+    end[joint_index] += delta_deg
+    problem = kin.check_limits(tuple(end))
+    if problem is not None:
+        return Refusal("joint_limit", problem)
+    n = max(1, math.ceil(abs(delta_deg) / ANGLE_STEP_DEG))
+    waypoints: list[tuple[float, ...]] = []
+    tcp: list[Vec3] = []
+    for k in range(n + 1):
+        q = list(start_joints)
+        q[joint_index] += delta_deg * k / n
+        qt = tuple(q)
+        if k > 0:
+            refusal = check_pose(qt, opening_m)
+            if refusal is not None:
+                return Refusal(refusal.reason, f"{refusal.detail} (after {delta_deg * k / n:.0f}°)")
+        waypoints.append(qt)
+        tcp.append(kin.forward(qt).xyz)
+    return _timed(waypoints, tcp, linear_speed_m_s, joint_speeds_deg_s)
