@@ -18,6 +18,27 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         ),
     )
     p.add_argument("--typed", action="store_true", help="type commands at a prompt (default)")
+    p.add_argument(
+        "--speech",
+        metavar="SOURCE",
+        default=None,
+        help="speak instead: 'mic' for the microphone, a WAV/FLAC file to play in, or '-' for "
+        "raw 16 kHz s16le PCM on stdin",
+    )
+    p.add_argument("--device", default=None, help="microphone by index or (part of its) name")
+    p.add_argument(
+        "--engine",
+        choices=("auto", "pocketsphinx", "vosk"),
+        default="auto",
+        help="speech recogniser (auto: an installed English Vosk model, else PocketSphinx)",
+    )
+    p.add_argument("--vosk-model", type=Path, default=None, help="a Vosk model folder")
+    p.add_argument(
+        "--push-to-talk", action="store_true", help="press Enter to start and to end speaking"
+    )
+    p.add_argument(
+        "--record-audio", action="store_true", help="save each utterance's audio beside the log"
+    )
     p.add_argument("--object", default="spoon", choices=OBJECTS, help="what to grasp")
     p.add_argument("--user", default="guest", help="your name: taught phrases and logs are yours")
     p.add_argument(
@@ -49,11 +70,44 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=_run)
 
 
+def _run_speech(args: argparse.Namespace, assistant, console) -> int:
+    """Speak to the arm; without a usable microphone, say why and carry on typing."""
+    import contextlib
+
+    from assistant.errors import AudioUnavailable
+    from assistant.speech.engines import make_recognizer
+    from assistant.tui.prompt import typed_prompt
+    from assistant.tui.speech import open_utterances, speech_conversation
+
+    taught = list(assistant.phrasebook.phrases()) if assistant.phrasebook is not None else []
+    recognizer = make_recognizer(args.engine, extra_phrases=taught, vosk_model=args.vosk_model)
+    with contextlib.ExitStack() as stack:
+        try:
+            utterances = open_utterances(
+                stack,
+                args.speech,
+                device=args.device,
+                push_to_talk=args.push_to_talk,
+                console=console,
+            )
+        except AudioUnavailable as e:
+            console.print(f"No speech input: {e}", style="yellow")
+            console.print("Carrying on with typed commands instead.", style="yellow")
+            return typed_prompt(assistant, console=console).run()
+        console.print(f"Listening ({recognizer.name}). Say 'stop' at any time.", style="bold")
+        audio_dir = None
+        if args.record_audio and assistant.writer is not None:
+            audio_dir = assistant.writer.path.with_suffix("")
+        return speech_conversation(
+            assistant, utterances, recognizer, console=console, audio_dir=audio_dir
+        ).run()
+
+
 def _run(args: argparse.Namespace) -> int:
     from rich.console import Console
 
     from assistant.app import build_assistant
-    from assistant.tui.prompt import TypedPrompt
+    from assistant.tui.prompt import typed_prompt
 
     console = Console(highlight=False)
     assistant = build_assistant(
@@ -69,13 +123,16 @@ def _run(args: argparse.Namespace) -> int:
         confirm_autonomous=args.confirm,
     )
     try:
+        how = "Say" if args.speech is not None and not args.typed else "Type"
         console.print(
             f"[bold]Grasp Assistant[/bold] — grasp the [bold]{args.object}[/bold]. "
-            "Type a command ('move down a little'), 'help', or 'quit'.",
+            f"{how} a command ('move down a little'), 'help', or 'quit'.",
         )
         if assistant.writer is not None:
             console.print(f"Logging this session to {assistant.writer.path}", style="dim")
-        return TypedPrompt(assistant, console=console).run()
+        if args.speech is not None and not args.typed:
+            return _run_speech(args, assistant, console)
+        return typed_prompt(assistant, console=console).run()
     finally:
         assistant.finish("quit")
         assistant.robot.close()

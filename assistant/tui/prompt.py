@@ -1,9 +1,10 @@
-"""The typed prompt of ``grasp-assistant run --typed``: read lines, show what was understood.
+"""The conversation loop of ``grasp-assistant run``: take inputs, show what was understood.
 
-All decisions are the ``Assistant``'s; this module only reads lines and prints replies. Lines are
-read on their own thread and each is handled on a worker thread, so that "stop" (or Ctrl-C)
-typed while the arm moves halts it at once. Other lines typed during a move wait their turn;
-a stop drops them (stop means stop, not "stop, then carry on with what I typed before").
+All decisions are the ``Assistant``'s; this module only reads inputs (typed lines, or utterances
+recognised from a microphone or a file) and prints replies. Inputs are read on their own thread
+and each is handled on a worker thread, so that "stop" (or Ctrl-C) said while the arm moves halts
+it at once. Other inputs that arrive during a move wait their turn; a stop drops them (stop means
+stop, not "stop, then carry on with what I said before").
 """
 
 from __future__ import annotations
@@ -13,7 +14,7 @@ import sys
 import threading
 from collections import deque
 from collections.abc import Callable, Iterable, Iterator
-from typing import TextIO
+from typing import Any, Generic, TextIO, TypeVar
 
 from rich.console import Console
 
@@ -33,40 +34,51 @@ _STYLES = {
     "taught": "green",
 }
 
+T = TypeVar("T")
+
 _POLL_S = 0.02
 """How often the main thread looks for a finished move or a new line, seconds."""
 
 
-class TypedPrompt:
-    """A line-by-line front end for one ``Assistant`` session.
+class _ReaderFailed:
+    """The input stream raised; carried to the main thread in order."""
+
+    def __init__(self, error: BaseException):
+        self.error = error
+
+
+class Conversation(Generic[T]):
+    """Drives one ``Assistant`` session from a stream of inputs (lines, utterances...).
 
     Args:
         assistant: the session to drive.
+        inputs: where inputs come from; iterated on a reader thread.
+        handle: acts on one input (e.g. ``assistant.handle_text``) and returns the reply.
+        is_stop: tells whether an input means "stop", to halt a running move without waiting.
         console: where to print (a rich Console; plain text when not a terminal).
-        lines: where lines come from; default standard input.
-        is_stop: tells whether a line means "stop", to halt a running move without waiting.
+        interactive: show a "> " prompt between inputs.
     """
 
     def __init__(
         self,
         assistant: Assistant,
         *,
+        inputs: Iterable[T],
+        handle: Callable[[T], Reply],
+        is_stop: Callable[[T], bool],
         console: Console | None = None,
-        lines: Iterable[str] | None = None,
-        is_stop: Callable[[str], bool] | None = None,
+        interactive: bool = False,
     ):
         self.assistant = assistant
         self.console = console or Console(highlight=False)
-        self._source = lines
-        self._is_stop = is_stop or self._default_is_stop
-        self._lines: queue.Queue[str | None] = queue.Queue()
+        self._source = inputs
+        self._handle_one = handle
+        self._is_stop = is_stop
+        self._interactive = interactive
+        self._lines: queue.Queue[T | None] = queue.Queue()
         self._replies: queue.Queue[Reply | BaseException] = queue.Queue()
         self._worker: threading.Thread | None = None
         assistant.on_message = self._show_now
-
-    def _default_is_stop(self, line: str) -> bool:
-        parse = self.assistant.parser.parse(line)
-        return parse.kind == "meta" and parse.meta is not None and parse.meta.name == "stop"
 
     def _show_now(self, message: Message) -> None:
         # Announcements must reach the user before the move they announce starts.
@@ -82,17 +94,16 @@ class TypedPrompt:
         )
 
     def _prompt(self) -> None:
-        if self._source is None and sys.stdin.isatty():
+        if self._interactive:
             self.console.print("[bold]>[/bold] ", end="")
 
     def run(self) -> int:
         """Loop until the object is grasped, the user quits, or the input ends. Returns 0."""
-        source = self._source if self._source is not None else _stdin_lines(sys.stdin)
-        reader = threading.Thread(target=self._read, args=(source,), daemon=True)
+        reader = threading.Thread(target=self._read, args=(self._source,), daemon=True)
         self.show_status()
         self._prompt()
         reader.start()
-        waiting: deque[str] = deque()
+        waiting: deque[T] = deque()
         at_end = False
         try:
             while not self.assistant.done:
@@ -110,9 +121,8 @@ class TypedPrompt:
                 if line is None:
                     at_end = True
                     continue
-                if not line.strip():
-                    self._prompt()
-                    continue
+                if isinstance(line, _ReaderFailed):
+                    raise line.error
                 if self._worker is not None:
                     if self._is_stop(line):
                         self.assistant.stop_now()
@@ -129,24 +139,32 @@ class TypedPrompt:
             if self._worker is not None:
                 self._worker.join()
             self.console.print("Interrupted: the arm is stopped.", style="bold red")
+        except BaseException:
+            # Whatever failed, the arm must not be left moving.
+            self.assistant.stop_now()
+            if self._worker is not None:
+                self._worker.join()
+            raise
         if not self.assistant.done:
             self.assistant.finish("quit")
         return 0
 
-    def _read(self, source: Iterable[str]) -> None:
+    def _read(self, source: Iterable[T]) -> None:
         try:
-            for line in source:
-                self._lines.put(line.rstrip("\r\n"))
-        finally:
-            self._lines.put(None)
+            for item in source:
+                self._lines.put(item)
+        except BaseException as e:  # raised on the main thread, after what came before it
+            self._lines.put(_ReaderFailed(e))  # type: ignore[arg-type]
+            return
+        self._lines.put(None)
 
-    def _start(self, line: str) -> None:
-        self._worker = threading.Thread(target=self._work, args=(line,), daemon=True)
+    def _start(self, item: T) -> None:
+        self._worker = threading.Thread(target=self._work, args=(item,), daemon=True)
         self._worker.start()
 
-    def _work(self, line: str) -> None:
+    def _work(self, item: T) -> None:
         try:
-            self._replies.put(self.assistant.handle_text(line, source="typed"))
+            self._replies.put(self._handle_one(item))
         except BaseException as e:  # re-raised on the main thread
             self._replies.put(e)
 
@@ -161,6 +179,36 @@ class TypedPrompt:
             self.show_status()
         if not self.assistant.done:
             self._prompt()
+
+
+def typed_prompt(
+    assistant: Assistant,
+    *,
+    lines: Iterable[str] | None = None,
+    console: Console | None = None,
+) -> Conversation[str]:
+    """The typed front end: one line per command, from ``lines`` or standard input."""
+    interactive = lines is None and sys.stdin.isatty()
+    source = lines if lines is not None else _stdin_lines(sys.stdin)
+
+    def is_stop(line: str) -> bool:
+        parse = assistant.parser.parse(line)
+        return parse.kind == "meta" and parse.meta is not None and parse.meta.name == "stop"
+
+    return Conversation(
+        assistant,
+        inputs=(line.rstrip("\r\n") for line in source if line.strip()),
+        handle=lambda line: assistant.handle_text(line, source="typed"),
+        is_stop=is_stop,
+        console=console,
+        interactive=interactive,
+    )
+
+
+def heard_is_stop(heard: Any) -> bool:
+    """Whether a recognised utterance is the stop command."""
+    parse = heard.parse
+    return parse.kind == "meta" and parse.meta is not None and parse.meta.name == "stop"
 
 
 def _stdin_lines(stream: TextIO) -> Iterator[str]:

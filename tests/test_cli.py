@@ -1,0 +1,64 @@
+"""The console script as a new user meets it: help, version, the typed session, bad input."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+from tests.dialogue.test_assistant import SPOON_BY_TYPING
+
+SCRIPT = Path(sys.executable).with_name("grasp-assistant")
+
+
+def run(*args: str, stdin: str = "", timeout: float = 120) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [str(SCRIPT), *args],
+        input=stdin,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        env={"PATH": "/usr/bin:/bin", "COLUMNS": "200", "HOME": str(Path.home())},
+    )
+
+
+def test_help_lists_the_sub_commands():
+    out = run("--help")
+    assert out.returncode == 0
+    for name in ("run", "parse", "replay", "devices", "models", "corpus", "learn", "experiment"):
+        assert name in out.stdout
+
+
+def test_python_dash_m_assistant_is_the_same_program():
+    out = subprocess.run([sys.executable, "-m", "assistant", "--version"], capture_output=True, text=True)
+    assert out.returncode == 0 and out.stdout.startswith("grasp-assistant ")
+
+
+def test_a_usage_mistake_is_one_message_not_a_traceback():
+    out = run("run", "--object", "sandwich")
+    assert out.returncode == 2
+    assert "invalid choice" in out.stderr and "Traceback" not in out.stderr
+
+
+def test_typing_at_the_prompt_grasps_the_spoon(tmp_path):
+    lines = ["um, make me a sandwich", *SPOON_BY_TYPING]
+    out = run("run", "--typed", "--object", "spoon", "--user", "newcomer", "--fast",
+              "--sessions-dir", str(tmp_path), stdin="\n".join(lines) + "\n")
+    assert out.returncode == 0, out.stderr
+    assert "Traceback" not in out.stderr
+    assert "I didn't understand that" in out.stdout
+    assert "Grasped the spoon" in out.stdout
+    assert "spoon" in out.stdout and "cm away" in out.stdout
+    (log,) = (tmp_path / "newcomer").glob("*.jsonl")
+    events = [json.loads(line) for line in log.read_text().splitlines()]
+    assert events[-1] == {**events[-1], "type": "session_end", "reason": "grasped", "grasped": True}
+
+
+def test_the_session_ends_cleanly_at_end_of_input(tmp_path):
+    out = run("run", "--typed", "--object", "key", "--fast", "--sessions-dir", str(tmp_path),
+              stdin="move up\n")
+    assert out.returncode == 0 and "Traceback" not in out.stderr
+    (log,) = (tmp_path / "guest").glob("*.jsonl")
+    last = json.loads(log.read_text().splitlines()[-1])
+    assert last["type"] == "session_end" and last["reason"] == "quit"
