@@ -26,6 +26,7 @@ SUBCOMMAND_MODULES: tuple[str, ...] = (
     "assistant.speech.cli",  # replay, devices, models
     "assistant.study.cli",  # corpus, experiment
     "assistant.learning.cli",  # learn
+    "assistant.study.experiments.cli",  # experiment
 )
 
 

@@ -1,0 +1,163 @@
+"""``grasp-assistant learn``: evaluate the next-command predictors on a stream, or fit the models.
+
+- ``learn evaluate [--json] --sequences FILE``: any command stream (one sequence per line,
+  tokens separated by spaces), predicted online token by token (see
+  ``assistant.learning.evaluate``): the paper's algorithm at t = 0.3..0.8, the frequency
+  baseline and the back-off predictor.
+- ``learn fit [--sessions DIR] [--out DIR]``: the pattern table and the stage classifier from
+  session logs, written as ``patterns.json`` and ``stages.json``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+from pathlib import Path
+
+from assistant.errors import ConfigError, ModelMissing, SessionFormatError
+
+_LOGGER = logging.getLogger(__name__)
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    parser = subparsers.add_parser(
+        "learn", help="evaluate next-command predictors, or fit the learner's models"
+    )
+    sub = parser.add_subparsers(dest="learn_command", metavar="SUBCOMMAND", required=True)
+
+    ev = sub.add_parser(
+        "evaluate",
+        help="predict each next token of a command stream, then learn it",
+        description="Evaluate the predictors online on FILE: one sequence per line, tokens "
+        "separated by spaces (any tokens, not only the twelve primitives).",
+    )
+    ev.add_argument("--sequences", required=True, type=Path, metavar="FILE")
+    ev.add_argument("--json", action="store_true", help="one JSON object per line per predictor")
+    ev.set_defaults(func=_evaluate)
+
+    fit = sub.add_parser(
+        "fit",
+        help="build the pattern table and the stage classifier from sessions",
+    )
+    fit.add_argument(
+        "--sessions",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="session logs (default: the seed corpus, recordings/corpus/)",
+    )
+    fit.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="where to write patterns.json and stages.json (default: models/)",
+    )
+    fit.add_argument(
+        "--train-window",
+        type=int,
+        default=3,
+        metavar="N",
+        help="Phase II training window (default 3, the paper's recommendation)",
+    )
+    fit.add_argument("--json", action="store_true", help="print what was written as JSON")
+    fit.set_defaults(func=_fit)
+
+
+def _evaluate(args: argparse.Namespace) -> int:
+    from assistant.learning.evaluate import evaluate_all, read_sequences
+
+    try:
+        sequences = read_sequences(args.sequences)
+    except FileNotFoundError as e:
+        raise ConfigError(f"no such file: {str(args.sequences)!r}", key="--sequences") from e
+    except IsADirectoryError as e:
+        raise ConfigError(
+            f"{str(args.sequences)!r} is a folder, not a file", key="--sequences"
+        ) from e
+    except UnicodeDecodeError as e:
+        raise ConfigError(f"{str(args.sequences)!r} is not UTF-8 text", key="--sequences") from e
+    if not sequences:
+        raise ConfigError(f"{str(args.sequences)!r} holds no sequence", key="--sequences")
+    scores = evaluate_all(sequences)
+    if args.json:
+        for score in scores:
+            print(json.dumps(score.to_dict()))
+        return 0
+    n_tokens = scores[0].tokens
+    print(
+        f"{len(sequences)} sequences, {n_tokens} tokens, "
+        f"{len({t for s in sequences for t in s})} distinct"
+    )
+    print(
+        f"{'predictor':<10} {'t':>4} {'predictions':>11} {'correct':>8} {'net':>6} "
+        f"{'top1':>6} {'top3':>6} {'us/token':>9}"
+    )
+    for s in scores:
+        t = "-" if s.threshold is None else f"{s.threshold:.1f}"
+        print(
+            f"{s.predictor:<10} {t:>4} {s.predictions:>11} {s.correct:>8} {s.net:>6} "
+            f"{s.top1:>6.3f} {s.top3:>6.3f} {s.us_per_token:>9.2f}"
+        )
+    return 0
+
+
+def load_labelled_sessions(folder: Path | None):
+    """Sessions from ``folder`` (default the seed corpus); a clear error when there are none."""
+    from assistant.paths import CORPUS_DIR
+    from assistant.sessions import load_sessions
+
+    folder = CORPUS_DIR if folder is None else folder
+    if not folder.exists():
+        raise ConfigError(f"no such folder: {str(folder)!r}", key="--sessions")
+    try:
+        sessions = load_sessions([folder])
+    except SessionFormatError as e:
+        raise ConfigError(str(e), key="--sessions") from e
+    if not sessions:
+        raise ConfigError(f"no session logs (*.jsonl) under {str(folder)!r}", key="--sessions")
+    return sessions
+
+
+def _fit(args: argparse.Namespace) -> int:
+    from assistant.learning.data import has_labels, labelled_of, sequences_of
+    from assistant.learning.intent import PATTERNS_FILE, STAGES_FILE
+    from assistant.learning.patterns import PatternTable
+    from assistant.learning.stages import StageClassifier
+    from assistant.paths import MODELS_DIR
+
+    sessions = load_labelled_sessions(args.sessions)
+    out = MODELS_DIR if args.out is None else args.out
+    table = PatternTable().fit(sequences_of(sessions))
+    labelled = labelled_of(sessions)
+    if not has_labels(labelled):
+        raise ModelMissing("the sessions carry no stage labels; cannot fit the stage classifier")
+    try:
+        stages = StageClassifier(train_window=args.train_window).fit(labelled)
+    except ValueError as e:
+        raise ConfigError(str(e), key="--train-window") from e
+    patterns_path = table.save(out / PATTERNS_FILE)
+    stages_path = stages.save(out / STAGES_FILE)
+    summary = {
+        "sessions": len(sessions),
+        "commands": table.n_commands_,
+        "patterns": table.n_patterns_,
+        "patterns_by_length": table.length_histogram(),
+        "stages": stages.classes_,
+        "patterns_file": str(patterns_path),
+        "stages_file": str(stages_path),
+    }
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        print(
+            f"{summary['sessions']} sessions, {summary['commands']} commands -> "
+            f"{summary['patterns']} recurring patterns (length 2..12)"
+        )
+        print(f"wrote {patterns_path}")
+        print(
+            f"wrote {stages_path} (stages {', '.join(stages.classes_)}, "
+            f"train window {args.train_window})"
+        )
+    return 0

@@ -1,0 +1,187 @@
+"""The online intent engine the dialogue calls after every command: next command, stage, target.
+
+After each primitive the user gives, :meth:`IntentEngine.observe` returns an :class:`Intent`:
+
+- the next command Phase I predicts (paper III-A, the literal algorithm) with its probability,
+  when that probability is at least the threshold (0.7 by default, the paper's choice);
+- the grasping stage Phase II classifies from the last ``test_window`` commands (naive Bayes),
+  with its probability; None until ``test_window`` commands have been given;
+- ``approach``: True when that stage is T (approach/translate). The dialogue then moves the
+  gripper to :func:`target_endpoint` — 2.3 cm above the object's geometric centre (paper III-B.3)
+  — if the arm is farther than that and the pose is not singular; the engine never moves the arm.
+
+With ``filtered=True`` the stage is reported only after a command that Phase I had predicted
+with p >= threshold (the paper's filter, as the experiments read it); the default reports it
+after every command.
+
+Modes: ``offline`` keeps the pattern table and extends it with every observed command and every
+learned session; ``online`` starts each session (``reset()``) with an empty table of the same
+parameters, so only the current session is known (the paper's two tables).
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass
+from pathlib import Path
+
+from assistant.learning.patterns import PatternTable
+from assistant.learning.predictors import PaperPredictor, Prediction
+from assistant.learning.stages import StageClassifier
+
+_LOGGER = logging.getLogger(__name__)
+
+MODES: tuple[str, ...] = ("offline", "online")
+ENDPOINT_ABOVE_M = 0.023
+"""The target endpoint's height above the object's geometric centre (paper III-B.3), metres."""
+PATTERNS_FILE = "patterns.json"
+STAGES_FILE = "stages.json"
+
+
+def target_endpoint(object_xyz: tuple[float, float, float]) -> tuple[float, float, float]:
+    """The approach target: directly above the object's geometric centre by 2.3 cm.
+
+    >>> target_endpoint((0.4, 0.0, 0.01))
+    (0.4, 0.0, 0.033)
+    """
+    x, y, z = (float(v) for v in object_xyz)
+    return (x, y, round(z + ENDPOINT_ABOVE_M, 9))
+
+
+@dataclass(frozen=True, slots=True)
+class Intent:
+    """What the learner makes of the commands so far."""
+
+    next_command: str | None
+    """The predicted next primitive; None when Phase I is not confident enough."""
+    next_probability: float | None
+    """P(next_command), >= the threshold when given."""
+    stage: str | None
+    """The current grasping stage (R, T, G or M); None until enough commands."""
+    stage_probability: float | None
+    """P(stage | the last test_window commands)."""
+    approach: bool
+    """True when the approach stage T is detected: the target endpoint may be offered."""
+
+
+class IntentEngine:
+    """Phase I and Phase II together, driven one command at a time by the dialogue.
+
+    Args:
+        patterns: the Phase I pattern table (``learn fit`` writes ``models/patterns.json``).
+        stages: the Phase II stage classifier (``models/stages.json``).
+        threshold: Phase I's prediction threshold t.
+        test_window: how many recent commands Phase II classifies.
+        mode: ``"offline"`` (keep and extend the table) or ``"online"`` (cleared per session).
+        filtered: report the stage only after a confidently predicted command.
+    """
+
+    def __init__(
+        self,
+        patterns: PatternTable,
+        stages: StageClassifier,
+        *,
+        threshold: float = 0.7,
+        test_window: int = 3,
+        mode: str = "offline",
+        filtered: bool = False,
+    ):
+        if mode not in MODES:
+            raise ValueError(f"expected mode in {MODES}, actually: {mode!r}")
+        if test_window < 1:
+            raise ValueError(f"expected test_window >= 1, actually: {test_window!r}")
+        self.patterns = patterns
+        self.stages = stages
+        self.threshold = threshold
+        self.test_window = test_window
+        self.mode = mode
+        self.filtered = filtered
+        self._table = patterns
+        self._predictor = PaperPredictor(patterns, threshold=threshold, learn=True)
+        self._observed: list[str] = []
+        self._pending: Prediction | None = None
+        self.reset()
+
+    @classmethod
+    def load(cls, models_dir: Path | str, **options: object) -> IntentEngine:
+        """An engine from ``models_dir/patterns.json`` and ``models_dir/stages.json``.
+
+        Raises:
+            ModelMissing: either file is missing or unreadable (run ``learn fit``).
+        """
+        models_dir = Path(models_dir)
+        patterns = PatternTable.load(models_dir / PATTERNS_FILE)
+        stages = StageClassifier.load(models_dir / STAGES_FILE)
+        return cls(patterns, stages, **options)  # type: ignore[arg-type]
+
+    def save(self, models_dir: Path | str) -> None:
+        """Write the (extended) offline table and the classifier back as JSON."""
+        models_dir = Path(models_dir)
+        self.patterns.save(models_dir / PATTERNS_FILE)
+        self.stages.save(models_dir / STAGES_FILE)
+
+    @property
+    def table(self) -> PatternTable:
+        """The table predictions come from now (a per-session one in online mode)."""
+        return self._table
+
+    def reset(self) -> None:
+        """A new session starts: clear the context (and, online, the table)."""
+        if self.mode == "online":
+            self._table = PatternTable(
+                min_length=self.patterns.min_length,
+                max_length=self.patterns.max_length,
+                min_count=self.patterns.min_count,
+            ).clear()
+            self._predictor = PaperPredictor(self._table, threshold=self.threshold, learn=True)
+        self._predictor.reset()
+        self._observed = []
+        self._pending = None
+
+    def observe(self, primitive: str) -> Intent:
+        """The user gave ``primitive``: learn it, then say what comes next and where we are."""
+        was_predicted = self._pending is not None and self._pending.command == primitive
+        self._predictor.observe(primitive)
+        self._observed.append(primitive)
+        self._pending = self._predictor.predict()
+        stage: str | None = None
+        stage_probability: float | None = None
+        if len(self._observed) >= self.test_window and (not self.filtered or was_predicted):
+            stage, stage_probability = self.stages.classify(self._observed[-self.test_window :])
+        pending = self._pending
+        intent = Intent(
+            next_command=None if pending is None else pending.command,
+            next_probability=None if pending is None else pending.probability,
+            stage=stage,
+            stage_probability=stage_probability,
+            approach=stage == "T",
+        )
+        _LOGGER.debug("observed %s -> %s", primitive, intent)
+        return intent
+
+    def learn(self, primitives: list[str]) -> bool:
+        """Extend the table with a finished session; returns whether anything was added.
+
+        ``observe`` learns every command as it comes, so the session observed since the last
+        ``reset()`` is already in the table: while it has observed commands, ``learn`` adds
+        nothing (even if ``primitives`` also holds commands the engine was not shown, such as
+        refused ones — counting the session twice would be worse). Call it for a session the
+        engine did not observe (a recorded one), e.g. right after ``reset()``.
+        """
+        primitives = list(primitives)
+        if self._observed:
+            if primitives != self._observed:
+                _LOGGER.info(
+                    "learn(): this session was learned command by command (%d commands); "
+                    "the %d given are not added again",
+                    len(self._observed),
+                    len(primitives),
+                )
+            return False
+        self._table.partial_fit(primitives)
+        return True
+
+    @staticmethod
+    def target_endpoint(object_xyz: tuple[float, float, float]) -> tuple[float, float, float]:
+        """See :func:`target_endpoint`."""
+        return target_endpoint(object_xyz)

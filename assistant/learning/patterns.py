@@ -1,0 +1,434 @@
+"""Phase I's pattern table: command sequences of length 2..12 that recur, with next-command counts.
+
+Definitions (paper III-A; DESIGN.md, "The learner"):
+
+- A *pattern* is a run of ``min_length``..``max_length`` consecutive commands inside one recorded
+  sequence (a session); runs never cross from one sequence into the next.
+- A pattern *recurs*, and so is *in the table*, when it occurs at least ``min_count`` (2) times
+  across everything learned so far, counting every occurrence (including one at the very end of a
+  sequence, which has no next command). The paper's 616 patterns are counted this way.
+- Each pattern's *distribution* over the next command comes from the occurrences that have a
+  next command: P(next = x | pattern) = count(pattern, x) / count(pattern, any).
+
+The table is incremental: :class:`TableStream` feeds a live sequence one command at a time and,
+when learning, counts the new occurrences as each command arrives, so a table updated command by
+command equals one fitted on the finished sequences. ``fit`` is ``partial_fit`` per sequence.
+
+Ties between equally frequent next commands go to the command the table saw first.
+
+Speed and size: a pattern is keyed by one Python ``int`` (each command a ``bits_``-bit symbol,
+the most recent in the low bits; ``bits_`` grows, and the keys are re-coded, when the vocabulary
+outgrows it), so the live stream rolls its suffix keys with one shift-or per length instead of
+slicing tuples; a pattern seen with one successor stores that successor as a bare ``int`` and
+becomes a ``{successor: count}`` dict only on its second successor occurrence. ``fit`` counts
+with numpy when the keys fit in 64 bits (the twelve primitives do) and gives exactly the table
+that command-by-command learning gives.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+from collections.abc import Iterable, Iterator, Sequence
+from pathlib import Path
+from typing import Any
+
+from assistant.errors import ModelMissing, NotFittedError
+
+_LOGGER = logging.getLogger(__name__)
+
+MIN_BITS = 4
+"""Bits per command in a pattern key at first (14 distinct commands); grows as needed."""
+MAX_BITS = 24
+"""A table holds at most 2**24 - 2 distinct commands."""
+
+
+def _sentinel(bits: int) -> int:
+    """The symbol of a command the table has never seen (a frozen stream does not add it)."""
+    return (1 << bits) - 1
+
+
+def _recode(key: int, old_bits: int, new_bits: int) -> int:
+    """The same pattern's key with ``new_bits`` per symbol (unknown stays unknown)."""
+    mask = (1 << old_bits) - 1
+    old_unknown, new_unknown = mask, _sentinel(new_bits)
+    symbols = []
+    while key:
+        symbol = key & mask
+        symbols.append(new_unknown if symbol == old_unknown else symbol)
+        key >>= old_bits
+    out = 0
+    for symbol in reversed(symbols):
+        out = (out << new_bits) | symbol
+    return out
+
+
+FORMAT = "grasp-assistant/pattern-table"
+FORMAT_VERSION = 1
+
+
+class PatternTable:
+    """Recurring command patterns and their next-command distributions (paper III-A).
+
+    Args:
+        min_length: shortest pattern (the paper: 2).
+        max_length: longest pattern (the paper: 12).
+        min_count: occurrences for a pattern to recur and be in the table (2).
+
+    Learned attributes (set by ``fit``/``partial_fit``/``load``):
+        vocabulary_: command -> symbol (1-based).
+        tokens_: symbol -> command (``tokens_[0]`` unused).
+        n_sequences_: sequences learned.
+        n_commands_: commands learned.
+    """
+
+    def __init__(self, *, min_length: int = 2, max_length: int = 12, min_count: int = 2):
+        self.min_length = min_length
+        self.max_length = max_length
+        self.min_count = min_count
+
+    # -- learning ---------------------------------------------------------------------------
+
+    def _validate(self) -> None:
+        if not 1 <= self.min_length <= self.max_length:
+            raise ValueError(
+                "expected 1 <= min_length <= max_length, actually: "
+                f"min_length={self.min_length!r}, max_length={self.max_length!r}"
+            )
+        if self.min_count < 1:
+            raise ValueError(f"expected min_count >= 1, actually: {self.min_count!r}")
+
+    def _initialise(self) -> None:
+        self._validate()
+        self.vocabulary_: dict[str, int] = {}
+        self.tokens_: list[str] = [""]
+        self.bits_ = MIN_BITS
+        self.n_sequences_ = 0
+        self.n_commands_ = 0
+        self._occ: dict[int, int] = {}
+        self._next: dict[int, int | dict[int, int]] = {}
+
+    def copy(self) -> PatternTable:
+        """An independent copy (same parameters and counts) that can learn on its own."""
+        self._check_fitted()
+        other = PatternTable(
+            min_length=self.min_length, max_length=self.max_length, min_count=self.min_count
+        )
+        other.vocabulary_ = dict(self.vocabulary_)
+        other.tokens_ = list(self.tokens_)
+        other.bits_ = self.bits_
+        other.n_sequences_ = self.n_sequences_
+        other.n_commands_ = self.n_commands_
+        other._occ = dict(self._occ)
+        other._next = {k: v if type(v) is int else dict(v) for k, v in self._next.items()}
+        return other
+
+    def clear(self) -> PatternTable:
+        """Forget everything learned (the online table between objects/users); returns self."""
+        self._initialise()
+        return self
+
+    def fit(self, sequences: Iterable[Sequence[str]]) -> PatternTable:
+        """Learn the table from scratch from ``sequences`` (each a list of commands)."""
+        self._initialise()
+        sequences = [list(s) for s in sequences]
+        for sequence in sequences:
+            for token in sequence:
+                self._symbol(token, learn=True)
+        if self.bits_ * self.max_length <= 64:
+            from assistant.learning._batch import count_into
+
+            count_into(self, sequences)
+            return self
+        for sequence in sequences:
+            self.partial_fit(sequence)
+        return self
+
+    def partial_fit(self, sequence: Sequence[str]) -> PatternTable:
+        """Add one finished sequence to the table (the offline table's extension)."""
+        if not self.is_fitted:
+            self._initialise()
+        stream = self.stream(learn=True)
+        for token in sequence:
+            stream.push(token)
+        return self
+
+    @property
+    def is_fitted(self) -> bool:
+        return hasattr(self, "vocabulary_")
+
+    def _check_fitted(self) -> None:
+        if not self.is_fitted:
+            raise NotFittedError(
+                "this PatternTable is not fitted yet; call fit(sequences) or load(path) first"
+            )
+
+    def stream(self, *, learn: bool = True) -> TableStream:
+        """A live sequence over this table; ``learn=False`` looks up without changing counts."""
+        if not self.is_fitted:
+            self._initialise()
+        return TableStream(self, learn=learn)
+
+    def _symbol(self, token: str, learn: bool) -> int:
+        symbol = self.vocabulary_.get(token)
+        if symbol is not None:
+            return symbol
+        if not learn:
+            return _sentinel(self.bits_)
+        symbol = len(self.tokens_)
+        if symbol >= _sentinel(self.bits_):
+            if self.bits_ >= MAX_BITS:
+                raise ValueError(
+                    f"a pattern table holds at most {_sentinel(MAX_BITS) - 1} distinct "
+                    f"commands; {token!r} would be one more"
+                )
+            self._rekey(self.bits_ + 1)
+        self.vocabulary_[token] = symbol
+        self.tokens_.append(token)
+        return symbol
+
+    def _rekey(self, bits: int) -> None:
+        """Re-code every key with ``bits`` per symbol (the vocabulary outgrew the old width)."""
+        old = self.bits_
+        self._occ = {_recode(k, old, bits): n for k, n in self._occ.items()}
+        self._next = {_recode(k, old, bits): v for k, v in self._next.items()}
+        self.bits_ = bits
+        _LOGGER.debug("pattern keys re-coded from %d to %d bits per command", old, bits)
+
+    # -- looking up -------------------------------------------------------------------------
+
+    def _key(self, pattern: Sequence[str]) -> int | None:
+        key = 0
+        for token in pattern:
+            symbol = self.vocabulary_.get(token)
+            if symbol is None:
+                return None
+            key = (key << self.bits_) | symbol
+        return key
+
+    def _decode(self, key: int) -> tuple[str, ...]:
+        bits = self.bits_
+        mask = (1 << bits) - 1
+        out: list[str] = []
+        while key:
+            symbol = key & mask
+            out.append("?" if symbol == mask else self.tokens_[symbol])
+            key >>= bits
+        return tuple(reversed(out))
+
+    def occurrences(self, pattern: Sequence[str]) -> int:
+        """How many times ``pattern`` occurred in what was learned (0 if never)."""
+        self._check_fitted()
+        key = self._key(pattern)
+        return 0 if key is None else self._occ.get(key, 0)
+
+    def __contains__(self, pattern: object) -> bool:
+        """True when ``pattern`` (a sequence of commands) recurs, i.e. is in the table."""
+        if not isinstance(pattern, Sequence) or isinstance(pattern, str):
+            return False
+        if not self.min_length <= len(pattern) <= self.max_length:
+            return False
+        return self.occurrences(pattern) >= self.min_count
+
+    def next_counts(self, pattern: Sequence[str]) -> dict[str, int]:
+        """Counts of the command that followed ``pattern``, most frequent first."""
+        self._check_fitted()
+        key = self._key(pattern)
+        return {} if key is None else self._counts_of(key)
+
+    def distribution(self, pattern: Sequence[str]) -> dict[str, float]:
+        """P(next | pattern), most probable first; empty when the pattern is not in the table."""
+        if pattern not in self:
+            return {}
+        counts = self.next_counts(pattern)
+        total = sum(counts.values())
+        return {token: n / total for token, n in counts.items()}
+
+    def _counts_of(self, key: int) -> dict[str, int]:
+        value = self._next.get(key)
+        if value is None:
+            return {}
+        if isinstance(value, int):
+            return {self.tokens_[value]: 1}
+        ranked = sorted(value.items(), key=lambda kv: (-kv[1], kv[0]))
+        return {self.tokens_[s]: n for s, n in ranked}
+
+    @property
+    def n_patterns_(self) -> int:
+        """Patterns in the table (recurring, of length min_length..max_length)."""
+        self._check_fitted()
+        threshold = self.min_count
+        return sum(1 for n in self._occ.values() if n >= threshold)
+
+    def patterns(self, *, recurring: bool = True) -> Iterator[tuple[tuple[str, ...], int]]:
+        """(pattern, occurrences) pairs; only the recurring ones unless ``recurring=False``."""
+        self._check_fitted()
+        threshold = self.min_count if recurring else 1
+        for key, n in self._occ.items():
+            if n >= threshold:
+                yield self._decode(key), n
+
+    def length_histogram(self) -> dict[int, int]:
+        """Recurring patterns per length (the paper found three of length 12)."""
+        hist: dict[int, int] = {}
+        for pattern, _ in self.patterns():
+            hist[len(pattern)] = hist.get(len(pattern), 0) + 1
+        return dict(sorted(hist.items()))
+
+    # -- saving -----------------------------------------------------------------------------
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-ready form holding every observed pattern (so learning can continue exactly)."""
+        self._check_fitted()
+        rows = []
+        for key, n in self._occ.items():
+            counts = self._counts_of(key)
+            rows.append([list(self._decode(key)), n, counts])
+        rows.sort(key=lambda r: (len(r[0]), r[0]))
+        return {
+            "format": FORMAT,
+            "version": FORMAT_VERSION,
+            "params": {
+                "min_length": self.min_length,
+                "max_length": self.max_length,
+                "min_count": self.min_count,
+            },
+            "n_sequences": self.n_sequences_,
+            "n_commands": self.n_commands_,
+            "n_patterns": self.n_patterns_,
+            "tokens": self.tokens_[1:],
+            "patterns": rows,
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> PatternTable:
+        if data.get("format") != FORMAT:
+            raise ValueError(f"expected a {FORMAT!r} document, actually: {data.get('format')!r}")
+        if int(data.get("version", 0)) > FORMAT_VERSION:
+            raise ValueError(f"pattern table version {data.get('version')!r} is newer than ours")
+        table = cls(**data["params"])
+        table._initialise()
+        for token in data["tokens"]:
+            table._symbol(str(token), learn=True)
+        table.n_sequences_ = int(data.get("n_sequences", 0))
+        table.n_commands_ = int(data.get("n_commands", 0))
+        for pattern, n, counts in data["patterns"]:
+            key = table._key(pattern)
+            if key is None:
+                raise ValueError(f"pattern {pattern!r} uses a command missing from 'tokens'")
+            table._occ[key] = int(n)
+            if counts:
+                table._next[key] = {table.vocabulary_[t]: int(c) for t, c in counts.items()}
+        return table
+
+    def save(self, path: Path | str) -> Path:
+        """Write the table as JSON (never pickle); returns the path."""
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps(self.to_dict(), separators=(",", ":")) + "\n", "utf-8")
+        _LOGGER.info("pattern table saved to %s (%d patterns)", path, self.n_patterns_)
+        return path
+
+    @classmethod
+    def load(cls, path: Path | str) -> PatternTable:
+        """Read a table written by :meth:`save`.
+
+        Raises:
+            ModelMissing: the file does not exist or is not a pattern table.
+        """
+        path = Path(path)
+        try:
+            data = json.loads(path.read_text("utf-8"))
+            return cls.from_dict(data)
+        except FileNotFoundError as e:
+            raise ModelMissing(
+                f"no pattern table at {str(path)!r}; build one with 'grasp-assistant learn fit'"
+            ) from e
+        except (ValueError, KeyError, TypeError) as e:
+            raise ModelMissing(f"{str(path)!r} is not a readable pattern table: {e}") from e
+
+    def __repr__(self) -> str:
+        return (
+            f"PatternTable(min_length={self.min_length}, max_length={self.max_length}, "
+            f"min_count={self.min_count})"
+        )
+
+
+class TableStream:
+    """One live sequence over a table: rolls the keys of its last 1..max_length commands.
+
+    ``keys[i]`` is the key of the pattern formed by the last ``i + 1`` commands. When learning,
+    :meth:`push` counts the new command as the successor of every pattern ending just before it
+    and counts the occurrence of every pattern ending at it.
+    """
+
+    __slots__ = ("_bits", "_learn", "_table", "keys", "length")
+
+    def __init__(self, table: PatternTable, *, learn: bool):
+        self._table = table
+        self._learn = learn
+        self._bits = table.bits_
+        self.keys: list[int] = []
+        self.length = 0
+
+    def push(self, token: str) -> None:
+        table = self._table
+        symbol = table._symbol(token, self._learn)
+        bits = table.bits_
+        old = self.keys
+        if bits != self._bits:  # the table re-coded its keys: follow it
+            old = [_recode(k, self._bits, bits) for k in old]
+            self._bits = bits
+        max_length = table.max_length
+        new = [symbol]
+        new.extend([(k << bits) | symbol for k in old[: max_length - 1]])
+        if self._learn:
+            successors = table._next
+            for key in old[table.min_length - 1 :]:
+                value = successors.get(key)
+                if value is None:
+                    successors[key] = symbol
+                elif type(value) is int:
+                    successors[key] = {symbol: 2} if value == symbol else {value: 1, symbol: 1}
+                else:
+                    value[symbol] = value.get(symbol, 0) + 1
+            if not old:
+                table.n_sequences_ += 1
+            occ = table._occ
+            for key in new[table.min_length - 1 :]:
+                occ[key] = occ.get(key, 0) + 1
+            table.n_commands_ += 1
+        self.keys = new
+        self.length += 1
+
+    def in_table(self, length: int) -> bool:
+        """Whether the pattern of the last ``length`` commands recurs."""
+        if not self._table.min_length <= length <= len(self.keys):
+            return False
+        return self._table._occ.get(self.keys[length - 1], 0) >= self._table.min_count
+
+    def best(self, length: int) -> tuple[str, float] | None:
+        """The most probable next command after the last ``length`` commands, with P; or None."""
+        value = self._table._next.get(self.keys[length - 1])
+        if value is None:
+            return None
+        if type(value) is int:
+            return self._table.tokens_[value], 1.0
+        top_symbol, top = 0, 0
+        total = 0
+        for s, n in value.items():
+            total += n
+            if n > top or (n == top and s < top_symbol):
+                top_symbol, top = s, n
+        return self._table.tokens_[top_symbol], top / total
+
+    def ranked(self, length: int, k: int) -> list[tuple[str, float]]:
+        """The ``k`` most probable next commands after the last ``length`` commands."""
+        value = self._table._next.get(self.keys[length - 1])
+        if value is None:
+            return []
+        if type(value) is int:
+            return [(self._table.tokens_[value], 1.0)]
+        total = sum(value.values())
+        top = sorted(value.items(), key=lambda kv: (-kv[1], kv[0]))[:k]
+        return [(self._table.tokens_[s], n / total) for s, n in top]

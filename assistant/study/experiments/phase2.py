@@ -1,0 +1,247 @@
+"""The paper's Phase II experiment: stage accuracy per train/test window, unfiltered and filtered.
+
+What is run (paper III-B.4-5, Figs. 14-17, Table III; our reading where the text is silent):
+
+- Ten batches: the sessions are shuffled by ``np.random.default_rng(seed)`` and split 2/3 to
+  train, 1/3 to test, by session (60 -> 40/20, as the paper's 726/326 commands).
+- For each training window 2..6 a :class:`StageClassifier` (MultinomialNB over window command
+  counts, the label being the stage of the window's last command) is fitted on every window of
+  the training sessions; it is scored on every labelled window of each test width 2..5 of the
+  test sessions. Accuracy is a fraction.
+- *Filtered* (our reading of "the prediction algorithm ... used ... to filter only those
+  commands that could be predicted with greater than 70% certainty to pass on to the NB
+  classifier"): a Phase I pattern table is fitted on the same training sessions; the paper's
+  predictor (t = 0.7) walks each test session with its own copy of that table, predicting each
+  command and then learning it, as the intent engine's offline table does in a session (no
+  test command is known before it is predicted, and nothing carries over between test
+  sessions). A test window is passed to the classifier — and scored — only when its *last*
+  command was predicted, with p >= 0.7, and the prediction was right. Why: the stage is asked
+  for after each command, the window ending at it is what is classified, and a command "could be
+  predicted" when the predictor got it; the share of windows that pass (coverage) is reported
+  beside, since filtering trades coverage for accuracy. Two other readings are measured too:
+  ``filtered_confident`` (predicted with p >= 0.7, right or wrong) and ``filtered_frozen``
+  (right, but the training table never learns from the test session).
+- Mean and SD (ddof 1) over the batches; paired two-tailed t-tests (``scipy.stats.ttest_rel``)
+  pair, batch by batch, unfiltered with filtered accuracy for each (train, test) pair, and over
+  all pairs and batches together (Table III's aggregate). A batch where no window passes the
+  filter has no filtered accuracy and is left out of that pair's mean and test.
+- Beside the paper's features, the ``recency`` encoding (counts + the last command) is scored
+  unfiltered in the same batches (``recency`` in the CSV).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from assistant.learning import PaperPredictor, PatternTable, StageClassifier, labelled_windows
+from assistant.study.experiments.phase1 import paired_p
+from assistant.study.experiments.study import Study, StudySession
+
+_LOGGER = logging.getLogger(__name__)
+
+TRAIN_WINDOWS: tuple[int, ...] = (2, 3, 4, 5, 6)
+TEST_WINDOWS: tuple[int, ...] = (2, 3, 4, 5)
+BATCHES = 10
+FILTER_THRESHOLD = 0.7
+VARIANTS: tuple[str, ...] = (
+    "unfiltered",
+    "filtered",
+    "filtered_confident",
+    "filtered_frozen",
+    "recency",
+)
+FILTERS: tuple[str, ...] = ("filtered", "filtered_confident", "filtered_frozen")
+
+
+@dataclass(slots=True)
+class Phase2Result:
+    """Per (variant, train, test) the accuracy of each batch (nan: nothing to score)."""
+
+    accuracy: dict[tuple[str, int, int], list[float]] = field(default_factory=dict)
+    coverage: dict[tuple[str, int], list[float]] = field(default_factory=dict)
+    """(filter reading, test window) -> share of test windows that pass, per batch."""
+    splits: list[tuple[int, int]] = field(default_factory=list)
+    """(train sessions, test sessions) of each batch."""
+    train_windows: tuple[int, ...] = TRAIN_WINDOWS
+    test_windows: tuple[int, ...] = TEST_WINDOWS
+
+
+def split_sessions(n: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """A random 2/3-1/3 split of ``n`` session indices (40/20 of 60)."""
+    order = rng.permutation(n)
+    n_train = round(2 * n / 3)
+    return order[:n_train], order[n_train:]
+
+
+def predicted_commands(
+    table: PatternTable, commands: Sequence[str], threshold: float, *, learn: bool = False
+) -> tuple[list[bool], list[bool]]:
+    """Per command: (predicted right with p >= t, predicted with p >= t).
+
+    With ``learn`` a copy of ``table`` learns each command after it is predicted, as the intent
+    engine's offline table does during a session; ``table`` itself is never changed.
+    """
+    predictor = PaperPredictor(table.copy() if learn else table, threshold=threshold, learn=learn)
+    predictor.reset()
+    right: list[bool] = []
+    confident: list[bool] = []
+    for command in commands:
+        guess = predictor.predict()
+        confident.append(guess is not None)
+        right.append(guess is not None and guess.command == command)
+        predictor.observe(command)
+    return right, confident
+
+
+def _labelled(sessions: Sequence[StudySession]) -> list[tuple[tuple[str, ...], tuple]]:
+    return [(s.commands, s.stages) for s in sessions]
+
+
+def run_phase2(
+    study: Study,
+    *,
+    seed: int = 0,
+    batches: int = BATCHES,
+    train_windows: Sequence[int] = TRAIN_WINDOWS,
+    test_windows: Sequence[int] = TEST_WINDOWS,
+    threshold: float = FILTER_THRESHOLD,
+) -> Phase2Result:
+    """Run the ten batches (see the module docstring)."""
+    sessions = [s for s in study.all_sessions() if any(x is not None for x in s.stages)]
+    if len(sessions) < 3:
+        raise ValueError(
+            f"phase 2 needs at least 3 sessions with stage labels, got {len(sessions)}"
+        )
+    rng = np.random.default_rng(seed)
+    result = Phase2Result(train_windows=tuple(train_windows), test_windows=tuple(test_windows))
+    for _ in range(batches):
+        train_idx, test_idx = split_sessions(len(sessions), rng)
+        train = [sessions[i] for i in train_idx]
+        test = [sessions[i] for i in test_idx]
+        result.splits.append((len(train), len(test)))
+        table = PatternTable().fit([s.commands for s in train])
+        masks = [predicted_commands(table, s.commands, threshold, learn=True) for s in test]
+        frozen = [predicted_commands(table, s.commands, threshold)[0] for s in test]
+        # the test windows of each width, with their labels and filter flags
+        tests: dict[int, tuple[list, list, dict[str, np.ndarray]]] = {}
+        for tw in test_windows:
+            windows, labels = [], []
+            flags: dict[str, list[bool]] = {name: [] for name in FILTERS}
+            for s, (ok, conf), still in zip(test, masks, frozen, strict=True):
+                w, y, ends = labelled_windows(s.commands, s.stages, tw)
+                windows += w
+                labels += y
+                flags["filtered"] += [ok[e] for e in ends]
+                flags["filtered_confident"] += [conf[e] for e in ends]
+                flags["filtered_frozen"] += [still[e] for e in ends]
+            masks_tw = {name: np.asarray(v, bool) for name, v in flags.items()}
+            tests[tw] = (windows, labels, masks_tw)
+            for reading, mask in masks_tw.items():
+                share = float(mask.mean()) if mask.size else math.nan
+                result.coverage.setdefault((reading, tw), []).append(share)
+        for w in train_windows:
+            fitted = {}
+            for features in ("counts", "recency"):
+                try:
+                    fitted[features] = StageClassifier(train_window=w, features=features).fit(
+                        _labelled(train)
+                    )
+                except ValueError:
+                    fitted[features] = None  # no training window that long
+            for tw in test_windows:
+                windows, labels, masks_tw = tests[tw]
+                y = np.asarray(labels)
+                for variant in VARIANTS:
+                    clf = fitted["recency" if variant == "recency" else "counts"]
+                    mask = masks_tw.get(variant)
+                    result.accuracy.setdefault((variant, w, tw), []).append(
+                        _accuracy(clf, windows, y, mask)
+                    )
+    return result
+
+
+def _accuracy(clf: StageClassifier | None, windows: list, y: np.ndarray, mask) -> float:
+    if clf is None or not windows:
+        return math.nan
+    if mask is not None:
+        if not mask.any():
+            return math.nan
+        windows = [w for w, m in zip(windows, mask, strict=True) if m]
+        y = y[mask]
+    predicted = np.asarray(clf.predict(windows))
+    return float(np.mean(predicted == y))
+
+
+def _mean_sd(values: Sequence[float]) -> tuple[float | None, float | None, int]:
+    v = np.asarray([x for x in values if not math.isnan(x)], dtype=float)
+    if v.size == 0:
+        return None, None, 0
+    sd = float(v.std(ddof=1)) if v.size > 1 else None
+    return float(v.mean()), sd, int(v.size)
+
+
+def rows(result: Phase2Result, variants: Sequence[str] = VARIANTS) -> list[dict[str, Any]]:
+    """Mean/SD per (train, test, variant); with coverage and the paired p for filtered rows."""
+    out = []
+    for w in result.train_windows:
+        for tw in result.test_windows:
+            base = result.accuracy[("unfiltered", w, tw)]
+            for variant in variants:
+                values = result.accuracy[(variant, w, tw)]
+                mean, sd, n = _mean_sd(values)
+                row: dict[str, Any] = {
+                    "train_window": w,
+                    "test_window": tw,
+                    "variant": variant,
+                    "filtered": variant.startswith("filtered"),
+                    "mean": mean,
+                    "sd": sd,
+                    "batches": n,
+                    "coverage": None,
+                    "p_value": None,
+                }
+                if variant != "unfiltered":
+                    pairs = [
+                        (a, b)
+                        for a, b in zip(base, values, strict=True)
+                        if not (math.isnan(a) or math.isnan(b))
+                    ]
+                    row["p_value"] = paired_p([a for a, _ in pairs], [b for _, b in pairs])
+                if variant in FILTERS:
+                    row["coverage"] = _mean_sd(result.coverage[(variant, tw)])[0]
+                out.append(row)
+    return out
+
+
+def aggregate_test(result: Phase2Result, variant: str = "filtered") -> dict[str, Any]:
+    """Table III's last line: unfiltered vs ``variant`` over every pair and batch."""
+    a, b = [], []
+    for w in result.train_windows:
+        for tw in result.test_windows:
+            for x, y in zip(
+                result.accuracy[("unfiltered", w, tw)],
+                result.accuracy[(variant, w, tw)],
+                strict=True,
+            ):
+                if not (math.isnan(x) or math.isnan(y)):
+                    a.append(x)
+                    b.append(y)
+    return {
+        "variant": variant,
+        "pairs": len(a),
+        "unfiltered_mean": float(np.mean(a)) if a else None,
+        "mean": float(np.mean(b)) if b else None,
+        "p_value": paired_p(a, b),
+    }
+
+
+def figures(result: Phase2Result) -> list[dict[str, Any]]:
+    """The ``--json`` form: the paper's two methods per (train, test) window pair."""
+    keep = ("train_window", "test_window", "filtered", "mean", "sd")
+    return [{k: r[k] for k in keep} for r in rows(result, ("unfiltered", "filtered"))]

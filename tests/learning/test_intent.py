@@ -1,0 +1,84 @@
+"""The intent engine as the dialogue drives it: observe, reset, learn, load; the endpoint."""
+
+from __future__ import annotations
+
+import pytest
+
+from assistant.errors import ModelMissing
+from assistant.learning.intent import IntentEngine, target_endpoint
+from assistant.learning.patterns import PatternTable
+from assistant.learning.stages import StageClassifier
+
+HABIT = ["TD", "RL", "F", "F", "F", "D", "D", "O", "C"]
+STAGES = ["R", "R", "T", "T", "T", "T", "T", "G", "G"]
+
+
+def _engine(**options) -> IntentEngine:
+    table = PatternTable().fit([HABIT, HABIT])
+    stages = StageClassifier(train_window=3).fit([(HABIT, STAGES)] * 2)
+    return IntentEngine(table, stages, **options)
+
+
+def test_predicts_next_and_detects_the_approach():
+    engine = _engine(threshold=0.7, test_window=3)
+    intents = [engine.observe(p) for p in HABIT[:5]]
+    assert intents[0].next_command is None and intents[0].stage is None  # one command only
+    assert intents[1].next_command == "F" and intents[1].next_probability == 1.0
+    assert intents[2].stage is not None  # three commands: a window to classify
+    assert intents[4].stage == "T" and intents[4].approach
+    assert 0.0 < intents[4].stage_probability <= 1.0
+    assert intents[4].next_command == "D"
+
+
+def test_offline_keeps_and_online_clears_between_sessions():
+    offline = _engine(mode="offline")
+    online = _engine(mode="online")
+    for engine in (offline, online):
+        engine.reset()
+        engine.observe("TD")
+        first = engine.observe("RL")
+        engine.reset()
+        engine.observe("TD")
+        again = engine.observe("RL")
+        if engine.mode == "offline":
+            assert first.next_command == "F" and again.next_command == "F"
+        else:  # the online table knows only the current session
+            assert first.next_command is None and again.next_command is None
+
+
+def test_learn_extends_the_table_but_not_twice():
+    engine = _engine()
+    before = engine.table.n_commands_
+    for p in HABIT:
+        engine.observe(p)
+    assert engine.table.n_commands_ == before + len(HABIT)  # observe learns as it goes
+    assert engine.learn(list(HABIT)) is False  # the observed session is already in
+    assert engine.learn([*HABIT, "U"]) is False  # nor with a command it was not shown
+    assert engine.table.n_commands_ == before + len(HABIT)
+    engine.reset()
+    assert engine.learn(["U", "U", "U"]) is True  # a recorded session it did not observe
+    assert engine.table.n_commands_ == before + len(HABIT) + 3
+
+
+def test_filtered_reports_stage_only_after_a_predicted_command():
+    engine = _engine(filtered=True, test_window=2)
+    engine.observe("TD")
+    assert engine.observe("RL").stage is None  # RL was not predicted
+    assert engine.observe("F").stage is not None  # F was predicted after TD RL
+
+
+def test_save_load_and_missing_models(tmp_path):
+    engine = _engine()
+    engine.save(tmp_path)
+    loaded = IntentEngine.load(tmp_path, threshold=0.7)
+    loaded.observe("TD")
+    assert loaded.observe("RL").next_command == "F"
+    with pytest.raises(ModelMissing, match="learn fit"):
+        IntentEngine.load(tmp_path / "nothing")
+    with pytest.raises(ValueError, match="mode"):
+        _engine(mode="sometimes")
+
+
+def test_target_endpoint_is_23_mm_above_the_centre():
+    assert target_endpoint((0.4, -0.1, 0.012)) == pytest.approx((0.4, -0.1, 0.035))
+    assert IntentEngine.target_endpoint((0, 0, 0)) == pytest.approx((0.0, 0.0, 0.023))

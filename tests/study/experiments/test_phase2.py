@@ -1,0 +1,79 @@
+"""Phase II experiment: batches, window pairs, the filter, mean/SD and the paired tests."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from assistant.learning import PatternTable
+from assistant.study.experiments import phase2
+from assistant.study.experiments.study import load_study
+
+
+@pytest.fixture(scope="module")
+def result(study_dir):
+    return phase2.run_phase2(load_study(study_dir), seed=0, batches=3)
+
+
+def test_split_is_two_thirds_by_session_and_seeded():
+    a = phase2.split_sessions(60, np.random.default_rng(5))
+    b = phase2.split_sessions(60, np.random.default_rng(5))
+    assert len(a[0]) == 40 and len(a[1]) == 20
+    assert not set(a[0]) & set(a[1])
+    assert (a[0] == b[0]).all()
+
+
+def test_filter_flags_right_and_confident_predictions():
+    table = PatternTable().fit([list("DDF"), list("DDF"), list("DDB")])  # P(F | DD) = 2/3
+    right, confident = phase2.predicted_commands(table, list("DDFDDB"), 0.6)
+    # F predicted after DD; DDF has no next; DDFD is missing -> cleared; the second D starts
+    # a new C, too short to predict B.
+    assert confident == [False, False, True, False, False, False]
+    assert right == [False, False, True, False, False, False]
+    right, confident = phase2.predicted_commands(table, list("DDB"), 0.6)
+    assert confident == [False, False, True] and right == [False, False, False]
+    right, confident = phase2.predicted_commands(table, list("DDF"), 0.7)
+    assert not any(confident)
+
+
+def test_every_window_pair_and_variant(result):
+    assert result.splits == [(16, 8)] * 3
+    rows = phase2.rows(result)
+    assert len(rows) == 5 * 4 * len(phase2.VARIANTS)
+    for r in rows:
+        if r["mean"] is not None:
+            assert 0.0 <= r["mean"] <= 1.0
+    unf = next(
+        r
+        for r in rows
+        if (r["train_window"], r["test_window"], r["variant"]) == (3, 2, "unfiltered")
+    )
+    values = result.accuracy[("unfiltered", 3, 2)]
+    assert unf["mean"] == pytest.approx(np.mean(values))
+    assert unf["sd"] == pytest.approx(np.std(values, ddof=1))
+    filtered = next(
+        r for r in rows if (r["train_window"], r["test_window"], r["variant"]) == (3, 2, "filtered")
+    )
+    assert 0.0 < filtered["coverage"] < 1.0
+    assert filtered["p_value"] is None or 0.0 <= filtered["p_value"] <= 1.0
+
+
+def test_filtered_windows_are_classified_better_on_habitual_streams(result):
+    agg = phase2.aggregate_test(result, "filtered")
+    assert agg["pairs"] > 0 and agg["mean"] > agg["unfiltered_mean"]
+
+
+def test_json_figures(result):
+    figures = phase2.figures(result)
+    assert len(figures) == 5 * 4 * 2
+    assert set(figures[0]) == {"train_window", "test_window", "filtered", "mean", "sd"}
+    assert all(f["mean"] is None or not math.isnan(f["mean"]) for f in figures)
+
+
+def test_same_seed_same_figures(study_dir, result):
+    again = phase2.run_phase2(load_study(study_dir), seed=0, batches=3)
+    assert phase2.figures(again) == phase2.figures(result)
+    other = phase2.run_phase2(load_study(study_dir), seed=1, batches=3)
+    assert phase2.figures(other) != phase2.figures(result)
