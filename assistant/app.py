@@ -22,6 +22,43 @@ _LOGGER = logging.getLogger(__name__)
 LEARNER_MODES = ("off", "offline", "online")
 
 
+def user_models_dir(user: str, users_dir: Path | None = None) -> Path:
+    """Where a user's own (extended) pattern table lives: ``recordings/users/<user>/``."""
+    from assistant.sessions.store import user_sessions_dir
+
+    return user_sessions_dir(users_dir or paths.USERS_DIR, user)
+
+
+def learner_models_dir(
+    user: str,
+    users_dir: Path | None = None,
+    models_dir: Path | None = None,
+    *,
+    simulated: bool = False,
+) -> Path:
+    """The tables a session starts from: the user's own once they have one, else the seed's.
+
+    An explicit ``models_dir`` always wins; simulated users never read or write personal tables.
+    """
+    if models_dir is not None:
+        return models_dir
+    own = user_models_dir(user, users_dir)
+    if not simulated and (own / "patterns.json").exists() and (own / "stages.json").exists():
+        return own
+    return paths.MODELS_DIR
+
+
+def save_learned(assistant: Assistant, user: str, users_dir: Path | None = None) -> Path | None:
+    """After an offline-learner session, keep what it learned of this user (JSON, not pickle)."""
+    intent = assistant.intent
+    if intent is None or getattr(intent, "mode", None) != "offline":
+        return None
+    folder = user_models_dir(user, users_dir)
+    folder.mkdir(parents=True, exist_ok=True)
+    intent.save(folder)  # type: ignore[attr-defined]
+    return folder
+
+
 def build_assistant(
     *,
     object_name: str = "spoon",
@@ -72,7 +109,9 @@ def build_assistant(
     if learner != "off":
         from assistant.learning.intent import IntentEngine
 
-        intent = IntentEngine.load(models_dir or paths.MODELS_DIR, mode=learner)
+        intent = IntentEngine.load(
+            learner_models_dir(user, users_dir, models_dir, simulated=simulated), mode=learner
+        )
 
     writer = None
     session_id = None

@@ -31,7 +31,9 @@ def test_help_lists_the_sub_commands():
 
 
 def test_python_dash_m_assistant_is_the_same_program():
-    out = subprocess.run([sys.executable, "-m", "assistant", "--version"], capture_output=True, text=True)
+    out = subprocess.run(
+        [sys.executable, "-m", "assistant", "--version"], capture_output=True, text=True
+    )
     assert out.returncode == 0 and out.stdout.startswith("grasp-assistant ")
 
 
@@ -43,8 +45,22 @@ def test_a_usage_mistake_is_one_message_not_a_traceback():
 
 def test_typing_at_the_prompt_grasps_the_spoon(tmp_path):
     lines = ["um, make me a sandwich", *SPOON_BY_TYPING]
-    out = run("run", "--typed", "--object", "spoon", "--user", "newcomer", "--fast",
-              "--sessions-dir", str(tmp_path), stdin="\n".join(lines) + "\n")
+    out = run(
+        "run",
+        "--typed",
+        "--object",
+        "spoon",
+        "--user",
+        "newcomer",
+        "--fast",
+        "--learner",
+        "off",
+        "--sessions-dir",
+        str(tmp_path),
+        "--users-dir",
+        str(tmp_path / "users"),
+        stdin="\n".join(lines) + "\n",
+    )
     assert out.returncode == 0, out.stderr
     assert "Traceback" not in out.stderr
     assert "I didn't understand that" in out.stdout
@@ -56,9 +72,46 @@ def test_typing_at_the_prompt_grasps_the_spoon(tmp_path):
 
 
 def test_the_session_ends_cleanly_at_end_of_input(tmp_path):
-    out = run("run", "--typed", "--object", "key", "--fast", "--sessions-dir", str(tmp_path),
-              stdin="move up\n")
+    out = run(
+        "run",
+        "--typed",
+        "--object",
+        "key",
+        "--fast",
+        "--sessions-dir",
+        str(tmp_path),
+        "--users-dir",
+        str(tmp_path / "users"),
+        stdin="move up\n",
+    )
     assert out.returncode == 0 and "Traceback" not in out.stderr
     (log,) = (tmp_path / "guest").glob("*.jsonl")
     last = json.loads(log.read_text().splitlines()[-1])
     assert last["type"] == "session_end" and last["reason"] == "quit"
+
+
+def test_the_learner_announces_its_move_and_keeps_the_users_habits(tmp_path):
+    """With the default (offline) learner, an approach triggers an announced autonomous move."""
+    users = tmp_path / "users"
+    out = run(
+        "run",
+        "--object",
+        "spoon",
+        "--user",
+        "ana",
+        "--fast",
+        "--sessions-dir",
+        str(tmp_path),
+        "--users-dir",
+        str(users),
+        stdin="\n".join(SPOON_BY_TYPING[:7]) + "\nquit\n",
+    )
+    assert out.returncode == 0, out.stderr
+    lines = out.stdout.splitlines()
+    announce = next(i for i, line in enumerate(lines) if line.startswith("Heads up"))
+    assert "moved above the object" in " ".join(lines[announce + 1 :])
+    assert (users / "ana" / "patterns.json").exists()
+    (log,) = (tmp_path / "ana").glob("*.jsonl")
+    events = [json.loads(line) for line in log.read_text().splitlines()]
+    (auto,) = [e for e in events if e["type"] == "autonomous_move"]
+    assert auto["announced"] and auto["ok"]

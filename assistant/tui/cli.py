@@ -50,8 +50,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--learner",
         choices=("off", "offline", "online"),
-        default="off",
-        help="predict your next command and move on its own when you approach (default off)",
+        default="offline",
+        help="offline (default): predict your next command from the seed corpus and your own "
+        "past sessions, and move on its own (announced) when you approach; online: learn from "
+        "this session only; off: no learner",
     )
     p.add_argument(
         "--confirm", action="store_true", help="ask before an autonomous move instead of announcing"
@@ -65,6 +67,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=int, default=0, help="simulation seed (default 0)")
     p.add_argument(
         "--sessions-dir", type=Path, default=None, help="where logs go (recordings/sessions)"
+    )
+    p.add_argument(
+        "--users-dir",
+        type=Path,
+        default=None,
+        help="where taught phrases and learned habits are kept (recordings/users)",
     )
     p.add_argument("--no-record", action="store_true", help="do not write a session log")
     p.set_defaults(func=_run)
@@ -106,7 +114,7 @@ def _run_speech(args: argparse.Namespace, assistant, console) -> int:
 def _run(args: argparse.Namespace) -> int:
     from rich.console import Console
 
-    from assistant.app import build_assistant
+    from assistant.app import build_assistant, save_learned
     from assistant.tui.prompt import typed_prompt
 
     console = Console(highlight=False)
@@ -121,6 +129,7 @@ def _run(args: argparse.Namespace) -> int:
         record=not args.no_record,
         learner=args.learner,
         confirm_autonomous=args.confirm,
+        users_dir=args.users_dir,
     )
     try:
         how = "Say" if args.speech is not None and not args.typed else "Type"
@@ -136,6 +145,9 @@ def _run(args: argparse.Namespace) -> int:
     finally:
         assistant.finish("quit")
         assistant.robot.close()
+        learned = save_learned(assistant, args.user, args.users_dir)
+        if learned is not None:
+            console.print(f"What I learned of your habits is kept in {learned}", style="dim")
         if assistant.writer is not None and assistant.writer.path.exists():
             outcome = "grasped" if assistant.grasped else "ended"
             console.print(f"Session {outcome}; log: {assistant.writer.path}", style="dim")
