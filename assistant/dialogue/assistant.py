@@ -250,6 +250,7 @@ class Assistant:
                 autonomous=effect.autonomous,
                 stage=effect.stage,
                 object_xyz=self.robot.object_position(),
+                phrase=effect.phrase,
             )
         elif isinstance(effect, ObserveIntent):
             if self.intent is None:

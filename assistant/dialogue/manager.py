@@ -75,10 +75,11 @@ def _on_heard(config: DialogueConfig, state: DialogueState, event: UtteranceHear
         state,
         queued=tuple(rest),
         queued_stage=event.stage,
+        queued_phrase=parse.text,
         last_commands=parse.commands,
         in_flight=state.in_flight + 1,
     )
-    effects.append(_execute(first, event.robot, event.object_xyz, event.stage))
+    effects.append(_execute(first, event.robot, event.object_xyz, event.stage, parse.text))
     return state, tuple(effects)
 
 
@@ -86,8 +87,11 @@ def _say_rejected(parse: ParseResult) -> Say:
     return Say("rejected", {"suggestions": list(parse.suggestions), "reason": parse.reason})
 
 
-def _execute(command: Command, robot: RobotState, object_xyz: Vec3, stage: str | None) -> Execute:
-    return Execute(plan(command, robot, object_xyz), command=command, stage=stage)
+def _execute(
+    command: Command, robot: RobotState, object_xyz: Vec3, stage: str | None, phrase: str | None
+) -> Execute:
+    action = plan(command, robot, object_xyz)
+    return Execute(action, command=command, stage=stage, phrase=phrase)
 
 
 def _on_meta(config: DialogueConfig, state: DialogueState, event: UtteranceHeard) -> Transition:
@@ -191,7 +195,11 @@ def _on_completed(
         if result.ok:
             nxt, *rest = state.queued
             state = replace(state, queued=tuple(rest), in_flight=state.in_flight + 1)
-            effects.append(_execute(nxt, result.after, event.object_xyz, state.queued_stage))
+            effects.append(
+                _execute(
+                    nxt, result.after, event.object_xyz, state.queued_stage, state.queued_phrase
+                )
+            )
         else:
             state = replace(state, queued=())
             effects.append(Say("rest_cancelled"))
@@ -216,6 +224,7 @@ def _command_fields(state: DialogueState, event: ActionCompleted) -> dict[str, o
         "duration_s": round(result.duration_s, 4),
         "pose_before": result.before.to_dict(),
         "pose_after": result.after.to_dict(),
+        "phrase": event.phrase,
         "stage": event.stage,
         "prediction": state.last_prediction,
     }

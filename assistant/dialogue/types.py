@@ -63,6 +63,8 @@ class DialogueState:
     queued: tuple[Command, ...] = ()
     """The rest of a compound command ("down and left"), planned one at a time."""
     queued_stage: str | None = None
+    queued_phrase: str | None = None
+    """What was said for the queued commands (logged with each of them)."""
     in_flight: int = 0
     """Executes issued whose completion has not come back yet."""
     last_prediction: dict[str, Any] | None = None
@@ -97,6 +99,8 @@ class ActionCompleted:
     autonomous: bool = False
     stage: str | None = None
     object_xyz: Vec3 = (0.0, 0.0, 0.0)
+    phrase: str | None = None
+    """The words the command was said with (the utterance's text)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -128,6 +132,7 @@ class Execute:
     command: Command | None = None
     autonomous: bool = False
     stage: str | None = None
+    phrase: str | None = None
 
 
 @dataclass(frozen=True, slots=True)

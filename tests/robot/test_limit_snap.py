@@ -1,0 +1,26 @@
+"""A wrist rotation that overshoots its soft limit slightly stops at the limit (not refused)."""
+
+from __future__ import annotations
+
+import pytest
+
+from assistant.robot.types import RobotAction
+
+
+def test_tilting_down_near_the_vertical_stops_at_minus_ninety(arm):
+    arm.reset(object_name="spoon")
+    start = arm.state().pitch_deg
+    assert arm.execute(RobotAction("rotate", joint="pitch", delta_deg=-85.4 - start)).ok
+    result = arm.execute(RobotAction("rotate", joint="pitch", delta_deg=-9.0))
+    assert result.ok
+    assert result.after.pitch_deg == pytest.approx(-90.0, abs=0.05)
+    # Already at the limit: a further tilt down is refused and nothing moves.
+    again = arm.execute(RobotAction("rotate", joint="pitch", delta_deg=-9.0))
+    assert not again.ok and again.reason == "joint_limit"
+    assert again.after.joints_deg == pytest.approx(again.before.joints_deg, abs=1e-3)
+
+
+def test_a_large_overshoot_is_still_refused(arm):
+    arm.reset(object_name="spoon")
+    result = arm.execute(RobotAction("rotate", joint="pitch", delta_deg=-54.0))  # −45 → −99
+    assert not result.ok and result.reason == "joint_limit"
