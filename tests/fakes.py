@@ -53,10 +53,14 @@ class FakeRobot:
         self.actions.append(action)
         before = self._state
         if action.kind in self.refuse:
-            return ActionResult(ok=False, before=before, after=before, reason=self.refuse[action.kind])
+            return ActionResult(
+                ok=False, before=before, after=before, reason=self.refuse[action.kind]
+            )
         s = before
         if action.kind == "translate":
-            s = replace(s, tool_xyz=tuple(a + d for a, d in zip(s.tool_xyz, action.delta_xyz, strict=True)))
+            s = replace(
+                s, tool_xyz=tuple(a + d for a, d in zip(s.tool_xyz, action.delta_xyz, strict=True))
+            )
         elif action.kind == "move_to" and action.target_xyz is not None:
             s = replace(s, tool_xyz=action.target_xyz)
         elif action.kind == "rotate":

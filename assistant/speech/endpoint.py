@@ -1,0 +1,229 @@
+"""Endpointing: split a continuous 16 kHz stream into utterances with a real voice detector.
+
+A 30 ms frame counts as voiced when webrtcvad says so AND its energy stands above the running
+noise floor by ``energy_margin_db`` — webrtcvad alone fires on loud steady noise (fans, hum,
+white noise), the energy gate alone on any bang; together they track speech in noise.
+
+Continuous mode (the parameters, all in ``EndpointerConfig``):
+
+- an utterance *opens* when at least ``start_voiced_ms`` of the last ``start_window_ms`` are
+  voiced; it starts ``pre_roll_ms`` before that window, so a clipped or soft onset is kept;
+- it *closes* after ``end_silence_ms`` of unvoiced frames (a pause inside a command is shorter),
+  or when it reaches ``max_utterance_s`` (a long noise never blocks the stream);
+- an utterance with less than ``min_voiced_ms`` voiced in total is dropped (a click, a knock).
+
+Push-to-talk mode: ``press()`` opens and ``release()`` closes an utterance; everything between
+(plus the pre-roll) is the utterance, voiced or not, up to ``max_utterance_s``.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections import deque
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock, Source, Utterance
+
+_LOGGER = logging.getLogger(__name__)
+
+FRAME_MS = 30
+FRAME_SAMPLES = SAMPLE_RATE_HZ * FRAME_MS // 1000
+
+
+@dataclass(frozen=True, slots=True)
+class EndpointerConfig:
+    """Endpointer parameters; see the module docstring for what each one does."""
+
+    mode: str = "continuous"
+    """``continuous`` (voice detector opens and closes) or ``push`` (press/release)."""
+    aggressiveness: int = 2
+    """webrtcvad aggressiveness 0..3 (3 rejects the most non-speech)."""
+    start_window_ms: int = 300
+    """Milliseconds of recent frames looked at to open an utterance."""
+    start_voiced_ms: int = 150
+    """Milliseconds of voiced frames within the window that open an utterance."""
+    end_silence_ms: int = 500
+    """Milliseconds of unvoiced frames that close an utterance."""
+    pre_roll_ms: int = 300
+    """Milliseconds kept before the opening window (a clipped start is not lost)."""
+    max_utterance_s: float = 8.0
+    """Seconds after which an utterance is closed whatever it holds."""
+    min_voiced_ms: int = 210
+    """Milliseconds of voiced frames below which a closed utterance is dropped."""
+    energy_margin_db: float = 3.0
+    """Decibels a frame must stand above the noise floor to count as voiced."""
+    floor_window_s: float = 3.0
+    """Seconds of history from which the noise floor (10th percentile energy) is estimated."""
+
+    def __post_init__(self) -> None:
+        if self.mode not in ("continuous", "push"):
+            raise ValueError(f"expected mode 'continuous' or 'push', actually: {self.mode!r}")
+        if not 0 <= self.aggressiveness <= 3:
+            raise ValueError(f"expected aggressiveness 0..3, actually: {self.aggressiveness!r}")
+        if self.start_voiced_ms > self.start_window_ms:
+            raise ValueError("start_voiced_ms cannot exceed start_window_ms")
+        if self.end_silence_ms < FRAME_MS or self.max_utterance_s <= 0:
+            raise ValueError("end_silence_ms and max_utterance_s must be positive")
+
+
+def _frames(ms: float) -> int:
+    return max(1, round(ms / FRAME_MS))
+
+
+def frame_energy_db(frame: np.ndarray) -> float:
+    """Mean power of an int16 frame in dB relative to full scale (silence is -100)."""
+    power = float(np.mean(frame.astype(np.float64) ** 2)) / (32768.0**2)
+    return 10.0 * np.log10(max(power, 1e-10))
+
+
+class Endpointer:
+    """Turns blocks into utterances; feed it blocks, collect what ``feed`` returns.
+
+    Args:
+        config: the parameters.
+        source: recorded in each ``Utterance``.
+        path: recorded in each ``Utterance`` (the file replayed), or None.
+        clock: gives ``end_of_speech_at`` (``time.monotonic`` unless a test injects one).
+    """
+
+    def __init__(
+        self,
+        config: EndpointerConfig | None = None,
+        *,
+        source: Source = "microphone",
+        path: str | None = None,
+        clock: Callable[[], float] = time.monotonic,
+    ):
+        import webrtcvad
+
+        self.config = config or EndpointerConfig()
+        self._vad = webrtcvad.Vad(self.config.aggressiveness)
+        self._source: Source = source
+        self._path = path
+        self._clock = clock
+        self._pending = np.zeros(0, np.int16)
+        self._t = 0.0
+        """Seconds of stream consumed into frames so far."""
+        cfg = self.config
+        self._history: deque[float] = deque(maxlen=_frames(cfg.floor_window_s * 1000))
+        self._window: deque[bool] = deque(maxlen=_frames(cfg.start_window_ms))
+        self._ring: deque[np.ndarray] = deque(
+            maxlen=_frames(cfg.pre_roll_ms) + _frames(cfg.start_window_ms)
+        )
+        self._collected: list[np.ndarray] | None = None
+        self._start_s = 0.0
+        self._voiced = 0
+        self._silent_run = 0
+        self._pressed = False
+
+    # ---- push-to-talk --------------------------------------------------------------------
+    def press(self) -> None:
+        """Open an utterance now (push mode), keeping the pre-roll before it."""
+        if self._collected is None:
+            self._open()
+        self._pressed = True
+
+    def release(self) -> list[Utterance]:
+        """Close the utterance opened by ``press`` and return it (empty if none was open)."""
+        self._pressed = False
+        return self._close()
+
+    # ---- streaming -----------------------------------------------------------------------
+    @property
+    def in_speech(self) -> bool:
+        """True while an utterance is open."""
+        return self._collected is not None
+
+    def feed(self, block: AudioBlock) -> list[Utterance]:
+        """Consume one block; return the utterances it closed (usually none, at most a few)."""
+        if block.sample_rate_hz != SAMPLE_RATE_HZ:
+            raise ValueError(
+                f"expected {SAMPLE_RATE_HZ} Hz blocks, actually: {block.sample_rate_hz}"
+            )
+        data = np.concatenate([self._pending, np.asarray(block.samples, np.int16).ravel()])
+        done: list[Utterance] = []
+        n = len(data) // FRAME_SAMPLES
+        for i in range(n):
+            done.extend(self._frame(data[i * FRAME_SAMPLES : (i + 1) * FRAME_SAMPLES]))
+        self._pending = data[n * FRAME_SAMPLES :]
+        return done
+
+    def flush(self) -> list[Utterance]:
+        """End of stream: close an open utterance (if it holds enough speech)."""
+        if self._collected is not None and len(self._pending):
+            self._collected.append(self._pending)
+        self._pending = np.zeros(0, np.int16)
+        if self._collected is None:
+            return []
+        if self.config.mode == "push":
+            return self._close()
+        return self._close() if self._voiced >= _frames(self.config.min_voiced_ms) else self._drop()
+
+    # ---- internals -----------------------------------------------------------------------
+    def _is_voiced(self, frame: np.ndarray) -> bool:
+        energy = frame_energy_db(frame)
+        floor = float(np.percentile(self._history, 10)) if len(self._history) >= 3 else -100.0
+        self._history.append(energy)
+        if energy < -70.0:  # digital silence or near it: never speech
+            return False
+        return self._vad.is_speech(frame.tobytes(), SAMPLE_RATE_HZ) and (
+            energy >= floor + self.config.energy_margin_db
+        )
+
+    def _frame(self, frame: np.ndarray) -> list[Utterance]:
+        cfg = self.config
+        voiced = self._is_voiced(frame)
+        self._t += FRAME_MS / 1000
+        if self._collected is not None:
+            self._collected.append(frame)
+            self._voiced += voiced
+            self._silent_run = 0 if voiced else self._silent_run + 1
+            long = len(self._collected) >= _frames(cfg.max_utterance_s * 1000)
+            if cfg.mode == "push":
+                return self._close() if long else []
+            if long:
+                return self._close()
+            if self._silent_run >= _frames(cfg.end_silence_ms):
+                if self._voiced >= _frames(cfg.min_voiced_ms):
+                    return self._close()
+                return self._drop()
+            return []
+        self._ring.append(frame)
+        self._window.append(voiced)
+        if cfg.mode == "continuous" and sum(self._window) >= _frames(cfg.start_voiced_ms):
+            self._open()
+            self._voiced = sum(self._window)
+        return []
+
+    def _open(self) -> None:
+        self._collected = list(self._ring)
+        self._start_s = self._t - len(self._collected) * FRAME_MS / 1000
+        self._ring.clear()
+        self._window.clear()
+        self._voiced = 0
+        self._silent_run = 0
+
+    def _drop(self) -> list[Utterance]:
+        _LOGGER.debug("dropped %d voiced frames as too short to be speech", self._voiced)
+        self._collected = None
+        return []
+
+    def _close(self) -> list[Utterance]:
+        if self._collected is None:
+            return []
+        samples = np.concatenate(self._collected) if self._collected else np.zeros(0, np.int16)
+        self._collected = None
+        utt = Utterance(
+            samples=samples,
+            start_s=max(0.0, self._start_s),
+            end_s=max(0.0, self._start_s) + len(samples) / SAMPLE_RATE_HZ,
+            source=self._source,
+            path=self._path,
+            end_of_speech_at=self._clock(),
+        )
+        _LOGGER.debug("utterance %.2f..%.2f s", utt.start_s, utt.end_s)
+        return [utt]

@@ -1,0 +1,117 @@
+"""Score a recognizer on the fixture manifest: command accuracy per noise level, false accepts.
+
+Shared by the tests (which assert the measured rates) and ``benchmarks/bench_speech.py`` (which
+reports them). A command clip counts as right when exactly one utterance is accepted and its
+parse has the expected kind, primitives and magnitudes (or meta name); a non-command or noise
+clip is a false accept when any of its utterances is accepted.
+"""
+
+from __future__ import annotations
+
+import json
+import statistics
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from assistant import paths
+from assistant.speech.hear import Parser, hear
+from assistant.speech.sources import file_utterances
+from assistant.speech.types import Heard, Recognizer
+
+COMMAND_CATEGORIES = ("command", "meta")
+REJECT_CATEGORIES = ("noncommand", "noise")
+
+
+def load_manifest(folder: Path = paths.FIXTURES_DIR) -> list[dict[str, Any]]:
+    """The manifest's file entries."""
+    return json.loads((folder / "manifest.json").read_text())["files"]
+
+
+def expectation(parse_dict: dict[str, Any]) -> tuple:
+    """What must match: kind, (primitive, magnitude) pairs, meta name."""
+    return (
+        parse_dict["kind"],
+        tuple((c["primitive"], c["magnitude"]) for c in parse_dict.get("commands", [])),
+        parse_dict.get("meta"),
+    )
+
+
+def heard_key(heard: Heard) -> tuple:
+    p = heard.parse
+    return (
+        p.kind,
+        tuple((c.primitive, c.magnitude.value) for c in p.commands),
+        p.meta.name if p.meta else None,
+    )
+
+
+@dataclass(frozen=True, slots=True)
+class ClipResult:
+    """One fixture replayed."""
+
+    entry: dict[str, Any]
+    heard: tuple[Heard, ...]
+
+    @property
+    def accepted(self) -> tuple[Heard, ...]:
+        return tuple(h for h in self.heard if h.parse.kind != "rejected")
+
+    @property
+    def correct(self) -> bool:
+        """For a command clip: exactly the expected command(s) were accepted."""
+        want = [expectation(s) for s in self.entry["segments"]]
+        return [heard_key(h) for h in self.accepted] == want
+
+    @property
+    def false_accept(self) -> bool:
+        return bool(self.accepted) and self.entry["category"] in REJECT_CATEGORIES
+
+
+def replay_manifest(
+    recognizer: Recognizer,
+    parser: Parser,
+    entries: Iterable[dict[str, Any]],
+    folder: Path = paths.FIXTURES_DIR,
+) -> list[ClipResult]:
+    """Replay every entry's file through the endpointer, recognizer and parser."""
+    out = []
+    for e in entries:
+        heard = tuple(hear(u, recognizer, parser) for u in file_utterances(folder / e["file"]))
+        out.append(ClipResult(e, heard))
+    return out
+
+
+def _level(e: dict[str, Any]) -> str:
+    return "clean" if e.get("snr_db") is None else f"{e['snr_db']}db"
+
+
+def summarize(results: list[ClipResult]) -> dict[str, Any]:
+    """Accuracy per split and noise level, false accepts, latency and RTF figures."""
+    acc: dict[str, list[int]] = {}
+    for r in results:
+        if r.entry["category"] not in COMMAND_CATEGORIES:
+            continue
+        for key in (
+            f"accuracy_{_level(r.entry)}",
+            f"accuracy_{r.entry['split']}_{_level(r.entry)}",
+        ):
+            acc.setdefault(key, []).append(int(r.correct))
+    figures: dict[str, Any] = {k: sum(v) / len(v) for k, v in sorted(acc.items())}
+    figures.update({f"n_{k.removeprefix('accuracy_')}": len(v) for k, v in sorted(acc.items())})
+    rejects = [r for r in results if r.entry["category"] in REJECT_CATEGORIES]
+    figures["false_accept_rate"] = sum(r.false_accept for r in rejects) / max(1, len(rejects))
+    figures["false_accepts"] = sum(r.false_accept for r in rejects)
+    figures["n_reject_clips"] = len(rejects)
+    commands = [r for r in results if r.entry["category"] in COMMAND_CATEGORIES]
+    wrong = [r for r in commands if r.accepted and not r.correct]
+    figures["wrong_command_executed_rate"] = len(wrong) / max(1, len(commands))
+    lat = [h.latency_ms for r in results for h in r.heard]
+    rtf = [h.transcript.rtf for r in results for h in r.heard]
+    if lat:
+        figures["latency_median_ms"] = statistics.median(lat)
+        figures["latency_p95_ms"] = sorted(lat)[int(0.95 * (len(lat) - 1))]
+        figures["rtf_median"] = statistics.median(rtf)
+        figures["rtf_p95"] = sorted(rtf)[int(0.95 * (len(rtf) - 1))]
+    return figures

@@ -1,0 +1,126 @@
+"""The endpointer on audio with pauses, clipped starts, long silences and background noise."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from assistant.paths import FIXTURES_DIR
+from assistant.speech.endpoint import Endpointer, EndpointerConfig
+from assistant.speech.sources import blocks_of, file_utterances, read_audio
+from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock
+
+
+def fixture_path(stem: str):
+    return FIXTURES_DIR / f"{stem}.flac"
+
+
+def _utts(stem: str, **cfg):
+    return list(file_utterances(fixture_path(stem), config=EndpointerConfig(**cfg)))
+
+
+def test_a_long_pause_splits_two_commands():
+    utts = _utts("vad-pause")
+    assert len(utts) == 2
+    gap = utts[1].start_s - utts[0].end_s
+    assert gap > 0.3, "the two utterances overlap"
+    # Each holds one command's worth of speech: ~1 s, not the whole 5 s file.
+    assert all(0.6 < u.duration_s < 2.5 for u in utts)
+
+
+def test_a_clipped_start_is_kept_from_the_first_sample():
+    (utt,) = _utts("vad-clipped-start")
+    assert utt.start_s == pytest.approx(0.0, abs=0.01)
+
+
+def test_long_silences_are_cut_away():
+    (utt,) = _utts("vad-long-silence")
+    # Speech starts after 5 s of silence; the utterance begins within the pre-roll of it.
+    assert 4.4 < utt.start_s < 5.0
+    assert utt.duration_s < 3.0
+
+
+def test_steady_background_noise_does_not_hold_the_utterance_open():
+    (utt,) = _utts("vad-noise-10db")
+    assert 1.2 < utt.start_s < 2.1, "speech starts at 2 s in pink noise"
+    assert utt.duration_s < 3.0, "the noise after the command must not extend it"
+
+
+@pytest.mark.parametrize("stem", ["noise-silence-digital", "noise-silence-room", "noise-hum-only",
+                                  "noise-white-only", "noise-pink-only"])  # fmt: skip
+def test_silence_and_steady_noise_give_no_utterance(stem):
+    assert _utts(stem) == []
+
+
+def test_every_command_fixture_gives_exactly_one_utterance(manifest):
+    """All noise types and levels: the endpointer finds the one command in each clip."""
+    counts = {}
+    for e in manifest["files"]:
+        if e["category"] in ("command", "meta"):
+            counts[e["file"]] = len(list(file_utterances(fixture_path(e["file"][:-5]))))
+    wrong = {f: n for f, n in counts.items() if n != 1}
+    # Measured: at 5 dB SNR a few clips split at a soft word or swallow a noise burst.
+    assert len(wrong) <= 0.05 * len(counts), wrong
+
+
+def test_max_length_closes_an_endless_utterance():
+    rng = np.random.default_rng(3)
+    speech = read_audio(fixture_path("non-001-clean"))
+    long = np.tile(speech, 6)  # continuous speech, ~15 s
+    cfg = EndpointerConfig(max_utterance_s=3.0)
+    ep = Endpointer(cfg, source="file")
+    out = []
+    for b in blocks_of(long):
+        out.extend(ep.feed(b))
+    out.extend(ep.flush())
+    assert len(out) >= 3
+    assert all(u.duration_s <= 3.0 + 0.05 for u in out)
+    del rng
+
+
+def test_short_clicks_are_dropped():
+    x = np.zeros(SAMPLE_RATE_HZ * 2, np.int16)
+    x[16000:16160] = 20000  # a 10 ms click
+    ep = Endpointer(EndpointerConfig(), source="file")
+    out = [u for b in blocks_of(x) for u in ep.feed(b)] + ep.flush()
+    assert out == []
+
+
+def test_push_to_talk_takes_everything_between_press_and_release():
+    samples = read_audio(fixture_path("vad-long-silence"))
+    ep = Endpointer(EndpointerConfig(mode="push", pre_roll_ms=300), source="microphone")
+    blocks = list(blocks_of(samples))
+    out = []
+    for i, b in enumerate(blocks):
+        if i == 100:  # 3.0 s
+            ep.press()
+        out.extend(ep.feed(b))
+        if i == 250:  # 7.5 s
+            out.extend(ep.release())
+    assert len(out) == 1
+    utt = out[0]
+    assert utt.start_s == pytest.approx(3.0 - 0.3 - 0.3, abs=0.05)  # press minus the pre-roll
+    assert utt.end_s == pytest.approx(7.53, abs=0.05)
+    assert ep.flush() == []
+
+
+def test_blocks_of_any_size_give_the_same_utterances():
+    samples = read_audio(fixture_path("vad-pause"))
+    ep = Endpointer(EndpointerConfig(), source="file")
+    odd = [AudioBlock(samples[i : i + 777], SAMPLE_RATE_HZ, i / SAMPLE_RATE_HZ)
+           for i in range(0, len(samples), 777)]  # fmt: skip
+    a = [u for b in odd for u in ep.feed(b)] + ep.flush()
+    b = list(file_utterances(fixture_path("vad-pause")))
+    assert [(round(u.start_s, 2), round(u.end_s, 2)) for u in a] == [
+        (round(u.start_s, 2), round(u.end_s, 2)) for u in b
+    ]
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [({"mode": "talk"}, "mode"), ({"aggressiveness": 4}, "aggressiveness"),
+     ({"start_voiced_ms": 500, "start_window_ms": 300}, "start_voiced_ms")],
+)  # fmt: skip
+def test_config_is_validated(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        EndpointerConfig(**kwargs)

@@ -1,0 +1,113 @@
+"""Every fixture replayed through PocketSphinx: command accuracy per noise level, rejection.
+
+The floors are the rates measured with ``python -m benchmarks speech`` (docs/speech.md) less a
+small margin; they guard against regressions, they are not the targets (which this engine does
+not reach on synthesized voices).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from assistant.speech.evaluate import load_manifest, replay_manifest, summarize
+from assistant.speech.pocketsphinx import PocketSphinxRecognizer
+from assistant.speech.types import SAMPLE_RATE_HZ, Utterance
+
+FLOORS = {
+    "accuracy_clean": 0.52,
+    "accuracy_20db": 0.44,
+    "accuracy_10db": 0.30,
+    "accuracy_5db": 0.20,
+}
+"""Measured (both splits, 110 clips each): 0.57, 0.49, 0.35, 0.25; each floor is 5 points under."""
+MAX_FALSE_ACCEPT_RATE = 0.10
+"""Measured 2/52 (3.8%) on non-command speech and noise; the target is 3%."""
+MAX_WRONG_COMMAND_RATE = 0.12
+"""Measured 7.7% of command clips accepted as a different command."""
+
+
+@pytest.fixture(scope="module")
+def replayed(sphinx, parser):
+    return replay_manifest(sphinx, parser, load_manifest())
+
+
+@pytest.fixture(scope="module")
+def figures(replayed):
+    return summarize(replayed)
+
+
+@pytest.mark.parametrize("level", sorted(FLOORS))
+def test_command_accuracy_per_noise_level(figures, level):
+    assert figures[level] >= FLOORS[level], {k: round(v, 3) for k, v in figures.items()}
+
+
+def test_accuracy_falls_with_noise(figures):
+    assert figures["accuracy_clean"] > figures["accuracy_10db"] > figures["accuracy_5db"]
+
+
+def test_non_command_audio_is_rejected(figures, replayed):
+    assert figures["false_accept_rate"] <= MAX_FALSE_ACCEPT_RATE, [
+        (r.entry["file"], [h.transcript.text for h in r.accepted])
+        for r in replayed
+        if r.false_accept
+    ]
+
+
+def test_misrecognized_commands_are_mostly_rejected_not_executed(figures):
+    assert figures["wrong_command_executed_rate"] <= MAX_WRONG_COMMAND_RATE
+
+
+def test_no_pure_noise_clip_is_ever_executed(replayed):
+    """Coughs, claps, music, silence and noise alone: never a command."""
+    noise = [r for r in replayed if r.entry["category"] == "noise"]
+    assert len(noise) >= 15
+    assert [r.entry["file"] for r in noise if r.accepted] == []
+
+
+def test_rejected_utterances_carry_a_reason_and_no_commands(replayed):
+    for r in replayed:
+        for h in r.heard:
+            if h.parse.kind == "rejected":
+                assert h.parse.reason in {"out_of_grammar", "low_confidence", "no_speech"}
+                assert h.parse.commands == () and h.chosen_index is None
+
+
+def test_nbest_is_ordered_confidences_in_range(replayed):
+    for r in replayed:
+        for h in r.heard:
+            t = h.transcript
+            assert 0.0 <= t.confidence <= 1.0
+            if t.nbest:
+                assert t.nbest[0].text == t.text
+                assert len({x.text for x in t.nbest}) == len(t.nbest)
+                assert abs(sum(x.confidence for x in t.nbest) - 1.0) < 1e-6 or t.reason
+
+
+def test_same_audio_same_result(sphinx, replayed):
+    """Replay is deterministic: the seeded noise floor and dither give identical transcripts."""
+    r = next(x for x in replayed if x.heard and x.entry["category"] == "command")
+    again = sphinx.transcribe(r.heard[0].utterance)
+    assert again.text == r.heard[0].transcript.text
+    assert again.nbest == r.heard[0].transcript.nbest
+
+
+def test_silence_gives_no_speech(sphinx):
+    silent = Utterance(np.zeros(SAMPLE_RATE_HZ, np.int16), 0.0, 1.0, "file")
+    t = sphinx.transcribe(silent)
+    assert t.reason in {"no_speech", "out_of_grammar"} and t.text == ""
+
+
+def test_taught_phrases_join_the_grammar_and_unknown_words_are_dropped(phrases):
+    rec = PocketSphinxRecognizer([*phrases[:50], "scoot over", "zorbleflax left"])
+    assert "scoot over" in rec.phrases
+    assert "zorbleflax left" not in rec.phrases
+    assert rec.missing_words == {"zorbleflax"}
+
+
+def test_keyphrase_mode_decodes(phrases, replayed):
+    rec = PocketSphinxRecognizer(phrases, mode="kws")
+    clip = next(r for r in replayed if r.entry["file"].endswith("-tune-clean.flac"))
+    t = rec.transcribe(clip.heard[0].utterance)
+    assert t.engine == "pocketsphinx-kws"
+    assert t.text == "" or t.text in rec.phrases

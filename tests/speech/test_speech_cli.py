@@ -1,0 +1,92 @@
+"""``grasp-assistant replay``, ``devices`` and ``models`` from the command line."""
+
+from __future__ import annotations
+
+import json
+
+from assistant.cli import main
+from assistant.paths import FIXTURES_DIR
+
+KEYS = {"file", "engine", "heard", "nbest", "confidence", "kind", "commands", "latency_ms"}
+
+
+def test_replay_json_one_object_per_utterance(capsys):
+    files = [str(FIXTURES_DIR / "vad-pause.flac"), str(FIXTURES_DIR / "noise-clap-1.flac")]
+    assert main(["replay", "--json", "--engine", "pocketsphinx", *files]) == 0
+    lines = [json.loads(x) for x in capsys.readouterr().out.splitlines()]
+    assert len(lines) == 3  # two commands in vad-pause, one "no speech" line for the claps
+    assert all(set(x) >= KEYS for x in lines)
+    assert [x["kind"] for x in lines[:2]] == ["command", "command"]
+    assert [x["commands"][0]["primitive"] for x in lines[:2]] == ["L", "O"]
+    assert lines[0]["engine"] == "pocketsphinx" and lines[0]["latency_ms"] > 0
+    assert lines[2]["kind"] == "rejected" and lines[2]["commands"] == []
+
+
+def test_replay_bad_file_is_one_clear_line_and_others_go_on(tmp_path, capsys):
+    bad = tmp_path / "notes.wav"
+    bad.write_text("not audio at all")
+    good = FIXTURES_DIR / "vad-clipped-start.flac"
+    assert main(["replay", "--engine", "pocketsphinx", str(bad), str(good)]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert "not a readable audio file" in out[0] and "notes.wav" in out[0]
+    assert "Traceback" not in "\n".join(out)
+    assert "L/very_small" in out[1]
+
+
+def test_replay_only_bad_files_exits_1(tmp_path, capsys):
+    bad = tmp_path / "empty.wav"
+    bad.write_bytes(b"")
+    assert main(["replay", "--json", str(bad)]) == 1
+    (line,) = [json.loads(x) for x in capsys.readouterr().out.splitlines()]
+    assert line["kind"] == "rejected" and line["error"]
+
+
+def test_vosk_without_a_model_is_one_line(tmp_path, capsys):
+    code = main(["replay", "--engine", "vosk", "--vosk-model", str(tmp_path),
+                 str(FIXTURES_DIR / "vad-pause.flac")])  # fmt: skip
+    assert code == 1
+    err = capsys.readouterr().err
+    assert "not a Vosk model folder" in err and "Traceback" not in err
+
+
+def test_devices_and_models_list(capsys):
+    assert main(["devices"]) in (0, 1)
+    captured = capsys.readouterr()
+    assert "input device" in (captured.out + captured.err)
+    assert main(["models", "list"]) == 0
+    out = capsys.readouterr().out
+    assert "vosk-small-en-us" in out and "pocketsphinx" in out
+
+
+def test_models_fetch_unknown_name_is_one_line(capsys, tmp_path):
+    assert main(["models", "fetch", "nope", "--dest", str(tmp_path)]) == 1
+    assert "unknown model 'nope'" in capsys.readouterr().err
+
+
+def test_replay_execute_moves_the_simulated_arm(capsys):
+    """End to end: audio -> PocketSphinx -> parser -> dialogue -> PyBullet A255."""
+    files = [str(FIXTURES_DIR / "vad-pause.flac"), str(FIXTURES_DIR / "noise-cough-1.flac")]
+    code = main(["replay", "--json", "--execute", "--engine", "pocketsphinx", *files])
+    assert code == 0
+    lines = [json.loads(x) for x in capsys.readouterr().out.splitlines()]
+    assert [x["executed"] for x in lines[:2]] == [[True], [True]]
+    assert lines[2]["kind"] == "rejected" and lines[2].get("executed", []) == []
+
+
+def test_replay_raw_pcm_from_stdin(monkeypatch, capsys):
+    import io
+    import sys
+
+    import numpy as np
+    import soxr
+
+    from assistant.speech.sources import read_audio
+
+    x = read_audio(FIXTURES_DIR / "vad-clipped-start.flac").astype(np.float32) / 32768
+    pcm = (np.repeat(soxr.resample(x, 16_000, 8_000)[:, None], 2, axis=1) * 32767).astype("<i2")
+    monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(io.BytesIO(pcm.tobytes())))
+    args = ["replay", "--json", "--engine", "pocketsphinx", "--pcm-rate", "8000"]
+    assert main([*args, "--pcm-channels", "2", "-"]) == 0
+    (line,) = [json.loads(x) for x in capsys.readouterr().out.splitlines()]
+    assert line["file"] == "-" and line["kind"] == "command"
+    assert line["commands"][0]["primitive"] == "L"
