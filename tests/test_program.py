@@ -7,6 +7,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 from tests.dialogue.test_assistant import SPOON_BY_TYPING
 
 SCRIPT = Path(sys.executable).with_name("grasp-assistant")
@@ -115,3 +117,111 @@ def test_the_learner_announces_its_move_and_keeps_the_users_habits(tmp_path):
     events = [json.loads(line) for line in log.read_text().splitlines()]
     (auto,) = [e for e in events if e["type"] == "autonomous_move"]
     assert auto["announced"] and auto["ok"]
+
+
+def test_speaking_from_a_file_moves_the_arm_as_typing_would(tmp_path):
+    """The README's --speech path with committed recordings: heard, executed, logged — and the
+    arm ends exactly where typing the heard words takes it."""
+    fixtures = Path(__file__).parent.parent / "recordings" / "fixtures"
+    heard_texts = ["move down a little", "bring it left"]
+    clips = [fixtures / "cmd-011-tune-clean.flac", fixtures / "cmd-017-tune-clean.flac"]
+    assert [_manifest_text(fixtures, c) for c in clips] == heard_texts
+    speech_log = _session(
+        tmp_path / "speech",
+        "run",
+        "--speech",
+        str(_concatenate(tmp_path / "two.wav", clips)),
+        "--engine",
+        "pocketsphinx",
+    )
+    typed_log = _session(tmp_path / "typed", "run", "--typed", stdin="\n".join(heard_texts) + "\n")
+    spoken = [e for e in speech_log if e["type"] == "utterance"]
+    assert [u["text"] for u in spoken] == heard_texts
+    assert all(u["source"] == "microphone" and u["engine"] == "pocketsphinx" for u in spoken)
+    assert all(u["nbest"] and u["latency_ms"] > 0 for u in spoken)
+    said = [e for e in speech_log if e["type"] == "command"]
+    typed = [e for e in typed_log if e["type"] == "command"]
+    assert [c["primitive"] for c in said] == ["D", "L"] and all(c["ok"] for c in said)
+    for a, b in zip(said, typed, strict=True):
+        assert a["pose_after"]["joints_deg"] == pytest.approx(
+            b["pose_after"]["joints_deg"], abs=1e-3
+        )
+
+
+def _manifest_text(folder: Path, clip: Path) -> str:
+    manifest = json.loads((folder / "manifest.json").read_text())
+    (entry,) = [f for f in manifest["files"] if f["file"] == clip.name]
+    return entry["text"]
+
+
+def _concatenate(out: Path, files: list[Path]) -> Path:
+    import numpy as np
+    import soundfile as sf
+
+    pause = np.zeros(16_000, dtype=np.int16)
+    parts = []
+    for f in files:
+        data, rate = sf.read(f, dtype="int16")
+        assert rate == 16_000
+        parts += [data, pause]
+    sf.write(out, np.concatenate(parts), 16_000, subtype="PCM_16")
+    return out
+
+
+def _session(folder: Path, *args: str, stdin: str = "") -> list[dict]:
+    out = run(
+        *args,
+        "--object",
+        "spoon",
+        "--user",
+        "u",
+        "--fast",
+        "--learner",
+        "off",
+        "--sessions-dir",
+        str(folder),
+        "--users-dir",
+        str(folder / "users"),
+        stdin=stdin,
+    )
+    assert out.returncode == 0, out.stderr
+    (log,) = (folder / "u").glob("*.jsonl")
+    return [json.loads(line) for line in log.read_text().splitlines()]
+
+
+def test_no_microphone_says_why_and_carries_on_typed(tmp_path):
+    out = run(
+        "run",
+        "--speech",
+        "mic",
+        "--device",
+        "no-such-microphone",
+        "--object",
+        "key",
+        "--fast",
+        "--no-record",
+        "--users-dir",
+        str(tmp_path),
+        stdin="move up\nquit\n",
+    )
+    assert out.returncode == 0 and "Traceback" not in out.stderr
+    assert "No speech input" in out.stdout and "Carrying on with typed commands" in out.stdout
+    assert "Done: move up." in out.stdout
+
+
+def test_a_corrupt_recording_is_refused_by_name(tmp_path):
+    bad = tmp_path / "broken.wav"
+    bad.write_bytes(b"RIFF\x00\x00\x00\x00WAVEfmt garbage")
+    out = run(
+        "run",
+        "--speech",
+        str(bad),
+        "--object",
+        "key",
+        "--fast",
+        "--no-record",
+        "--users-dir",
+        str(tmp_path),
+    )
+    assert out.returncode == 1
+    assert "broken.wav" in out.stderr and "Traceback" not in out.stderr

@@ -41,6 +41,8 @@ REJECTIONS: dict[str, str] = {
     "no_match": "I didn't understand that.",
     "low_confidence": "I didn't catch that.",
     "out_of_grammar": "I didn't catch that.",
+    "no_speech": "I didn't catch that.",
+    "bad_audio": "I couldn't read that audio.",
     "out_of_range": "That distance or angle is more than I will move in one go.",
     "ambiguous": "I'm not sure which command you meant.",
     "no_direction": "Which way? Say a direction, like 'move down' or 'rotate left'.",
