@@ -106,18 +106,12 @@ def _evaluate(args: argparse.Namespace) -> int:
 def load_labelled_sessions(folder: Path | None):
     """Sessions from ``folder`` (default the seed corpus); a clear error when there are none."""
     from assistant.paths import CORPUS_DIR
-    from assistant.sessions import load_sessions
+    from assistant.sessions.store import load_session_folder
 
-    folder = CORPUS_DIR if folder is None else folder
-    if not folder.exists():
-        raise ConfigError(f"no such folder: {str(folder)!r}", key="--sessions")
     try:
-        sessions = load_sessions([folder])
+        return load_session_folder(CORPUS_DIR if folder is None else folder)
     except SessionFormatError as e:
         raise ConfigError(str(e), key="--sessions") from e
-    if not sessions:
-        raise ConfigError(f"no session logs (*.jsonl) under {str(folder)!r}", key="--sessions")
-    return sessions
 
 
 def _fit(args: argparse.Namespace) -> int:

@@ -196,6 +196,22 @@ def load_sessions(paths: Iterable[Path | str]) -> list[Session]:
     return sessions
 
 
+def load_session_folder(folder: Path | str) -> list[Session]:
+    """Every session log under ``folder``, for commands that take ``--sessions DIR``.
+
+    Raises:
+        SessionFormatError: no such folder, no ``*.jsonl`` under it, or a file that is not a
+            session log (named in the message).
+    """
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise SessionFormatError(f"no such folder: {str(folder)!r}")
+    sessions = load_sessions([folder])
+    if not sessions:
+        raise SessionFormatError(f"no session logs (*.jsonl) under {str(folder)!r}")
+    return sessions
+
+
 def user_sessions_dir(root: Path | str, user: str) -> Path:
     """Where a user's own sessions go: ``root/<user-slug>/``."""
     return Path(root) / _slug(user)

@@ -18,7 +18,7 @@ from typing import Any
 
 from assistant.errors import ConfigError, SessionFormatError
 from assistant.learning import session_labelled
-from assistant.sessions import load_sessions
+from assistant.sessions.store import load_session_folder
 
 _LOGGER = logging.getLogger(__name__)
 
@@ -111,14 +111,10 @@ def load_study(folder: Path | str) -> Study:
         ConfigError: no such folder, no session logs, or an unreadable log.
     """
     folder = Path(folder)
-    if not folder.is_dir():
-        raise ConfigError(f"no such folder: {str(folder)!r}", key="--sessions")
     try:
-        raw = load_sessions([folder])
+        raw = load_session_folder(folder)
     except SessionFormatError as e:
         raise ConfigError(str(e), key="--sessions") from e
-    if not raw:
-        raise ConfigError(f"no session logs (*.jsonl) under {str(folder)!r}", key="--sessions")
     order: list[tuple[str, str | None]] = []
     simulated: bool | None = None
     manifest_path = folder / "manifest.json"
