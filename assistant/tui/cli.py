@@ -117,7 +117,7 @@ def _run(args: argparse.Namespace) -> int:
     from assistant.app import build_assistant, save_learned
     from assistant.tui.prompt import typed_prompt
 
-    console = Console(highlight=False)
+    console = Console(highlight=False, soft_wrap=True)
     assistant = build_assistant(
         object_name=args.object,
         user=args.user,
