@@ -235,3 +235,28 @@ def wrap_deg(angle: float) -> float:
     (-170.0, -180.0)
     """
     return (angle + 180.0) % 360.0 - 180.0
+
+
+LIMIT_SNAP_DEG = 5.0
+"""A wrist rotation that would pass its soft limit by at most this stops at the limit instead of
+being refused: after a blocked move or drift the wrist may sit at −85.4° or −90.001°, and "tilt
+down a little" (9°) must still reach the vertical rather than never getting there."""
+
+
+def snap_to_limit(current: float, delta: float, limits: tuple[float, float]) -> float:
+    """The rotation to make: ``delta``, or up to the limit when it overshoots it only slightly.
+
+    >>> snap_to_limit(-85.4, -9.0, (-90.0, 90.0))
+    -4.6
+    >>> snap_to_limit(-80.0, -27.0, (-90.0, 90.0))  # far past: left to the refusal
+    -27.0
+    >>> snap_to_limit(-90.001, -9.0, (-90.0, 90.0))  # at the limit already: nothing to snap to
+    -9.0
+    """
+    lo, hi = limits
+    target = current + delta
+    if lo - LIMIT_SNAP_DEG <= target < lo and current > lo + 0.01:
+        return round(lo - current, 6)
+    if hi < target <= hi + LIMIT_SNAP_DEG and current < hi - 0.01:
+        return round(hi - current, 6)
+    return delta
