@@ -1,8 +1,9 @@
 """PocketSphinx, the embedded default recognizer: the phrase list as a grammar, plus a garbage loop.
 
 The wheel ships the en-US acoustic model and CMUdict, so a fresh install recognizes speech with
-no download. The grammar's phrases become one finite-state grammar (the minimal automaton of
-the list, every phrase equally likely; ``phrases.to_fsg``). A constrained grammar always "finds"
+no download. The grammar's phrases become one finite-state grammar (the weighted minimal
+automaton of the list, ``weighted_fsg``), whose priors spread evenly over what a phrase *means*
+rather than over the 8,452 strings (``meaning_weights``). A constrained grammar always "finds"
 some phrase, so the same grammar also holds a *garbage loop*: a path of single-phone words (one per
 English phone) that can absorb any sound. A command scores best through its phrase; the weather,
 a cough or music scores best through the loop and is rejected as ``out_of_grammar``. How costly
@@ -16,10 +17,14 @@ benchmark measures both (docs/speech.md says which wins and why).
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 import logging
+import statistics
 import tempfile
 import time
-from collections.abc import Iterable
+from collections import Counter
+from collections.abc import Callable, Hashable, Iterable, Mapping
 from pathlib import Path
 
 import numpy as np
@@ -77,22 +82,41 @@ PHONES: tuple[str, ...] = tuple(
 GARBAGE_PREFIX = "gbg_"
 GARBAGE_ENTRY_PROB = 0.1
 """Probability of taking the garbage loop instead of a phrase at the start."""
-GARBAGE_PHONE_PROB = 0.1
+GARBAGE_PHONE_PROB = 0.5
 """Probability of each further garbage phone: higher rejects more (commands too), lower accepts
-more non-commands and executes more misrecognized ones. Swept 1e-8..0.3 on the tuning voices
-(docs/speech.md); 0.1 halves the wrong commands executed against 0.05 (7.7% vs 13.9% of command
-clips, all voices) at 12 points of accuracy: a rejection is the safe error, a wrong move is not."""
+more non-commands and executes more misrecognized ones. Swept 0.1..1.0 on the tuning voices (all
+noise levels) with the decoder options below (docs/speech.md): 0.3 is the lowest value whose
+false accepts on the tuning non-command and noise clips stay at 1/34 (0.2: 2/34, 0.1: 5/34), and
+0.3 and 0.5 tie there. We take 0.5, the stronger rejection, because a rejection is the safe
+error and a wrong move is not: on the tuning voices it executes 4.1 % of command clips as another
+command against 5.5 % at 0.3, for about 4 points of accuracy. (This tie-break was made after the
+held-out figures of both settings had been seen; docs/speech.md reports both.)
+Each garbage phone is a word, so it also pays the word insertion penalty: the best value
+depends on ``wip``."""
+MEANING_WEIGHT_EXPONENT = 0.5
+"""A phrase's prior is ``n ** -0.5`` where ``n`` is the number of phrases with the same meaning
+(``meaning_weights``). With uniform phrases (0), the magnitudes with many phrasings ("a tiny
+bit", "a wee bit"...: 286 phrases for one meaning, against 12 for a default magnitude) win on
+prior alone. Tuning voices, grammar only, clean / 10 dB: 87.3 / 60.0% (0), 90.9 / 61.8% (0.5),
+90.9 / 58.2% (1, uniform meanings)."""
 DECODER_OPTIONS: dict[str, object] = {
     "bestpath": False,
     "beam": 1e-60,
     "pbeam": 1e-60,
     "wbeam": 1e-50,
-    "dither": True,
-    "seed": 1,
+    "wip": 0.1,
+    "topn": 8,
+    "dither": False,
 }
 """Measured on the tuning voices (docs/speech.md): the default beams (1e-48) prune the right
 path of a phrase list this large so that often no final state is reached; the lattice best-path
-pass re-ranks FSG results worse than the Viterbi path; dither (seeded) avoids log(0) features."""
+pass re-ranks FSG results worse than the Viterbi path. ``wip`` 0.1 (default 0.65) stops filler
+and short-word insertions breaking a phrase (grammar only, clean: 83.6% -> 89.1%). ``topn`` 8
+(default 4) Gaussians per mixture: with the garbage loop, 76.4 -> 78.2% clean and 10 -> 9%
+wrong commands, at +4% CPU; 16 gained nothing more at +28%. No dither: the seeded floor
+(``NOISE_FLOOR_DBFS``) does its job, and the decoder's own dither generator runs on across
+utterances, so a clip's result depended on what was decoded before it. No effect measured:
+silprob, fillprob, remove_noise, remove_dc, cmn batch/varnorm, cmninit."""
 NOISE_FLOOR_DBFS = -50.0
 """A seeded Gaussian floor added before decoding. Digitally silent stretches (exact zeros, as in
 a synthesized or gated recording) give the acoustic model degenerate features; a floor far below
@@ -133,6 +157,102 @@ def garbage_fsg(
     return "\n".join(out) + "\n"
 
 
+def meaning_weights(
+    phrases: Iterable[str],
+    meaning: Callable[[str], Hashable],
+    exponent: float = MEANING_WEIGHT_EXPONENT,
+) -> dict[str, float]:
+    """Each phrase's prior weight: ``n ** -exponent``, ``n`` = phrases sharing its meaning.
+
+    A command is one of a few dozen meanings (primitive x magnitude, or a meta command) said in
+    many ways; some meanings have 20x more phrasings than others. Uniform phrases hand those
+    meanings a 20x prior; this flattens it (``exponent`` 0: uniform phrases, 1: uniform meanings).
+    A phrase whose meaning is unknown (``meaning`` gives None: a taught phrase the default parser
+    does not know) weighs as much as a phrase of a typical (median) meaning, neither favoured nor
+    buried.
+    """
+    phrases = list(phrases)
+    keys = {p: meaning(p) for p in phrases}
+    count = Counter(k for k in keys.values() if k is not None)
+    typical = statistics.median(count.values()) if count else 1
+    return {p: (count[k] if k is not None else typical) ** -exponent for p, k in keys.items()}
+
+
+def weighted_fsg(weights: Mapping[str, float], *, name: str = "commands") -> str:
+    """A Sphinx FSG accepting exactly ``weights``' phrases, each with probability ∝ its weight.
+
+    The phrase trie's weights are pushed towards the start (each arc's probability is the weight
+    below it over the weight below its source), then states whose remaining word sequences *and*
+    probabilities agree (to 4 digits) are merged: the weighted minimal automaton, a few hundred
+    states for the grammar's 8,452 phrases (``phrases.to_fsg`` is the unweighted case).
+    """
+    root: dict = {}
+    for phrase, w in weights.items():
+        node = root
+        for word in phrase.split():
+            node = node.setdefault(word, {})
+        node[""] = node.get("", 0.0) + w
+    if not root:
+        raise ValueError("a grammar needs at least one phrase")
+    below: dict[int, float] = {}
+
+    def total(node: dict) -> float:
+        below[id(node)] = node.get("", 0.0) + sum(total(c) for k, c in node.items() if k)
+        return below[id(node)]
+
+    total(root)
+    ids: dict[tuple, int] = {}
+    sigs: list[tuple] = []
+
+    def visit(node: dict) -> int:
+        here = below[id(node)]
+        arcs = tuple(
+            sorted((k, visit(c), round(below[id(c)] / here, 4)) for k, c in node.items() if k)
+        )
+        sig = (round(node.get("", 0.0) / here, 4), arcs)
+        if sig not in ids:
+            ids[sig] = len(sigs)
+            sigs.append(sig)
+        return ids[sig]
+
+    top = visit(root)
+    order = [top] + [i for i in range(len(sigs)) if i != top]
+    new = {old: k for k, old in enumerate(order)}
+    final = len(order)
+    lines = [
+        f"FSG_BEGIN {name}",
+        f"NUM_STATES {final + 1}",
+        "START_STATE 0",
+        f"FINAL_STATE {final}",
+    ]
+    for old in order:
+        end, arcs = sigs[old]
+        lines += [f"TRANSITION {new[old]} {new[c]} {p:.6g} {w}" for w, c, p in arcs]
+        if end > 0:
+            lines.append(f"TRANSITION {new[old]} {final} {end:.6g}")
+    lines.append("FSG_END")
+    return "\n".join(lines) + "\n"
+
+
+def parser_meaning(phrase: str) -> Hashable:
+    """What a phrase means to the command parser (None: the parser rejects it)."""
+    r = _command_parser().parse(phrase)
+    if r.kind == "rejected":
+        return None
+    return (
+        r.kind,
+        tuple((c.primitive, c.magnitude.value) for c in r.commands),
+        r.meta.name if r.meta else None,
+    )
+
+
+@functools.cache
+def _command_parser():
+    from assistant.language.parser import CommandParser
+
+    return CommandParser()
+
+
 class PocketSphinxRecognizer:
     """Grammar-constrained PocketSphinx with garbage-loop rejection.
 
@@ -142,6 +262,8 @@ class PocketSphinxRecognizer:
         reject: include the garbage loop (off only for measurements).
         garbage_phone_prob: the garbage loop's per-phone probability.
         kws_threshold: keyphrase detection threshold in ``kws`` mode.
+        meaning: a phrase's meaning, for the phrase priors (``meaning_weights``); default the
+            command parser's parse; None for uniform phrases (``phrases.to_fsg``).
     """
 
     def __init__(
@@ -152,6 +274,7 @@ class PocketSphinxRecognizer:
         reject: bool = True,
         garbage_phone_prob: float = GARBAGE_PHONE_PROB,
         kws_threshold: float = 1e-20,
+        meaning: Callable[[str], Hashable] | None = parser_meaning,
     ):
         if mode not in ("fsg", "kws"):
             raise ValueError(f"expected mode 'fsg' or 'kws', actually: {mode!r}")
@@ -168,7 +291,11 @@ class PocketSphinxRecognizer:
         self.missing_words: frozenset[str] = frozenset(missing)
         with tempfile.TemporaryDirectory() as tmp:
             if mode == "fsg":
-                text = to_fsg(kept)
+                text = (
+                    to_fsg(kept)
+                    if meaning is None
+                    else weighted_fsg(meaning_weights(kept, meaning))
+                )
                 if reject:
                     for p in PHONES:
                         self._decoder.add_word(f"{GARBAGE_PREFIX}{p.lower()}", p, False)
@@ -224,15 +351,7 @@ class PocketSphinxRecognizer:
         self._cpu_s += time.process_time() - t0
         latency = 0.0 if end_of_speech_at is None else (time.monotonic() - end_of_speech_at) * 1e3
         rtf = self._cpu_s / self._audio_s if self._audio_s else 0.0
-        return Transcript(
-            transcript.text,
-            transcript.confidence,
-            transcript.nbest,
-            transcript.engine,
-            latency,
-            rtf,
-            transcript.reason,
-        )
+        return dataclasses.replace(transcript, latency_ms=latency, rtf=rtf)
 
     def transcribe(self, utterance: Utterance) -> Transcript:
         """Decode a whole utterance in one pass (cepstral mean from the whole utterance)."""

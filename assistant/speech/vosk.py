@@ -16,6 +16,7 @@ vosk-small-en-us`` installs the small English one. Vosk drops words its model do
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import logging
 import math
@@ -166,16 +167,7 @@ class VoskRecognizer:
         latency = 0.0 if end_of_speech_at is None else (time.monotonic() - end_of_speech_at) * 1e3
         rtf = self._cpu_s / self._audio_s if self._audio_s else 0.0
         self.reset()
-        return Transcript(
-            transcript.text,
-            transcript.confidence,
-            transcript.nbest,
-            transcript.engine,
-            latency,
-            rtf,
-            transcript.reason,
-            transcript.words,
-        )
+        return dataclasses.replace(transcript, latency_ms=latency, rtf=rtf)
 
     def transcribe(self, utterance: Utterance) -> Transcript:
         """Decode a whole utterance."""

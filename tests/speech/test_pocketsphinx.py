@@ -15,16 +15,16 @@ from assistant.speech.pocketsphinx import PocketSphinxRecognizer
 from assistant.speech.types import SAMPLE_RATE_HZ, Utterance
 
 FLOORS = {
-    "accuracy_clean": 0.52,
-    "accuracy_20db": 0.44,
-    "accuracy_10db": 0.30,
+    "accuracy_clean": 0.58,
+    "accuracy_20db": 0.43,
+    "accuracy_10db": 0.27,
     "accuracy_5db": 0.20,
 }
-"""Measured (both splits, 110 clips each): 0.57, 0.49, 0.35, 0.25; each floor is 5 points under."""
-MAX_FALSE_ACCEPT_RATE = 0.10
-"""Measured 2/52 (3.8%) on non-command speech and noise; the target is 3%."""
-MAX_WRONG_COMMAND_RATE = 0.12
-"""Measured 7.7% of command clips accepted as a different command."""
+"""Measured (both splits, 110 clips each): 0.627, 0.482, 0.318, 0.245; floors ~5 points under."""
+MAX_FALSE_ACCEPT_RATE = 0.08
+"""Measured 2/52 (3.8%) on non-command speech and noise (1/34 on the tuning split); target 3%."""
+MAX_WRONG_COMMAND_RATE = 0.09
+"""Measured 5.5% of command clips accepted as a different command."""
 
 
 @pytest.fixture(scope="module")
@@ -85,8 +85,11 @@ def test_nbest_is_ordered_confidences_in_range(replayed):
 
 
 def test_same_audio_same_result(sphinx, replayed):
-    """Replay is deterministic: the seeded noise floor and dither give identical transcripts."""
-    r = next(x for x in replayed if x.heard and x.entry["category"] == "command")
+    """Replay is deterministic and order-free: the noise floor is seeded per utterance and the
+    decoder has no dither of its own, so a clip decoded again, after others, gives the same."""
+    clips = [x for x in replayed if x.heard and x.entry["category"] == "command"]
+    r = clips[len(clips) // 2]
+    sphinx.transcribe(clips[-1].heard[0].utterance)
     again = sphinx.transcribe(r.heard[0].utterance)
     assert again.text == r.heard[0].transcript.text
     assert again.nbest == r.heard[0].transcript.nbest
