@@ -42,8 +42,9 @@ def arm():
 
 def test_typing_grasps_the_spoon_and_logs_every_event(arm, tmp_path):
     path = tmp_path / "s.jsonl"
-    assistant = build_assistant(object_name="spoon", user="ana", robot=arm, session_path=path,
-                                users_dir=tmp_path / "users")
+    assistant = build_assistant(
+        object_name="spoon", user="ana", robot=arm, session_path=path, users_dir=tmp_path / "users"
+    )
     replies = [assistant.handle_text(line) for line in SPOON_BY_TYPING]
     assert all(r.parse.kind == "command" for r in replies)
     assert all(result.ok for r in replies for result in r.results)
@@ -51,7 +52,22 @@ def test_typing_grasps_the_spoon_and_logs_every_event(arm, tmp_path):
     assert arm.grasp_status().success
     session = load_session(path)
     assert session.grasped and not session.truncated
-    assert session.primitives == ["TD", "TD", "TD", "RL", "L", "F", "R", "F", "R", "D", "D", "D", "C", "U"]
+    assert session.primitives == [
+        "TD",
+        "TD",
+        "TD",
+        "RL",
+        "L",
+        "F",
+        "R",
+        "F",
+        "R",
+        "D",
+        "D",
+        "D",
+        "C",
+        "U",
+    ]
     types = [e["type"] for e in session.events]
     assert types[0] == "session_start" and types[-2:] == ["grasp", "session_end"]
     assert types.count("utterance") == len(SPOON_BY_TYPING)
@@ -61,8 +77,9 @@ def test_typing_grasps_the_spoon_and_logs_every_event(arm, tmp_path):
 
 
 def test_nonsense_never_moves_the_arm(arm, tmp_path):
-    assistant = build_assistant(object_name="key", user="ana", robot=arm, record=False,
-                                users_dir=tmp_path / "users")
+    assistant = build_assistant(
+        object_name="key", user="ana", robot=arm, record=False, users_dir=tmp_path / "users"
+    )
     before = arm.state()
     for text in ["make me a sandwich", "", "!!!!", "x" * 10_000, b"\xff\xfe move", "go"]:
         reply = assistant.handle_text(text)
@@ -72,8 +89,9 @@ def test_nonsense_never_moves_the_arm(arm, tmp_path):
 
 
 def test_a_refused_move_says_why_and_moves_nothing(arm, tmp_path):
-    assistant = build_assistant(object_name="spoon", user="ana", robot=arm, record=False,
-                                users_dir=tmp_path / "users")
+    assistant = build_assistant(
+        object_name="spoon", user="ana", robot=arm, record=False, users_dir=tmp_path / "users"
+    )
     before = arm.state()
     reply = assistant.handle_text("move down forty centimetres")
     assert reply.results and not reply.results[0].ok
@@ -84,8 +102,9 @@ def test_a_refused_move_says_why_and_moves_nothing(arm, tmp_path):
 
 def test_stop_from_another_thread_halts_a_move_midway(tmp_path):
     with PyBulletArm(realtime=True) as arm:
-        assistant = build_assistant(object_name="spoon", user="ana", robot=arm, record=False,
-                                    users_dir=tmp_path / "users")
+        assistant = build_assistant(
+            object_name="spoon", user="ana", robot=arm, record=False, users_dir=tmp_path / "users"
+        )
         start = arm.state().tool_xyz
         threading.Timer(0.15, assistant.stop_now).start()
         t0 = time.perf_counter()
@@ -108,17 +127,29 @@ def test_teaching_a_phrase_persists_for_the_user(arm, tmp_path):
     reply = b.handle_text("scoot a little")
     assert [c.primitive for c in reply.parse.commands] == ["L"]
     assert reply.results[0].ok
-    other = build_assistant(object_name="spoon", user="Bo", robot=arm, record=False, users_dir=users)
+    other = build_assistant(
+        object_name="spoon", user="Bo", robot=arm, record=False, users_dir=users
+    )
     assert other.handle_text("scoot").parse.kind == "rejected"
 
 
 def test_an_autonomous_move_is_announced_before_the_arm_moves():
     robot = FakeRobot()
     seen: list[tuple[str, int]] = []
-    intent = ScriptedIntent([Intent(next_command="D", next_probability=0.8, stage="T",
-                                    stage_probability=0.9, approach=True)])
-    assistant = Assistant(robot=robot, parser=CommandParser(), config=DialogueConfig("spoon"),
-                          intent=intent)
+    intent = ScriptedIntent(
+        [
+            Intent(
+                next_command="D",
+                next_probability=0.8,
+                stage="T",
+                stage_probability=0.9,
+                approach=True,
+            )
+        ]
+    )
+    assistant = Assistant(
+        robot=robot, parser=CommandParser(), config=DialogueConfig("spoon"), intent=intent
+    )
     assistant.on_message = lambda m: seen.append((m.key, len(robot.actions)))
     reply = assistant.handle_text("move down")
     assert intent.observed == ["D"]
