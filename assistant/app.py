@@ -53,6 +53,8 @@ def save_learned(assistant: Assistant, user: str, users_dir: Path | None = None)
     intent = assistant.intent
     if intent is None or getattr(intent, "mode", None) != "offline":
         return None
+    if assistant.state.commands_executed == 0:
+        return None  # nothing new was learned
     folder = user_models_dir(user, users_dir)
     folder.mkdir(parents=True, exist_ok=True)
     intent.save(folder)  # type: ignore[attr-defined]
