@@ -27,13 +27,13 @@ that command-by-command learning gives.
 
 from __future__ import annotations
 
-import json
 import logging
 from collections.abc import Iterable, Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
-from assistant.errors import ModelMissing, NotFittedError
+from assistant.errors import NotFittedError
+from assistant.learning.model_files import model_error, read_model, write_model
 
 _LOGGER = logging.getLogger(__name__)
 
@@ -323,9 +323,7 @@ class PatternTable:
 
     def save(self, path: Path | str) -> Path:
         """Write the table as JSON (never pickle); returns the path."""
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(self.to_dict(), separators=(",", ":")) + "\n", "utf-8")
+        path = write_model(path, self.to_dict(), compact=True)
         _LOGGER.info("pattern table saved to %s (%d patterns)", path, self.n_patterns_)
         return path
 
@@ -336,16 +334,11 @@ class PatternTable:
         Raises:
             ModelMissing: the file does not exist or is not a pattern table.
         """
-        path = Path(path)
+        data = read_model(path, "pattern table")
         try:
-            data = json.loads(path.read_text("utf-8"))
             return cls.from_dict(data)
-        except FileNotFoundError as e:
-            raise ModelMissing(
-                f"no pattern table at {str(path)!r}; build one with 'grasp-assistant learn fit'"
-            ) from e
         except (ValueError, KeyError, TypeError) as e:
-            raise ModelMissing(f"{str(path)!r} is not a readable pattern table: {e}") from e
+            raise model_error(path, "pattern table", e) from e
 
     def __repr__(self) -> str:
         return (

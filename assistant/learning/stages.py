@@ -16,7 +16,6 @@ plain numpy so the intent engine stays fast.
 
 from __future__ import annotations
 
-import json
 import logging
 from collections.abc import Iterable, Sequence
 from pathlib import Path
@@ -24,7 +23,8 @@ from typing import Any
 
 import numpy as np
 
-from assistant.errors import ModelMissing, NotFittedError
+from assistant.errors import NotFittedError
+from assistant.learning.model_files import model_error, read_model, write_model
 from assistant.learning.windows import labelled_windows
 
 _LOGGER = logging.getLogger(__name__)
@@ -199,9 +199,7 @@ class StageClassifier:
 
     def save(self, path: Path | str) -> Path:
         """Write the classifier as JSON (never pickle); returns the path."""
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(self.to_dict()) + "\n", "utf-8")
+        path = write_model(path, self.to_dict())
         _LOGGER.info("stage classifier saved to %s", path)
         return path
 
@@ -212,15 +210,11 @@ class StageClassifier:
         Raises:
             ModelMissing: the file does not exist or is not a stage classifier.
         """
-        path = Path(path)
+        data = read_model(path, "stage classifier")
         try:
-            return cls.from_dict(json.loads(path.read_text("utf-8")))
-        except FileNotFoundError as e:
-            raise ModelMissing(
-                f"no stage classifier at {str(path)!r}; build one with 'grasp-assistant learn fit'"
-            ) from e
+            return cls.from_dict(data)
         except (ValueError, KeyError, TypeError) as e:
-            raise ModelMissing(f"{str(path)!r} is not a readable stage classifier: {e}") from e
+            raise model_error(path, "stage classifier", e) from e
 
     def __repr__(self) -> str:
         return (
