@@ -58,6 +58,9 @@ class EndpointerConfig:
     """Decibels a frame must stand above the noise floor to count as voiced."""
     floor_window_s: float = 3.0
     """Seconds of history from which the noise floor (10th percentile energy) is estimated."""
+    denoise: bool = True
+    """Run RNNoise (``denoise.Denoiser``) on the stream first, so that the voice detector and
+    the recognizer both get the cleaned audio. Without RNNoise installed, a warning and none."""
 
     def __post_init__(self) -> None:
         if self.mode not in ("continuous", "push"):
@@ -119,6 +122,20 @@ class Endpointer:
         self._voiced = 0
         self._silent_run = 0
         self._pressed = False
+        self._denoiser = None
+        if cfg.denoise:
+            from assistant.errors import AudioUnavailable
+            from assistant.speech.denoise import Denoiser
+
+            try:
+                self._denoiser = Denoiser()
+            except AudioUnavailable as e:
+                _LOGGER.warning("no noise suppression: %s", e)
+
+    @property
+    def denoising(self) -> bool:
+        """True when the stream is cleaned by RNNoise before the voice detector sees it."""
+        return self._denoiser is not None
 
     # ---- push-to-talk --------------------------------------------------------------------
     def press(self) -> None:
@@ -144,7 +161,13 @@ class Endpointer:
             raise ValueError(
                 f"expected {SAMPLE_RATE_HZ} Hz blocks, actually: {block.sample_rate_hz}"
             )
-        data = np.concatenate([self._pending, np.asarray(block.samples, np.int16).ravel()])
+        samples = np.asarray(block.samples, np.int16).ravel()
+        if self._denoiser is not None:
+            samples = self._denoiser.process(samples)
+        return self._frames_of(samples)
+
+    def _frames_of(self, samples: np.ndarray) -> list[Utterance]:
+        data = np.concatenate([self._pending, samples])
         done: list[Utterance] = []
         n = len(data) // FRAME_SAMPLES
         for i in range(n):
@@ -154,6 +177,10 @@ class Endpointer:
 
     def flush(self) -> list[Utterance]:
         """End of stream: close an open utterance (if it holds enough speech)."""
+        done = self._frames_of(self._denoiser.flush()) if self._denoiser is not None else []
+        return done + self._finish()
+
+    def _finish(self) -> list[Utterance]:
         if self._collected is not None and len(self._pending):
             self._collected.append(self._pending)
         self._pending = np.zeros(0, np.int16)
@@ -194,9 +221,10 @@ class Endpointer:
             return []
         self._ring.append(frame)
         self._window.append(voiced)
-        if cfg.mode == "continuous" and sum(self._window) >= _frames(cfg.start_voiced_ms):
-            self._open()
-            self._voiced = sum(self._window)
+        opening_voiced = sum(self._window)
+        if cfg.mode == "continuous" and opening_voiced >= _frames(cfg.start_voiced_ms):
+            self._open()  # clears the window, so its voiced frames are counted first
+            self._voiced = opening_voiced
         return []
 
     def _open(self) -> None:

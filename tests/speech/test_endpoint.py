@@ -52,12 +52,13 @@ def test_silence_and_steady_noise_give_no_utterance(stem):
     assert _utts(stem) == []
 
 
-def test_every_command_fixture_gives_exactly_one_utterance(manifest):
-    """All noise types and levels: the endpointer finds the one command in each clip."""
+def test_every_command_fixture_gives_exactly_one_utterance(replayed):
+    """All noise types and levels: the endpointer finds the one command in each clip (the
+    utterances of the full replay, one ``Heard`` each, denoiser included)."""
     counts = {}
-    for e in manifest["files"]:
-        if e["category"] in ("command", "meta"):
-            counts[e["file"]] = len(list(file_utterances(fixture_path(e["file"][:-5]))))
+    for r in replayed:
+        if r.entry["category"] in ("command", "meta"):
+            counts[r.entry["file"]] = len(r.heard)
     wrong = {f: n for f, n in counts.items() if n != 1}
     # Measured: at 5 dB SNR a few clips split at a soft word or swallow a noise burst.
     assert len(wrong) <= 0.05 * len(counts), wrong
@@ -84,6 +85,20 @@ def test_short_clicks_are_dropped():
     ep = Endpointer(EndpointerConfig(), source="file")
     out = [u for b in blocks_of(x) for u in ep.feed(b)] + ep.flush()
     assert out == []
+
+
+def test_the_voiced_frames_that_open_an_utterance_count_toward_its_minimum(monkeypatch):
+    # A short word ("no", "stop"): 9 voiced frames (270 ms) in all. Five of them open the
+    # utterance; all nine count against min_voiced_ms (210 ms), so it is kept, not dropped.
+    flags = iter([False] * 10 + [True] * 9 + [False] * 30)
+    ep = Endpointer(EndpointerConfig(), source="file")
+    monkeypatch.setattr(ep, "_is_voiced", lambda frame: next(flags))
+    out = [u for b in blocks_of(np.zeros(49 * 480, np.int16)) for u in ep.feed(b)]
+    assert len(out) == 1
+    flags = iter([False] * 10 + [True] * 6 + [False] * 30)  # 180 ms: too short, dropped
+    ep = Endpointer(EndpointerConfig(), source="file")
+    monkeypatch.setattr(ep, "_is_voiced", lambda frame: next(flags))
+    assert [u for b in blocks_of(np.zeros(46 * 480, np.int16)) for u in ep.feed(b)] == []
 
 
 def test_push_to_talk_takes_everything_between_press_and_release():
