@@ -48,6 +48,19 @@ HELDOUT_VOICES = (
     "en-gb-x-gbclan+f4",
 )
 """Voices never looked at while tuning; the benchmark reports them separately."""
+NATURAL_VOICES = (
+    "flite:rms",
+    "flite:slt",
+    "flite:awb",
+    "flite:kal16",
+    "festival:kal_diphone",
+    "festival:cmu_us_slt_arctic_hts",
+    "festival:ked_diphone",
+)
+"""Voices made from recordings of people (CMU ARCTIC and diphone voices: flite and festival),
+far closer to a person at a microphone than espeak-ng's formant synthesis. Never tuned on: all
+of them are held out (split ``natural``). Made from their own random stream after everything
+else, so adding them left the espeak-ng files byte for byte as they were."""
 SNRS_DB = (20, 10, 5)
 NOISES = ("white", "pink", "brown", "babble", "hum")
 MAGNITUDES = ("very_small", "default", "more", "a_lot")
@@ -92,6 +105,29 @@ def speak(text: str, voice: str, rate: int, pitch: int, tmp: Path) -> np.ndarray
     raw, out = tmp / "raw.wav", tmp / "out.wav"
     _run(["espeak-ng", "-v", voice, "-s", str(rate), "-p", str(pitch), "-w", str(raw), text])
     _run(["sox", "-R", str(raw), "-r", str(RATE_HZ), "-c", "1", "-b", "16", str(out)])
+    data, rate_hz = sf.read(out, dtype="float32")
+    assert rate_hz == RATE_HZ
+    return _trim(data)
+
+
+def speak_natural(text: str, voice: str, stretch: float, f0_hz: int, tmp: Path) -> np.ndarray:
+    """flite or festival (``"flite:rms"``, ``"festival:kal_diphone"``) to 16 kHz mono float32.
+
+    ``stretch`` slows (> 1) or speeds up (< 1) the speech; flite does it itself, festival's HTS
+    voice ignores its duration setting so sox's ``tempo`` does it there. ``f0_hz`` sets flite's
+    mean pitch (festival keeps the speaker's own).
+    """
+    engine, name = voice.split(":")
+    raw, out = tmp / "raw.wav", tmp / "out.wav"
+    if engine == "flite":
+        _run(["flite", "-voice", name, "--setf", f"duration_stretch={stretch:.3f}",
+              "--setf", f"int_f0_target_mean={f0_hz}", "-t", text, "-o", str(raw)])  # fmt: skip
+        tempo: list[str] = []
+    else:
+        subprocess.run(["text2wave", "-eval", f"(voice_{name})", "-o", str(raw)],
+                       input=text.encode(), check=True, capture_output=True)  # fmt: skip
+        tempo = ["tempo", "-s", f"{1 / stretch:.3f}"]
+    _run(["sox", "-R", str(raw), "-r", str(RATE_HZ), "-c", "1", "-b", "16", str(out), *tempo])
     data, rate_hz = sf.read(out, dtype="float32")
     assert rate_hz == RATE_HZ
     return _trim(data)
@@ -161,6 +197,20 @@ def mix_at(
     return speech + scale * cut
 
 
+def add_levels(
+    add, base: str, clean: np.ndarray, meta: dict, noises: dict, rng: np.random.Generator, n: int
+) -> int:
+    """Add ``base``-clean and one copy per SNR in ``SNRS_DB``, the noise types taken in turn
+    from the ``n``-th; returns the count of noisy copies made so far."""
+    add(f"{base}-clean", clean, snr_db=None, noise=None, **meta)
+    for snr in SNRS_DB:
+        kind = NOISES[n % len(NOISES)]
+        n += 1
+        add(f"{base}-{kind}-{snr}db", mix_at(clean, noises[kind], snr, rng),
+            snr_db=snr, noise=kind, **meta)  # fmt: skip
+    return n
+
+
 def pad(x: np.ndarray, lead_s: float, trail_s: float) -> np.ndarray:
     return np.concatenate(
         [
@@ -226,9 +276,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", type=Path, default=REPO / "recordings" / "fixtures")
     ap.add_argument("--seed", type=int, default=7)
     args = ap.parse_args(argv)
-    for tool in ("espeak-ng", "sox"):
+    festival = "festival festvox-kallpc16k festvox-kdlpc16k festvox-us-slt-hts"
+    for tool, package in (("espeak-ng", "espeak-ng"), ("sox", "sox"), ("flite", "flite"),
+                          ("text2wave", festival)):  # fmt: skip
         if shutil.which(tool) is None:
-            print(f"make_fixtures: {tool} not found; apt-get install {tool}", file=sys.stderr)
+            print(f"make_fixtures: {tool} not found; apt-get install {package}", file=sys.stderr)
             return 1
     rng = np.random.default_rng(args.seed)
     out: Path = args.out
@@ -251,7 +303,8 @@ def main(argv: list[str] | None = None) -> int:
             entries.append({"file": f"{name}.flac", **fields})
 
         n_noise = 0
-        for i, (text, exp) in enumerate(pick_phrases(rng)):
+        phrases = pick_phrases(rng)
+        for i, (text, exp) in enumerate(phrases):
             for split in ("tune", "heldout"):
                 voice, rate, pitch = voice_params(split, i)
                 clip = speak(text, voice, rate, pitch, tmp)
@@ -261,12 +314,7 @@ def main(argv: list[str] | None = None) -> int:
                 meta = {"category": exp["kind"], "split": split, "text": text, "voice": voice,
                         "rate_wpm": rate, "pitch": pitch, "lead_s": round(lead, 3),
                         "segments": [exp]}  # fmt: skip
-                add(f"{base}-clean", clean, snr_db=None, noise=None, **meta)
-                for snr in SNRS_DB:
-                    kind = NOISES[n_noise % len(NOISES)]
-                    n_noise += 1
-                    add(f"{base}-{kind}-{snr}db", mix_at(clean, noises[kind], snr, rng),
-                        snr_db=snr, noise=kind, **meta)  # fmt: skip
+                n_noise = add_levels(add, base, clean, meta, noises, rng, n_noise)
         for i, text in enumerate(NON_COMMANDS):
             split = "tune" if i % 2 == 0 else "heldout"
             voice, rate, pitch = voice_params(split, i // 2)
@@ -283,13 +331,16 @@ def main(argv: list[str] | None = None) -> int:
                 snr_db=None, noise=name.split("-")[0], segments=[])  # fmt: skip
         entries.extend(endpointing_clips(out, rng, noises, tmp))
         entries.extend(korean_clips(out, tmp))
+        natural_rng = np.random.default_rng([args.seed, 1])
+        entries.extend(natural_clips(out, phrases, natural_rng, noises, tmp))
     manifest = {
         "v": 1,
         "seed": args.seed,
         "sample_rate_hz": RATE_HZ,
-        "made_by": "scripts/make_fixtures.py (espeak-ng + sox)",
+        "made_by": "scripts/make_fixtures.py (espeak-ng, flite, festival + sox)",
         "tune_voices": list(TUNE_VOICES),
         "heldout_voices": list(HELDOUT_VOICES),
+        "natural_voices": list(NATURAL_VOICES),
         "files": entries,
     }
     (out / "manifest.json").write_text(json.dumps(manifest, indent=1) + "\n")
@@ -420,6 +471,54 @@ def korean_clips(out: Path, tmp: Path) -> list[dict]:
         entries.append({"file": f"{name}.flac", "category": "vosk-ko", "split": "none",
                         "text": " | ".join(texts), "voice": "ko", "snr_db": None, "noise": None,
                         "segments": [], "korean": texts})  # fmt: skip
+    return entries
+
+
+def natural_clips(
+    out: Path,
+    phrases: list[tuple[str, dict]],
+    rng: np.random.Generator,
+    noises: dict[str, np.ndarray],
+    tmp: Path,
+) -> list[dict]:
+    """The command phrases and the non-command sentences again, on ``NATURAL_VOICES``.
+
+    Each phrase is said by two of the voices (in turn, so every voice says 15 or 16 of the 55
+    phrases), at a random rate, clean and in noise at 20, 10 and 5 dB; each non-command sentence
+    by one voice, clean and in one noise.
+    """
+    entries: list[dict] = []
+
+    def add(name: str, x: np.ndarray, **fields) -> None:
+        write(out / f"{name}.flac", x)
+        entries.append({"file": f"{name}.flac", **fields})
+
+    def say(text: str, k: int) -> tuple[np.ndarray, dict]:
+        voice = NATURAL_VOICES[k % len(NATURAL_VOICES)]
+        stretch, f0 = float(rng.uniform(0.85, 1.25)), int(rng.integers(90, 200))
+        clip = speak_natural(text, voice, stretch, f0, tmp)
+        info = {"split": "natural", "text": text, "voice": voice, "stretch": round(stretch, 3)}
+        if voice.startswith("flite:"):
+            info["f0_hz"] = f0
+        return clip, info
+
+    n_noise = 0
+    for i, (text, exp) in enumerate(phrases):
+        for j in range(2):
+            clip, info = say(text, 2 * i + j)
+            lead = 0.0 if rng.random() < 0.1 else float(rng.uniform(0.25, 0.7))
+            clean = pad(clip, lead, float(rng.uniform(0.7, 1.0)))
+            base = f"nat-{i:03d}-{j}"
+            meta = {"category": exp["kind"], **info, "lead_s": round(lead, 3), "segments": [exp]}
+            n_noise = add_levels(add, base, clean, meta, noises, rng, n_noise)
+    for i, text in enumerate(NON_COMMANDS):
+        clip, info = say(text, i)
+        clean = pad(clip, float(rng.uniform(0.2, 0.6)), 0.8)
+        meta = {"category": "noncommand", **info, "segments": []}
+        add(f"natnon-{i:03d}-clean", clean, snr_db=None, noise=None, **meta)
+        kind, snr = NOISES[i % len(NOISES)], SNRS_DB[i % len(SNRS_DB)]
+        add(f"natnon-{i:03d}-{kind}-{snr}db", mix_at(clean, noises[kind], snr, rng),
+            snr_db=snr, noise=kind, **meta)  # fmt: skip
     return entries
 
 
