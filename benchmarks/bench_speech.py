@@ -3,10 +3,13 @@
     .venv/bin/python -m benchmarks speech [--quick]
 
 - PocketSphinx (FSG + garbage loop, the default): every fixture in recordings/fixtures/ replayed
-  through endpointer -> recognizer -> parser; command accuracy (primitive and magnitude exact)
-  per noise level, for the tuning voices and the held-out voices separately; false accepts on
+  through denoiser -> endpointer -> recognizer -> parser; command accuracy (primitive and
+  magnitude exact) per noise level, for the espeak-ng tuning voices, the espeak-ng held-out voices
+  and the held-out natural voices (flite, festival) separately; false accepts on
   non-command speech and noise; end of speech -> parsed command latency (median, p95); RTF
   (CPU seconds per audio second, single-threaded, i.e. one core).
+- The same without the denoiser (``nodenoise_*``), and the CPU seconds per audio second of the
+  whole path (denoiser, endpointer, recognizer, parser) on one core, with and without it.
 - PocketSphinx keyphrase mode (``kws``), on the clean and 10 dB clips, for the FSG-vs-KWS choice.
 - Vosk: only the adapter's mechanics on the Korean model from PyPI (latency and RTF on Korean
   clips) — labelled ``vosk_ko_*``; no English accuracy can be measured without an English model.
@@ -34,7 +37,10 @@ from assistant.speech.phrases import grammar_phrases
 phrases = grammar_phrases()
 engine = sys.argv[1]
 before = rss()
-if engine == 'pocketsphinx':
+if engine == 'denoise':
+    from assistant.speech.denoise import Denoiser
+    rec = Denoiser()
+elif engine == 'pocketsphinx':
     from assistant.speech.pocketsphinx import PocketSphinxRecognizer
     rec = PocketSphinxRecognizer(phrases)
 else:
@@ -88,8 +94,36 @@ def _vosk_ko() -> dict[str, object]:
     }
 
 
+def _pipeline_rtf(rec, parser, entries, quick: bool) -> dict[str, float]:
+    """CPU seconds per audio second of a whole clip's path, on this one thread."""
+    import statistics
+
+    from assistant import paths
+    from assistant.speech.endpoint import EndpointerConfig
+    from assistant.speech.hear import hear
+    from assistant.speech.sources import file_utterances, read_audio
+
+    clips = [e for e in entries if e["category"] == "command" and e.get("snr_db") in (None, 10)]
+    clips = clips[:: 8 if quick else 2]
+    out: dict[str, float] = {}
+    for name, denoise in (("denoise", True), ("nodenoise", False)):
+        ratios = []
+        for e in clips:
+            path = paths.FIXTURES_DIR / e["file"]
+            seconds = len(read_audio(path)) / 16_000
+            t0 = time.process_time()
+            for u in file_utterances(path, config=EndpointerConfig(denoise=denoise)):
+                hear(u, rec, parser)
+            ratios.append((time.process_time() - t0) / seconds)
+        out[f"pipeline_{name}_rtf_median"] = statistics.median(ratios)
+        out[f"pipeline_{name}_rtf_p95"] = sorted(ratios)[int(0.95 * (len(ratios) - 1))]
+    out["pipeline_rtf_clips"] = len(clips)
+    return out
+
+
 def run(quick: bool = False) -> dict[str, object]:
     from assistant.language.parser import CommandParser
+    from assistant.speech.endpoint import EndpointerConfig
     from assistant.speech.evaluate import load_manifest, replay_manifest, summarize
     from assistant.speech.phrases import grammar_phrases
     from assistant.speech.pocketsphinx import PocketSphinxRecognizer
@@ -106,6 +140,15 @@ def run(quick: bool = False) -> dict[str, object]:
     figures["pocketsphinx_build_s"] = time.perf_counter() - t0
     results = replay_manifest(rec, parser, entries)
     figures.update({f"pocketsphinx_{k}": v for k, v in summarize(results).items()})
+    plain = summarize(replay_manifest(rec, parser, entries, config=EndpointerConfig(denoise=False)))
+    figures.update(
+        {
+            f"pocketsphinx_nodenoise_{k}": v
+            for k, v in plain.items()
+            if k.startswith(("accuracy_", "false_accept", "wrong_"))
+        }
+    )
+    figures.update(_pipeline_rtf(rec, parser, entries, quick))
 
     kws_entries = [e for e in entries if e.get("category") in ("command", "meta", "noncommand")
                    and e.get("snr_db") in (None, 10) and e.get("split") == "tune"]  # fmt: skip
@@ -121,5 +164,6 @@ def run(quick: bool = False) -> dict[str, object]:
 
     figures.update(_vosk_ko())
     figures["pocketsphinx_rss_mb"] = _rss_delta_mb("pocketsphinx")
+    figures["denoise_rss_mb"] = _rss_delta_mb("denoise")
     figures["vosk_ko_rss_mb"] = _rss_delta_mb("vosk")
     return figures

@@ -36,6 +36,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--whole", action="store_true", help="each file is one utterance (no endpointing)"
     )
+    p.add_argument(
+        "--no-denoise", action="store_true", help="do not run RNNoise noise suppression first"
+    )
     p.add_argument("--execute", action="store_true", help="run the commands on the simulated arm")
     p.add_argument("--object", default="spoon", help="the object for --execute (default spoon)")
     p.add_argument("--record", action="store_true", help="with --execute, write a session log")
@@ -80,11 +83,14 @@ def _replay(args: argparse.Namespace) -> int:
         assistant = build_assistant(
             object_name=args.object, user=args.user or "replay", record=args.record
         )
+    from assistant.speech.endpoint import EndpointerConfig
+
+    config = EndpointerConfig(denoise=not args.no_denoise)
     failed = 0
     try:
         for path in args.files:
             pcm = {"pcm_rate_hz": args.pcm_rate, "pcm_channels": args.pcm_channels}
-            results = replay_file(path, recognizer, parser, whole=args.whole, **pcm)
+            results = replay_file(path, recognizer, parser, whole=args.whole, config=config, **pcm)
             for result in results:
                 failed += result.error is not None
                 record = result.to_dict()

@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from assistant import paths
+from assistant.speech.endpoint import EndpointerConfig
 from assistant.speech.hear import Parser, hear
 from assistant.speech.sources import file_utterances
 from assistant.speech.types import Heard, Recognizer
@@ -74,11 +75,14 @@ def replay_manifest(
     parser: Parser,
     entries: Iterable[dict[str, Any]],
     folder: Path = paths.FIXTURES_DIR,
+    config: EndpointerConfig | None = None,
 ) -> list[ClipResult]:
-    """Replay every entry's file through the endpointer, recognizer and parser."""
+    """Replay every entry's file through the endpointer (denoiser included unless ``config``
+    turns it off), recognizer and parser."""
     out = []
     for e in entries:
-        heard = tuple(hear(u, recognizer, parser) for u in file_utterances(folder / e["file"]))
+        utterances = file_utterances(folder / e["file"], config=config)
+        heard = tuple(hear(u, recognizer, parser) for u in utterances)
         out.append(ClipResult(e, heard))
     return out
 

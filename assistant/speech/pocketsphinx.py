@@ -117,6 +117,14 @@ wrong commands, at +4% CPU; 16 gained nothing more at +28%. No dither: the seede
 (``NOISE_FLOOR_DBFS``) does its job, and the decoder's own dither generator runs on across
 utterances, so a clip's result depended on what was decoded before it. No effect measured:
 silprob, fillprob, remove_noise, remove_dc, cmn batch/varnorm, cmninit."""
+MAX_INNER_PAUSE_S = 0.5
+"""Longest silence or noise the decoder may put between a phrase's words. The endpointer closes
+an utterance after ``end_silence_ms`` (500 ms) of unvoiced audio, so a longer "pause" inside one
+is voiced audio the phrase does not explain: "please read me a story" heard as "please
+<sil 0.85 s> do". Measured: no correctly recognized command has one over 0.28 s (natural
+voices; 0 on espeak-ng), so this rejects only what the phrase leaves unexplained."""
+FRAMES_PER_S = 100
+"""PocketSphinx's feature frame rate (``frate``)."""
 NOISE_FLOOR_DBFS = -50.0
 """A seeded Gaussian floor added before decoding. Digitally silent stretches (exact zeros, as in
 a synthesized or gated recording) give the acoustic model degenerate features; a floor far below
@@ -364,6 +372,15 @@ class PocketSphinxRecognizer:
         return self.result(end_of_speech_at=utterance.end_of_speech_at or None)
 
     # ---- internals -------------------------------------------------------------------------
+    def _longest_inner_pause_s(self) -> float:
+        """Seconds of the longest silence or filler between the first and the last word."""
+        seg = [(s.word, s.start_frame, s.end_frame) for s in self._decoder.seg()]
+        words = [i for i, (w, _, _) in enumerate(seg) if not _is_filler(w)]
+        if not words:
+            return 0.0
+        inner = [e - s + 1 for w, s, e in seg[words[0] : words[-1] + 1] if _is_filler(w)]
+        return max(inner, default=0) / FRAMES_PER_S
+
     def _transcript(self) -> Transcript:
         hyp = self._decoder.hyp()
         raw = hyp.hypstr if hyp is not None and hyp.hypstr else ""
@@ -379,10 +396,20 @@ class PocketSphinxRecognizer:
             return Transcript(
                 text, 0.0, (Hypothesis(text, 0.0),), self.name, 0.0, 0.0, "out_of_grammar"
             )
+        if self.mode == "fsg" and self.reject and self._longest_inner_pause_s() > MAX_INNER_PAUSE_S:
+            _LOGGER.debug("%r leaves voiced audio between its words unexplained", text)
+            return Transcript(
+                text, 0.0, (Hypothesis(text, 0.0),), self.name, 0.0, 0.0, "out_of_grammar"
+            )
         # The phrase path beat the garbage loop: that decision is the confidence. (The lattice
         # n-best and posterior cost 1-12 s per utterance on a lattice holding the garbage loop,
         # measured; a one-entry n-best keeps latency in budget.)
         return Transcript(text, 1.0, (Hypothesis(text, 1.0),), self.name, 0.0, 0.0, None)
+
+
+def _is_filler(word: str) -> bool:
+    """Silence, noise and null entries of a segmentation (``<sil>``, ``[NOISE]``, ``+BREATH+``)."""
+    return word.startswith(("<", "[", "+", "(NULL)"))
 
 
 def _last_phrase(text: str, phrases: frozenset[str]) -> str:

@@ -116,7 +116,8 @@ def file_utterances(
     Args:
         path: any file soundfile reads, at any rate and channel count.
         config: endpointer parameters (defaults: ``EndpointerConfig()``).
-        whole: yield the whole file as one utterance instead (a push-to-talk recording).
+        whole: yield the whole file as one utterance instead (a push-to-talk recording),
+            denoised first unless ``config.denoise`` is off.
 
     Raises:
         AudioFormatError: the file is missing, empty, corrupt or not audio (raised at the call,
@@ -125,6 +126,9 @@ def file_utterances(
     samples = read_audio(path)
     if whole:
         import time
+
+        if (config or EndpointerConfig()).denoise:
+            samples = _denoised(samples)
 
         utt = Utterance(
             samples=samples,
@@ -136,6 +140,18 @@ def file_utterances(
         )
         return iter([utt])
     return endpoint_blocks(blocks_of(samples), source="file", path=str(path), config=config)
+
+
+def _denoised(samples: np.ndarray) -> np.ndarray:
+    """``samples`` through RNNoise, or unchanged (with a warning) when it cannot be loaded."""
+    from assistant.errors import AudioUnavailable
+    from assistant.speech.denoise import denoise
+
+    try:
+        return denoise(samples)
+    except AudioUnavailable as e:
+        _LOGGER.warning("no noise suppression: %s", e)
+        return samples
 
 
 def pcm_blocks(

@@ -39,6 +39,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--record-audio", action="store_true", help="save each utterance's audio beside the log"
     )
+    p.add_argument(
+        "--no-denoise",
+        action="store_true",
+        help="do not run RNNoise noise suppression on the audio before recognition",
+    )
     p.add_argument("--object", default="spoon", choices=OBJECTS, help="what to grasp")
     p.add_argument("--user", default="guest", help="your name: taught phrases and logs are yours")
     p.add_argument(
@@ -96,6 +101,7 @@ def _run_speech(args: argparse.Namespace, assistant, console) -> int:
                 args.speech,
                 device=args.device,
                 push_to_talk=args.push_to_talk,
+                denoise=not args.no_denoise,
                 console=console,
             )
         except AudioUnavailable as e:

@@ -34,26 +34,30 @@ def open_utterances(
     *,
     device: str | int | None = None,
     push_to_talk: bool = False,
+    denoise: bool = True,
     console: Console | None = None,
 ) -> Iterable[Any]:
     """Open the audio source now (so a missing device fails before the session starts).
 
     ``source`` is ``mic`` (the microphone), ``-`` (raw 16 kHz s16le PCM on stdin) or a file
-    path, which is played through the microphone path, paced in real time.
+    path, which is played through the microphone path, paced in real time. ``denoise`` runs
+    RNNoise on the stream before the endpointer (``EndpointerConfig.denoise``).
 
     Raises:
         AudioUnavailable: no PortAudio, no input device, or no such device.
         AudioFormatError: the file is missing, empty, corrupt or not audio.
     """
+    from assistant.speech.endpoint import EndpointerConfig
     from assistant.speech.microphone import open_microphone
 
+    config = EndpointerConfig(denoise=denoise)
     if source == STDIN:
         from assistant.speech.sources import stdin_utterances
 
-        return stdin_utterances()
+        return stdin_utterances(config=config)
     mode = "push" if push_to_talk else "continuous"
     if source == MIC:
-        listening = stack.enter_context(open_microphone(device, mode=mode))
+        listening = stack.enter_context(open_microphone(device, mode=mode, config=config))
         if push_to_talk:
             _keys_drive(listening, console or Console())
         return listening
@@ -63,7 +67,7 @@ def open_utterances(
     read_audio(source)  # a bad file is refused here, with its name, before anything starts
     factory = file_stream_factory(source, realtime=True)
     return stack.enter_context(
-        open_microphone(str(source), mode="continuous", stream_factory=factory)
+        open_microphone(str(source), mode="continuous", config=config, stream_factory=factory)
     )
 
 

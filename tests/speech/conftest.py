@@ -42,3 +42,11 @@ def sphinx(phrases):
     from assistant.speech.pocketsphinx import PocketSphinxRecognizer
 
     return PocketSphinxRecognizer(phrases)
+
+
+@pytest.fixture(scope="session")
+def replayed(sphinx, parser):
+    """Every fixture through the whole path (denoiser, endpointer, PocketSphinx, parser), once."""
+    from assistant.speech.evaluate import load_manifest, replay_manifest
+
+    return replay_manifest(sphinx, parser, load_manifest())

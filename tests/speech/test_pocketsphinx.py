@@ -10,26 +10,37 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from assistant.paths import FIXTURES_DIR
+from assistant.speech import pocketsphinx
+from assistant.speech.endpoint import EndpointerConfig
 from assistant.speech.evaluate import load_manifest, replay_manifest, summarize
 from assistant.speech.pocketsphinx import PocketSphinxRecognizer
+from assistant.speech.sources import file_utterances
 from assistant.speech.types import SAMPLE_RATE_HZ, Utterance
 
 FLOORS = {
-    "accuracy_clean": 0.58,
-    "accuracy_20db": 0.43,
-    "accuracy_10db": 0.27,
-    "accuracy_5db": 0.20,
+    "accuracy_tune_clean": 0.64,
+    "accuracy_tune_20db": 0.53,
+    "accuracy_tune_10db": 0.51,
+    "accuracy_tune_5db": 0.44,
+    "accuracy_heldout_clean": 0.47,
+    "accuracy_heldout_20db": 0.33,
+    "accuracy_heldout_10db": 0.40,
+    "accuracy_heldout_5db": 0.22,
+    "accuracy_natural_clean": 0.93,
+    "accuracy_natural_20db": 0.76,
+    "accuracy_natural_10db": 0.56,
+    "accuracy_natural_5db": 0.45,
 }
-"""Measured (both splits, 110 clips each): 0.627, 0.482, 0.318, 0.245; floors ~5 points under."""
-MAX_FALSE_ACCEPT_RATE = 0.08
-"""Measured 2/52 (3.8%) on non-command speech and noise (1/34 on the tuning split); target 3%."""
-MAX_WRONG_COMMAND_RATE = 0.09
-"""Measured 5.5% of command clips accepted as a different command."""
-
-
-@pytest.fixture(scope="module")
-def replayed(sphinx, parser):
-    return replay_manifest(sphinx, parser, load_manifest())
+"""Measured with the denoiser (55 clips per level for each espeak-ng split, 110 for the natural
+voices): tuning 0.691 / 0.582 / 0.564 / 0.491, held-out 0.527 / 0.382 / 0.455 / 0.273, natural
+0.973 / 0.818 / 0.618 / 0.500; floors ~5 points under."""
+MAX_FALSE_ACCEPT_RATE = 0.06
+"""Measured 3/88 (3.4%) on non-command speech and noise; target 3%."""
+MAX_WRONG_COMMAND_RATE = 0.08
+"""Measured 5.0% of command clips accepted as a different command."""
+DENOISE_GAIN_10DB = 0.08
+"""Natural voices at 10 dB: measured 0.464 without the denoiser, 0.618 with it."""
 
 
 @pytest.fixture(scope="module")
@@ -40,6 +51,22 @@ def figures(replayed):
 @pytest.mark.parametrize("level", sorted(FLOORS))
 def test_command_accuracy_per_noise_level(figures, level):
     assert figures[level] >= FLOORS[level], {k: round(v, 3) for k, v in figures.items()}
+
+
+def test_the_denoiser_wins_in_noise(sphinx, parser, figures):
+    noisy = [e for e in load_manifest() if e.get("split") == "natural" and e.get("snr_db") == 10]
+    off = EndpointerConfig(denoise=False)
+    plain = summarize(replay_manifest(sphinx, parser, noisy, config=off))
+    assert figures["accuracy_natural_10db"] >= plain["accuracy_natural_10db"] + DENOISE_GAIN_10DB
+
+
+def test_a_phrase_that_leaves_speech_unexplained_is_rejected(sphinx, monkeypatch):
+    # "please read me a story": the decoder's best phrase is "please <0.85 s of silence> do".
+    (utt,) = file_utterances(FIXTURES_DIR / "natnon-015-clean.flac")
+    rejected = sphinx.transcribe(utt)
+    assert rejected.reason == "out_of_grammar"
+    monkeypatch.setattr(pocketsphinx, "MAX_INNER_PAUSE_S", 10.0)
+    assert sphinx.transcribe(utt).text == "please do"
 
 
 def test_accuracy_falls_with_noise(figures):
