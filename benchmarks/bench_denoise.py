@@ -35,14 +35,10 @@ def _rtf_of_stream(samples, runs: int) -> float:
 def run(quick: bool = False) -> dict[str, object]:
     import numpy as np
 
-    from assistant import paths
     from assistant.language.parser import CommandParser
-    from assistant.speech.endpoint import EndpointerConfig
-    from assistant.speech.evaluate import load_manifest
-    from assistant.speech.hear import hear
+    from assistant.speech.evaluate import load_manifest, path_rtf_figures
     from assistant.speech.phrases import grammar_phrases
     from assistant.speech.pocketsphinx import PocketSphinxRecognizer
-    from assistant.speech.sources import file_utterances, read_audio
 
     rng = np.random.default_rng(0)
     seconds = 10 if quick else 30
@@ -57,16 +53,5 @@ def run(quick: bool = False) -> dict[str, object]:
     rec, parser = PocketSphinxRecognizer(grammar_phrases()), CommandParser()
     clips = [e for e in load_manifest() if e.get("split") == "natural" and e.get("snr_db") == 10]
     clips = clips[:: 6 if quick else 1]
-    for name, on in (("denoise", True), ("nodenoise", False)):
-        ratios = []
-        for e in clips:
-            path = paths.FIXTURES_DIR / e["file"]
-            audio_s = len(read_audio(path)) / 16_000
-            t0 = time.process_time()
-            for u in file_utterances(path, config=EndpointerConfig(denoise=on)):
-                hear(u, rec, parser)
-            ratios.append((time.process_time() - t0) / audio_s)
-        figures[f"path_10db_{name}_rtf_median"] = statistics.median(ratios)
-        figures[f"path_10db_{name}_rtf_p95"] = sorted(ratios)[int(0.95 * (len(ratios) - 1))]
-    figures["path_10db_clips"] = len(clips)
+    figures.update(path_rtf_figures(rec, parser, clips, "path_10db"))
     return figures

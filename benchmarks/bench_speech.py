@@ -96,29 +96,10 @@ def _vosk_ko() -> dict[str, object]:
 
 def _pipeline_rtf(rec, parser, entries, quick: bool) -> dict[str, float]:
     """CPU seconds per audio second of a whole clip's path, on this one thread."""
-    import statistics
-
-    from assistant import paths
-    from assistant.speech.endpoint import EndpointerConfig
-    from assistant.speech.hear import hear
-    from assistant.speech.sources import file_utterances, read_audio
+    from assistant.speech.evaluate import path_rtf_figures
 
     clips = [e for e in entries if e["category"] == "command" and e.get("snr_db") in (None, 10)]
-    clips = clips[:: 8 if quick else 2]
-    out: dict[str, float] = {}
-    for name, denoise in (("denoise", True), ("nodenoise", False)):
-        ratios = []
-        for e in clips:
-            path = paths.FIXTURES_DIR / e["file"]
-            seconds = len(read_audio(path)) / 16_000
-            t0 = time.process_time()
-            for u in file_utterances(path, config=EndpointerConfig(denoise=denoise)):
-                hear(u, rec, parser)
-            ratios.append((time.process_time() - t0) / seconds)
-        out[f"pipeline_{name}_rtf_median"] = statistics.median(ratios)
-        out[f"pipeline_{name}_rtf_p95"] = sorted(ratios)[int(0.95 * (len(ratios) - 1))]
-    out["pipeline_rtf_clips"] = len(clips)
-    return out
+    return path_rtf_figures(rec, parser, clips[:: 8 if quick else 2], "pipeline")
 
 
 def run(quick: bool = False) -> dict[str, object]:

@@ -87,6 +87,46 @@ def replay_manifest(
     return out
 
 
+def path_cpu_ratios(
+    recognizer: Recognizer,
+    parser: Parser,
+    entries: Iterable[dict[str, Any]],
+    *,
+    denoise: bool,
+    folder: Path = paths.FIXTURES_DIR,
+) -> list[float]:
+    """CPU seconds per audio second of each entry's whole path (denoiser, endpointer,
+    recognizer, parser) on this one thread: the real-time factor of the pipeline, per clip."""
+    import time
+
+    from assistant.speech.sources import read_audio
+
+    ratios = []
+    config = EndpointerConfig(denoise=denoise)
+    for e in entries:
+        path = folder / e["file"]
+        seconds = len(read_audio(path)) / 16_000
+        t0 = time.process_time()
+        for u in file_utterances(path, config=config):
+            hear(u, recognizer, parser)
+        ratios.append((time.process_time() - t0) / seconds)
+    return ratios
+
+
+def path_rtf_figures(
+    recognizer: Recognizer, parser: Parser, entries: list[dict[str, Any]], prefix: str
+) -> dict[str, float]:
+    """``path_cpu_ratios`` with and without the denoiser: ``{prefix}_denoise_rtf_median``,
+    ``..._p95``, ``{prefix}_nodenoise_rtf_median``, ``..._p95`` and ``{prefix}_clips``."""
+    out: dict[str, float] = {}
+    for name, on in (("denoise", True), ("nodenoise", False)):
+        ratios = sorted(path_cpu_ratios(recognizer, parser, entries, denoise=on))
+        out[f"{prefix}_{name}_rtf_median"] = statistics.median(ratios)
+        out[f"{prefix}_{name}_rtf_p95"] = ratios[int(0.95 * (len(ratios) - 1))]
+    out[f"{prefix}_clips"] = len(entries)
+    return out
+
+
 def _level(e: dict[str, Any]) -> str:
     return "clean" if e.get("snr_db") is None else f"{e['snr_db']}db"
 
