@@ -43,9 +43,10 @@ sample count, exactly as measured."""
 GATE_DBFS = -55.0
 """Noise floor (dB relative to full scale) from which RNNoise is on. A quiet room's floor is
 -60 to -75 dBFS, 30 dB or more under speech at a normal distance, and RNNoise has nothing to
-gain there; a fan, a hiss or a street is well above -55. Not tuned: chosen so that no clean
-fixture (digital silence around the speech) and every noisy one (20 dB SNR and worse) is
-denoised."""
+gain there; a fan, a hiss or a street is well above -55. Not tuned. On the fixtures, RNNoise is
+on throughout 691 of the 696 noisy clips (20 dB SNR and worse; the other five are babble, which
+has quiet gaps) and never on in 228 of the 256 clean ones; the other 28 start with speech at
+sample 0, or hold too little silence, for the floor to be known at once."""
 GATE_WINDOW_S = 3.0
 """Seconds of input over which the noise floor is estimated (as the endpointer's)."""
 GATE_FRAME = SAMPLE_RATE_HZ // 100
