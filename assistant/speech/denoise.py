@@ -20,12 +20,12 @@ import functools
 import importlib.util
 import logging
 import sys
-from collections import deque
 from pathlib import Path
 
 import numpy as np
 
 from assistant.errors import AudioUnavailable
+from assistant.speech.levels import NoiseFloor, frame_energy_db
 from assistant.speech.types import SAMPLE_RATE_HZ
 
 _LOGGER = logging.getLogger(__name__)
@@ -173,7 +173,7 @@ class Denoiser:
         self._lib = load_rnnoise()
         self._path: _RNNoisePath | None = None
         self._input = np.zeros(0, np.int16)
-        self._energies: deque[float] = deque(maxlen=int(GATE_WINDOW_S * 100))
+        self._floor = NoiseFloor(int(GATE_WINDOW_S * SAMPLE_RATE_HZ) // GATE_FRAME)
         self.frames_denoised = 0
         """10 ms frames that went through RNNoise so far (the rest went through unchanged)."""
 
@@ -184,8 +184,6 @@ class Denoiser:
 
     def process(self, samples: np.ndarray, *, last: bool = False) -> np.ndarray:
         """Take a chunk of 16 kHz int16 ``samples``; returns the int16 output ready so far."""
-        from assistant.speech.endpoint import frame_energy_db
-
         data = np.concatenate([self._input, np.asarray(samples, np.int16).ravel()])
         n = len(data) // GATE_FRAME
         frames = [data[i * GATE_FRAME : (i + 1) * GATE_FRAME] for i in range(n)]
@@ -195,8 +193,8 @@ class Denoiser:
             self._input = np.zeros(0, np.int16)
         out: list[np.ndarray] = []
         for frame in frames:
-            self._energies.append(frame_energy_db(frame))
-            if float(np.percentile(self._energies, 10)) >= self.gate_dbfs:
+            self._floor.add(frame_energy_db(frame))
+            if self._floor.level >= self.gate_dbfs:
                 if self._path is None:
                     self._path = _RNNoisePath(self._lib, self.residual)
                 out.append(self._path.process(frame))
@@ -222,17 +220,34 @@ class Denoiser:
         """Free RNNoise's state (also done when the object is collected)."""
         self._stop()
 
+    def whole(self, samples: np.ndarray) -> np.ndarray:
+        """Run a whole signal through and end the stream; the output has the input's length."""
+        try:
+            out = np.concatenate([self.process(samples), self.flush()])
+        finally:
+            self.close()
+        if len(out) < len(samples):
+            out = np.concatenate([out, np.zeros(len(samples) - len(out), np.int16)])
+        return out[: len(samples)]
+
 
 def denoise(samples: np.ndarray, **kwargs: float) -> np.ndarray:
-    """Denoise a whole 16 kHz int16 signal; the output has the input's length."""
-    d = Denoiser(**kwargs)
+    """Denoise a whole 16 kHz int16 signal; the output has the input's length.
+
+    Raises:
+        AudioUnavailable: RNNoise cannot be loaded.
+    """
+    return Denoiser(**kwargs).whole(samples)
+
+
+def open_denoiser() -> Denoiser | None:
+    """A ``Denoiser``, or None with one warning when RNNoise cannot be loaded: the speech path
+    then carries on without noise suppression rather than not at all."""
     try:
-        out = np.concatenate([d.process(samples), d.flush()])
-    finally:
-        d.close()
-    if len(out) < len(samples):
-        out = np.concatenate([out, np.zeros(len(samples) - len(out), np.int16)])
-    return out[: len(samples)]
+        return Denoiser()
+    except AudioUnavailable as e:
+        _LOGGER.warning("no noise suppression: %s", e)
+        return None
 
 
 def available() -> str | None:

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from assistant.speech.levels import NoiseFloor, frame_energy_db
 from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock, Source, Utterance
 
 _LOGGER = logging.getLogger(__name__)
@@ -77,12 +78,6 @@ def _frames(ms: float) -> int:
     return max(1, round(ms / FRAME_MS))
 
 
-def frame_energy_db(frame: np.ndarray) -> float:
-    """Mean power of an int16 frame in dB relative to full scale (silence is -100)."""
-    power = float(np.mean(frame.astype(np.float64) ** 2)) / (32768.0**2)
-    return 10.0 * np.log10(max(power, 1e-10))
-
-
 class Endpointer:
     """Turns blocks into utterances; feed it blocks, collect what ``feed`` returns.
 
@@ -112,7 +107,7 @@ class Endpointer:
         self._t = 0.0
         """Seconds of stream consumed into frames so far."""
         cfg = self.config
-        self._history: deque[float] = deque(maxlen=_frames(cfg.floor_window_s * 1000))
+        self._floor = NoiseFloor(_frames(cfg.floor_window_s * 1000), min_frames=3)
         self._window: deque[bool] = deque(maxlen=_frames(cfg.start_window_ms))
         self._ring: deque[np.ndarray] = deque(
             maxlen=_frames(cfg.pre_roll_ms) + _frames(cfg.start_window_ms)
@@ -124,13 +119,9 @@ class Endpointer:
         self._pressed = False
         self._denoiser = None
         if cfg.denoise:
-            from assistant.errors import AudioUnavailable
-            from assistant.speech.denoise import Denoiser
+            from assistant.speech.denoise import open_denoiser
 
-            try:
-                self._denoiser = Denoiser()
-            except AudioUnavailable as e:
-                _LOGGER.warning("no noise suppression: %s", e)
+            self._denoiser = open_denoiser()
 
     @property
     def denoising(self) -> bool:
@@ -193,8 +184,8 @@ class Endpointer:
     # ---- internals -----------------------------------------------------------------------
     def _is_voiced(self, frame: np.ndarray) -> bool:
         energy = frame_energy_db(frame)
-        floor = float(np.percentile(self._history, 10)) if len(self._history) >= 3 else -100.0
-        self._history.append(energy)
+        floor = self._floor.level
+        self._floor.add(energy)
         if energy < -70.0:  # digital silence or near it: never speech
             return False
         return self._vad.is_speech(frame.tobytes(), SAMPLE_RATE_HZ) and (

@@ -128,7 +128,10 @@ def file_utterances(
         import time
 
         if (config or EndpointerConfig()).denoise:
-            samples = _denoised(samples)
+            from assistant.speech.denoise import open_denoiser
+
+            denoiser = open_denoiser()
+            samples = denoiser.whole(samples) if denoiser is not None else samples
 
         utt = Utterance(
             samples=samples,
@@ -140,18 +143,6 @@ def file_utterances(
         )
         return iter([utt])
     return endpoint_blocks(blocks_of(samples), source="file", path=str(path), config=config)
-
-
-def _denoised(samples: np.ndarray) -> np.ndarray:
-    """``samples`` through RNNoise, or unchanged (with a warning) when it cannot be loaded."""
-    from assistant.errors import AudioUnavailable
-    from assistant.speech.denoise import denoise
-
-    try:
-        return denoise(samples)
-    except AudioUnavailable as e:
-        _LOGGER.warning("no noise suppression: %s", e)
-        return samples
 
 
 def pcm_blocks(

@@ -1,0 +1,45 @@
+"""Frame energies and the running noise floor, shared by the endpointer and the denoiser.
+
+Both ask the same question of the stream, "how loud is it when nobody speaks?", and answer it
+the same way: the 10th percentile of the frame energies over the last few seconds, which
+follows a fan switched on or off but not the speech over it.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+
+import numpy as np
+
+SILENCE_DB = -100.0
+"""What ``frame_energy_db`` gives digital silence, and the floor before there is history."""
+
+
+def frame_energy_db(frame: np.ndarray) -> float:
+    """Mean power of an int16 frame in dB relative to full scale (silence is -100)."""
+    power = float(np.mean(frame.astype(np.float64) ** 2)) / (32768.0**2)
+    return 10.0 * np.log10(max(power, 1e-10))
+
+
+class NoiseFloor:
+    """The 10th percentile of the energies of the last ``frames`` frames.
+
+    Args:
+        frames: how many frames of history (the window's length over the frame length).
+        min_frames: below this many, ``level`` is ``SILENCE_DB`` (too little to tell).
+    """
+
+    def __init__(self, frames: int, *, min_frames: int = 1) -> None:
+        self._energies: deque[float] = deque(maxlen=frames)
+        self._min_frames = min_frames
+
+    def add(self, energy_db: float) -> None:
+        """Record one frame's energy."""
+        self._energies.append(energy_db)
+
+    @property
+    def level(self) -> float:
+        """The floor in dBFS, from the frames recorded so far."""
+        if len(self._energies) < self._min_frames:
+            return SILENCE_DB
+        return float(np.percentile(self._energies, 10))
