@@ -123,6 +123,14 @@ an utterance after ``end_silence_ms`` (500 ms) of unvoiced audio, so a longer "p
 is voiced audio the phrase does not explain: "please read me a story" heard as "please
 <sil 0.85 s> do". Measured: no correctly recognized command has one over 0.28 s (natural
 voices; 0 on espeak-ng), so this rejects only what the phrase leaves unexplained."""
+WARM_FRONT_END = True
+"""Run a whole utterance through the front end once before decoding it. PocketSphinx's noise
+removal tracks the background from the frames it has seen; started fresh at each utterance (so
+that results do not depend on what was decoded before), it begins knowing nothing. Tuning
+voices, all levels, clean / 20 / 10 / 5 dB: 65.5 / 58.2 / 52.7 / 50.9% fresh, 67.3 / 58.2 /
+54.5 / 50.9% warmed (three warm passes: the same but 5 dB 52.7%); carrying the estimate over
+from whatever clip came before, as before this was found: 70.9 / 58.2 / 56.4 / 50.9%, a gain
+that depends on the order the clips are decoded in. Costs one feature pass (no search)."""
 FRAMES_PER_S = 100
 """PocketSphinx's feature frame rate (``frate``)."""
 NOISE_FLOOR_DBFS = -50.0
@@ -319,7 +327,6 @@ class PocketSphinxRecognizer:
         self._cpu_s = 0.0
         self._audio_s = 0.0
         self._started = False
-        self._full_utt = False
         self._rng = np.random.default_rng(0)
 
     # ---- streaming -------------------------------------------------------------------------
@@ -327,6 +334,11 @@ class PocketSphinxRecognizer:
         """Start a new utterance (ending one left open)."""
         if self._started:
             self._decoder.end_utt()
+        # A fresh front end: PocketSphinx's noise removal (``remove_noise``, which the model's
+        # feat.params turn on) otherwise carries its noise estimate from one utterance into
+        # the next, and a clip's result depended on what had been decoded before it
+        # (docs/speech.md, "Decoder settings"). 0.1-0.2 ms.
+        self._decoder.reinit_feat()
         self._decoder.start_utt()
         self._rng = np.random.default_rng(0)  # the same audio always gets the same floor
         self._started = True
@@ -340,13 +352,15 @@ class PocketSphinxRecognizer:
         if not self._started:
             self.reset()
         t0 = time.process_time()
-        floor = self._rng.standard_normal(len(block.samples)) * (
-            32768 * 10 ** (NOISE_FLOOR_DBFS / 20)
-        )
-        samples = np.clip(block.samples.astype(np.float64) + floor, -32768, 32767)
-        self._decoder.process_raw(samples.astype("<i2").tobytes(), False, self._full_utt)
+        self._decoder.process_raw(self._with_floor(block.samples), False, False)
         self._cpu_s += time.process_time() - t0
         self._audio_s += len(block.samples) / SAMPLE_RATE_HZ
+
+    def _with_floor(self, samples: np.ndarray) -> bytes:
+        """``samples`` plus the seeded floor (``NOISE_FLOOR_DBFS``), as the decoder's bytes."""
+        floor = self._rng.standard_normal(len(samples)) * (32768 * 10 ** (NOISE_FLOOR_DBFS / 20))
+        mixed = np.clip(samples.astype(np.float64) + floor, -32768, 32767)
+        return mixed.astype("<i2").tobytes()
 
     def result(self, *, end_of_speech_at: float | None = None) -> Transcript:
         """Finish the utterance and return its transcript."""
@@ -362,13 +376,22 @@ class PocketSphinxRecognizer:
         return dataclasses.replace(transcript, latency_ms=latency, rtf=rtf)
 
     def transcribe(self, utterance: Utterance) -> Transcript:
-        """Decode a whole utterance in one pass (cepstral mean from the whole utterance)."""
+        """Decode a whole utterance (cepstral mean from the whole utterance).
+
+        The front end first hears the utterance once without searching, so that its noise
+        removal starts the real pass with this utterance's background rather than none
+        (``WARM_FRONT_END``): the same audio always decodes the same, whatever came before.
+        """
         self.reset()
-        self._full_utt = True
-        try:
-            self.accept(AudioBlock(utterance.samples, SAMPLE_RATE_HZ, utterance.start_s))
-        finally:
-            self._full_utt = False
+        t0 = time.process_time()
+        audio = self._with_floor(utterance.samples)
+        if WARM_FRONT_END:
+            self._decoder.process_raw(audio, True, True)  # features only, no search
+            self._decoder.end_utt()
+            self._decoder.start_utt()
+        self._decoder.process_raw(audio, False, True)
+        self._cpu_s += time.process_time() - t0
+        self._audio_s += utterance.duration_s
         return self.result(end_of_speech_at=utterance.end_of_speech_at or None)
 
     # ---- internals -------------------------------------------------------------------------
