@@ -148,6 +148,27 @@ def test_speaking_from_a_file_moves_the_arm_as_typing_would(tmp_path):
         )
 
 
+def test_a_command_lost_in_noise_says_the_room_is_noisy_and_moves_nothing(tmp_path):
+    """Speech in heavy noise is rejected with the reason a user can act on, and logged with
+    its speech-over-background figure; the clean command after it still goes through."""
+    fixtures = Path(__file__).parent.parent / "recordings" / "fixtures"
+    clips = [fixtures / "non-005-white-5db.flac", fixtures / "cmd-011-tune-clean.flac"]
+    wav = _concatenate(tmp_path / "noisy-then-clean.wav", clips)
+    out = run(
+        "run", "--speech", str(wav), "--engine", "pocketsphinx", "--object", "spoon",
+        "--fast", "--learner", "off", "--sessions-dir", str(tmp_path),
+        "--users-dir", str(tmp_path / "users"),
+    )  # fmt: skip
+    assert out.returncode == 0 and "Traceback" not in out.stderr, out.stderr
+    assert "I didn't catch that." in out.stdout and "It's noisy here" in out.stdout
+    assert "Done: move down." in out.stdout
+    (log,) = (tmp_path / "guest").glob("*.jsonl")
+    events = [json.loads(line) for line in log.read_text().splitlines()]
+    first = next(e for e in events if e["type"] == "utterance")
+    assert first["parse"]["kind"] == "rejected" and first["snr_db"] < 12.0
+    assert [e["primitive"] for e in events if e["type"] == "command"] == ["D"]
+
+
 def _manifest_text(folder: Path, clip: Path) -> str:
     manifest = json.loads((folder / "manifest.json").read_text())
     (entry,) = [f for f in manifest["files"] if f["file"] == clip.name]

@@ -66,6 +66,29 @@ TEACH_REFUSALS: dict[str, str] = {
     "teach_meaning_unknown": "I can't learn that: the meaning is not a command I know.",
 }
 
+NOISY_SNR_DB = 15.0
+"""Below this speech-over-background figure (``Utterance.snr_db``) a speech rejection says the
+room is the likely cause. Measured on the fixtures' utterances (docs/speech.md, "Noise hint"):
+under it are 0% of the clean ones, 7% of those mixed at 20 dB SNR, 72% at 10 dB and all but
+one at 5 dB, the levels where most commands are lost."""
+
+
+def noise_hint(snr_db: float | None) -> str | None:
+    """What to tell a user whose speech was barely above the background, or None.
+
+    >>> noise_hint(9.4).split(". ")[0]
+    "It's noisy here: your voice was only 9 dB above the background"
+    >>> noise_hint(30.0) is None
+    True
+    """
+    if snr_db is None or snr_db >= NOISY_SNR_DB:
+        return None
+    return (
+        f"It's noisy here: your voice was only {max(snr_db, 0.0):.0f} dB above the background. "
+        "Speak closer to the microphone, or make it quieter."
+    )
+
+
 HELP = (
     "Say or type a move: move left/right/forward/back/up/down, rotate left/right, tilt up/down, "
     "open or close the gripper. Add how much: 'a little', 'more', 'a lot', or a distance "

@@ -6,7 +6,8 @@ Event types (DESIGN.md, "Sessions"):
   ``simulated`` (bool), ``seed`` (or null), ``started_at`` (ISO time or null for simulated runs).
 - ``utterance``: ``source`` (typed | microphone | file | simulated), ``text``, ``audio`` (path or
   null), ``engine``, ``nbest`` (list of ``{"text", "confidence"}``), ``confidence``,
-  ``latency_ms``, ``parse`` (a ``ParseResult.to_dict()``).
+  ``latency_ms``, ``snr_db`` (speech over the background in dB, or null; spoken input only),
+  ``parse`` (a ``ParseResult.to_dict()``).
 - ``command``: ``index`` (0-based within the session), ``primitive``, ``magnitude``, ``factor``,
   ``distance_m``, ``phrase`` (what was said), ``ok``, ``reason``, ``pose_before``,
   ``pose_after``, ``stage`` (R/T/G/M or null), ``prediction`` (what the learner showed, or null).

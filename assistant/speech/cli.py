@@ -63,6 +63,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _replay(args: argparse.Namespace) -> int:
+    from assistant.dialogue.prompts import noise_hint
     from assistant.language.parser import CommandParser
     from assistant.speech.engines import make_recognizer
     from assistant.speech.phrases import user_phrases
@@ -104,7 +105,8 @@ def _replay(args: argparse.Namespace) -> int:
                     print(json.dumps(record, ensure_ascii=False))
                 else:
                     print(describe(result))
-                    for line in lines:
+                    hint = noise_hint(record["snr_db"]) if record["kind"] == "rejected" else None
+                    for line in lines + ([hint] if hint else []):
                         print(f"    {line}")
                 sys.stdout.flush()
                 if assistant is not None and assistant.done:

@@ -26,13 +26,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from assistant.speech.levels import NoiseFloor, frame_energy_db
+from assistant.speech.levels import SILENCE_DB, NoiseFloor, frame_energy_db
 from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock, Source, Utterance
 
 _LOGGER = logging.getLogger(__name__)
 
 FRAME_MS = 30
 FRAME_SAMPLES = SAMPLE_RATE_HZ * FRAME_MS // 1000
+SPEECH_LEVEL_PERCENTILE = 90
+"""An utterance's speech level is this percentile of its frame energies: the loud part of
+whatever it holds, however much silence or pause surrounds the words (``Utterance.snr_db``)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -117,6 +120,8 @@ class Endpointer:
         self._voiced = 0
         self._silent_run = 0
         self._pressed = False
+        self._open_floor_db = SILENCE_DB
+        """The input's noise floor when the utterance opened: the background before the words."""
         self._denoiser = None
         if cfg.denoise:
             from assistant.speech.denoise import open_denoiser
@@ -225,6 +230,26 @@ class Endpointer:
         self._window.clear()
         self._voiced = 0
         self._silent_run = 0
+        self._open_floor_db = self._input_floor_db()
+
+    def _snr_db(self, samples: np.ndarray) -> float | None:
+        """The utterance's speech level over the input's noise floor (None: no floor known).
+
+        The floor is the input's, before noise suppression, so the figure says how noisy the
+        room is, not how well RNNoise cleaned it; and it is the lower of the floor when the
+        utterance opened and when it closed, so speech from the first sample of a stream (no
+        background heard yet) is not taken for the background."""
+        n = len(samples) // FRAME_SAMPLES
+        floor = min(self._open_floor_db, self._input_floor_db())
+        if n == 0 or floor <= SILENCE_DB:
+            return None
+        energies = [
+            frame_energy_db(samples[i * FRAME_SAMPLES : (i + 1) * FRAME_SAMPLES]) for i in range(n)
+        ]
+        return float(np.percentile(energies, SPEECH_LEVEL_PERCENTILE)) - floor
+
+    def _input_floor_db(self) -> float:
+        return self._denoiser.noise_floor_db if self._denoiser is not None else self._floor.level
 
     def _drop(self) -> list[Utterance]:
         _LOGGER.debug("dropped %d voiced frames as too short to be speech", self._voiced)
@@ -243,6 +268,7 @@ class Endpointer:
             source=self._source,
             path=self._path,
             end_of_speech_at=self._clock(),
+            snr_db=self._snr_db(samples),
         )
         _LOGGER.debug("utterance %.2f..%.2f s", utt.start_s, utt.end_s)
         return [utt]

@@ -64,6 +64,9 @@ class ReplayResult:
             "start_s": round(h.utterance.start_s, 3) if h else None,
             "end_s": round(h.utterance.end_s, 3) if h else None,
             "rtf": round(h.transcript.rtf, 4) if h else None,
+            "snr_db": (
+                round(h.utterance.snr_db, 1) if h and h.utterance.snr_db is not None else None
+            ),
             "error": self.error,
         }
 
@@ -114,7 +117,8 @@ def describe(result: ReplayResult) -> str:
         what = f"meta {d['meta']}"
     else:
         what = f"rejected ({d['reason']})"
+    snr = "" if d["snr_db"] is None else f", {d['snr_db']:.0f} dB over the background"
     return (
         f"{head}: heard {d['heard']!r} conf {d['confidence']:.2f} -> {what}  "
-        f"[{d['latency_ms']:.0f} ms, rtf {d['rtf']:.3f}; n-best: {nbest}]"
+        f"[{d['latency_ms']:.0f} ms, rtf {d['rtf']:.3f}{snr}; n-best: {nbest}]"
     )

@@ -54,6 +54,10 @@ class Utterance:
     """The file it came from (for ``file``), else None; a saved copy may be set by the caller."""
     end_of_speech_at: float = 0.0
     """``time.monotonic()`` when the endpointer closed the utterance: the latency clock's zero."""
+    snr_db: float | None = None
+    """How far the speech stood above the background, in dB: the loudest tenth of the
+    utterance's 30 ms frames over the noise floor of the *input* (before noise suppression).
+    None when there was no background to measure (digital silence, or too little audio)."""
 
     @property
     def duration_s(self) -> float:
@@ -122,6 +126,7 @@ class Heard:
             "nbest": [h.to_dict() for h in self.transcript.nbest],
             "confidence": round(self.transcript.confidence, 4),
             "latency_ms": round(self.latency_ms, 2),
+            "snr_db": None if self.utterance.snr_db is None else round(self.utterance.snr_db, 1),
             "parse": self.parse.to_dict(),
         }
 

@@ -105,6 +105,7 @@ def speech_conversation(
         console: where to print what was heard.
         audio_dir: when set, each utterance is saved there as a WAV and logged with its path.
     """
+    from assistant.dialogue.prompts import noise_hint
     from assistant.speech.hear import hear
 
     def heard_stream() -> Iterator[Any]:
@@ -117,6 +118,9 @@ def speech_conversation(
                 f'heard: "{shown}" ({heard.transcript.confidence:.2f}, {heard.latency_ms:.0f} ms)',
                 style="dim",
             )
+            hint = noise_hint(heard.utterance.snr_db) if heard.parse.kind == "rejected" else None
+            if hint:
+                console.print(hint, style="yellow")
             yield heard
 
     return Conversation(

@@ -139,3 +139,31 @@ def test_blocks_of_any_size_give_the_same_utterances():
 def test_config_is_validated(kwargs, match):
     with pytest.raises(ValueError, match=match):
         EndpointerConfig(**kwargs)
+
+
+def _estimates(entries, **cfg) -> list[float]:
+    out = []
+    for e in entries:
+        out += [u.snr_db for u in _utts(e["file"].removesuffix(".flac"), **cfg)]
+    return out
+
+
+def test_the_snr_estimate_follows_the_mixed_in_noise_level():
+    """``Utterance.snr_db`` (loudest tenth of the utterance over the input's noise floor) rises
+    about as the fixtures' mixing SNR does, with or without RNNoise in front."""
+    from assistant.speech.evaluate import load_manifest
+
+    pink = [e for e in load_manifest() if e.get("split") == "natural" and e.get("noise") == "pink"
+            and e["category"] == "command"]  # fmt: skip
+    by_level = {snr: [e for e in pink if e["snr_db"] == snr][:6] for snr in (5, 10, 20)}
+    median = {snr: float(np.median(_estimates(es))) for snr, es in by_level.items()}
+    assert median[5] < median[10] < median[20]
+    assert 6.0 < median[20] - median[10] < 14.0
+    assert 8.0 < median[10] < 20.0
+    raw = float(np.median(_estimates(by_level[10], denoise=False)))
+    assert raw == pytest.approx(median[10], abs=2.0), "the floor is the input's, not RNNoise's"
+
+
+def test_no_snr_estimate_without_a_background():
+    (utt,) = _utts("vad-long-silence")  # digital silence around the command
+    assert utt.snr_db is None

@@ -90,3 +90,19 @@ def test_replay_raw_pcm_from_stdin(monkeypatch, capsys):
     (line,) = [json.loads(x) for x in capsys.readouterr().out.splitlines()]
     assert line["file"] == "-" and line["kind"] == "command"
     assert line["commands"][0]["primitive"] == "L"
+
+
+def test_replay_says_when_the_room_is_too_noisy(capsys):
+    """A rejection in heavy noise says why (the voice barely above the background); a clean
+    command gets no such hint, and its JSON line has no noise figure to report."""
+    noisy = str(FIXTURES_DIR / "non-005-white-5db.flac")  # a sentence in white noise at 5 dB
+    clean = str(FIXTURES_DIR / "cmd-011-tune-clean.flac")  # "move down a little", no noise
+    assert main(["replay", "--engine", "pocketsphinx", noisy, clean]) == 0
+    out = capsys.readouterr().out
+    noisy_part, clean_part = out.split("cmd-011-tune-clean.flac")
+    assert "rejected" in noisy_part and "It's noisy here" in noisy_part
+    assert "D/" in clean_part and "noisy" not in clean_part
+    assert main(["replay", "--json", "--engine", "pocketsphinx", noisy, clean]) == 0
+    lines = [json.loads(x) for x in capsys.readouterr().out.splitlines()]
+    assert 2.0 < lines[0]["snr_db"] < 12.0  # mixed at 5 dB SNR
+    assert lines[-1]["snr_db"] is None  # digital silence around it: no background to measure
