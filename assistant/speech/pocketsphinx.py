@@ -116,21 +116,21 @@ and short-word insertions breaking a phrase (grammar only, clean: 83.6% -> 89.1%
 wrong commands, at +4% CPU; 16 gained nothing more at +28%. No dither: the seeded floor
 (``NOISE_FLOOR_DBFS``) does its job, and the decoder's own dither generator runs on across
 utterances, so a clip's result depended on what was decoded before it. No effect measured:
-silprob, fillprob, remove_noise, remove_dc, cmn batch/varnorm, cmninit."""
+silprob, fillprob, remove_dc. (remove_noise, cmn, varnorm and agc cannot be set here: the
+model's feat.params override them; docs/speech.md.)"""
 MAX_INNER_PAUSE_S = 0.5
 """Longest silence or noise the decoder may put between a phrase's words. The endpointer closes
 an utterance after ``end_silence_ms`` (500 ms) of unvoiced audio, so a longer "pause" inside one
 is voiced audio the phrase does not explain: "please read me a story" heard as "please
 <sil 0.85 s> do". Measured: no correctly recognized command has one over 0.28 s (natural
 voices; 0 on espeak-ng), so this rejects only what the phrase leaves unexplained."""
-WARM_FRONT_END = True
-"""Run a whole utterance through the front end once before decoding it. PocketSphinx's noise
-removal tracks the background from the frames it has seen; started fresh at each utterance (so
-that results do not depend on what was decoded before), it begins knowing nothing. Tuning
-voices, all levels, clean / 20 / 10 / 5 dB: 65.5 / 58.2 / 52.7 / 50.9% fresh, 67.3 / 58.2 /
-54.5 / 50.9% warmed (three warm passes: the same but 5 dB 52.7%); carrying the estimate over
-from whatever clip came before, as before this was found: 70.9 / 58.2 / 56.4 / 50.9%, a gain
-that depends on the order the clips are decoded in. Costs one feature pass (no search)."""
+WARM_SEARCH = "warm"
+WARM_FSG = (
+    "FSG_BEGIN warm\nNUM_STATES 2\nSTART_STATE 0\nFINAL_STATE 1\nTRANSITION 0 1 1 a\nFSG_END\n"
+)
+"""A one-word grammar for the front end's warm-up pass: PocketSphinx searches whatever it has
+heard when an utterance ends, and this search costs ~8 ms per second of audio where the
+phrases' costs ~65 (a features-only pass still searches the phrases at ``end_utt``)."""
 FRAMES_PER_S = 100
 """PocketSphinx's feature frame rate (``frate``)."""
 NOISE_FLOOR_DBFS = -50.0
@@ -323,6 +323,10 @@ class PocketSphinxRecognizer:
                 kws = Path(tmp) / "phrases.kws"
                 kws.write_text("".join(f"{p} /{kws_threshold:g}/\n" for p in kept))
                 self._decoder.add_kws("commands", str(kws))
+        with tempfile.TemporaryDirectory() as tmp:
+            warm = Path(tmp) / "warm.fsg"
+            warm.write_text(WARM_FSG)
+            self._decoder.add_fsg(WARM_SEARCH, self._decoder.read_fsg(str(warm)))
         self._decoder.activate_search("commands")
         self._cpu_s = 0.0
         self._audio_s = 0.0
@@ -330,15 +334,25 @@ class PocketSphinxRecognizer:
         self._rng = np.random.default_rng(0)
 
     # ---- streaming -------------------------------------------------------------------------
-    def reset(self) -> None:
-        """Start a new utterance (ending one left open)."""
+    def reset(self, *, warm: bytes | None = None) -> None:
+        """Start a new utterance (ending one left open), with a fresh front end.
+
+        PocketSphinx's noise removal (``remove_noise``, which the model's feat.params turn on)
+        would otherwise carry its noise estimate from one utterance into the next, and a
+        clip's result depended on what had been decoded before it (docs/speech.md, "Decoder
+        settings"); ``reinit_feat`` costs 0.1-0.2 ms. ``warm``: audio the front end hears first
+        (through the one-word ``WARM_FSG``, which costs next to nothing to search), so that the
+        noise removal starts the real pass knowing this background (``transcribe``).
+        """
         if self._started:
             self._decoder.end_utt()
-        # A fresh front end: PocketSphinx's noise removal (``remove_noise``, which the model's
-        # feat.params turn on) otherwise carries its noise estimate from one utterance into
-        # the next, and a clip's result depended on what had been decoded before it
-        # (docs/speech.md, "Decoder settings"). 0.1-0.2 ms.
         self._decoder.reinit_feat()
+        if warm is not None:
+            self._decoder.activate_search(WARM_SEARCH)
+            self._decoder.start_utt()
+            self._decoder.process_raw(warm, False, True)
+            self._decoder.end_utt()
+            self._decoder.activate_search("commands")
         self._decoder.start_utt()
         self._rng = np.random.default_rng(0)  # the same audio always gets the same floor
         self._started = True
@@ -378,17 +392,15 @@ class PocketSphinxRecognizer:
     def transcribe(self, utterance: Utterance) -> Transcript:
         """Decode a whole utterance (cepstral mean from the whole utterance).
 
-        The front end first hears the utterance once without searching, so that its noise
-        removal starts the real pass with this utterance's background rather than none
-        (``WARM_FRONT_END``): the same audio always decodes the same, whatever came before.
+        The front end hears the utterance once before the real pass (``reset(warm=...)``), so
+        its noise removal starts from this utterance's background: measured better than a cold
+        start on the tuning voices (docs/speech.md). The same audio always decodes the same,
+        whatever was decoded before.
         """
-        self.reset()
         t0 = time.process_time()
+        self._rng = np.random.default_rng(0)
         audio = self._with_floor(utterance.samples)
-        if WARM_FRONT_END:
-            self._decoder.process_raw(audio, True, True)  # features only, no search
-            self._decoder.end_utt()
-            self._decoder.start_utt()
+        self.reset(warm=audio)
         self._decoder.process_raw(audio, False, True)
         self._cpu_s += time.process_time() - t0
         self._audio_s += utterance.duration_s

@@ -19,28 +19,28 @@ from assistant.speech.sources import file_utterances
 from assistant.speech.types import SAMPLE_RATE_HZ, Utterance
 
 FLOORS = {
-    "accuracy_tune_clean": 0.64,
+    "accuracy_tune_clean": 0.62,
     "accuracy_tune_20db": 0.53,
-    "accuracy_tune_10db": 0.51,
-    "accuracy_tune_5db": 0.44,
-    "accuracy_heldout_clean": 0.47,
-    "accuracy_heldout_20db": 0.33,
-    "accuracy_heldout_10db": 0.40,
-    "accuracy_heldout_5db": 0.22,
+    "accuracy_tune_10db": 0.49,
+    "accuracy_tune_5db": 0.45,
+    "accuracy_heldout_clean": 0.49,
+    "accuracy_heldout_20db": 0.31,
+    "accuracy_heldout_10db": 0.42,
+    "accuracy_heldout_5db": 0.20,
     "accuracy_natural_clean": 0.93,
     "accuracy_natural_20db": 0.76,
-    "accuracy_natural_10db": 0.56,
-    "accuracy_natural_5db": 0.45,
+    "accuracy_natural_10db": 0.57,
+    "accuracy_natural_5db": 0.40,
 }
 """Measured with the denoiser (55 clips per level for each espeak-ng split, 110 for the natural
-voices): tuning 0.691 / 0.582 / 0.564 / 0.491, held-out 0.527 / 0.382 / 0.455 / 0.273, natural
-0.973 / 0.818 / 0.618 / 0.500; floors ~5 points under."""
+voices): tuning 0.673 / 0.582 / 0.545 / 0.509, held-out 0.545 / 0.364 / 0.473 / 0.255, natural
+0.973 / 0.818 / 0.627 / 0.455; floors ~5 points under."""
 MAX_FALSE_ACCEPT_RATE = 0.06
 """Measured 3/88 (3.4%) on non-command speech and noise; target 3%."""
 MAX_WRONG_COMMAND_RATE = 0.08
-"""Measured 5.0% of command clips accepted as a different command."""
+"""Measured 4.1% of command clips accepted as a different command."""
 DENOISE_GAIN_10DB = 0.08
-"""Natural voices at 10 dB: measured 0.464 without the denoiser, 0.618 with it."""
+"""Natural voices at 10 dB: measured 0.491 without the denoiser, 0.627 with it."""
 
 
 @pytest.fixture(scope="module")
@@ -141,3 +141,18 @@ def test_keyphrase_mode_decodes(phrases, replayed):
     t = rec.transcribe(clip.heard[0].utterance)
     assert t.engine == "pocketsphinx-kws"
     assert t.text == "" or t.text in rec.phrases
+
+
+def test_a_clip_decodes_the_same_whatever_was_decoded_before_it(phrases):
+    """The front end starts fresh at each utterance (``reset``): before, PocketSphinx's noise
+    removal carried its estimate over, and this pink-noise clip was heard as "bring it left"
+    after the white-noise clip and rejected on its own."""
+    target = list(file_utterances(FIXTURES_DIR / "nat-017-1-pink-10db.flac"))
+    before = list(file_utterances(FIXTURES_DIR / "nat-016-1-white-10db.flac"))
+    alone = PocketSphinxRecognizer(phrases)
+    after = PocketSphinxRecognizer(phrases)
+    for u in before:
+        after.transcribe(u)
+    for u in target:
+        a, b = alone.transcribe(u), after.transcribe(u)
+        assert (a.text, a.reason) == (b.text, b.reason)
