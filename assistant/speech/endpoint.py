@@ -14,6 +14,9 @@ Continuous mode (the parameters, all in ``EndpointerConfig``):
 
 Push-to-talk mode: ``press()`` opens and ``release()`` closes an utterance; everything between
 (plus the pre-roll) is the utterance, voiced or not, up to ``max_utterance_s``.
+
+Each utterance also says how far its speech stood above the room's background
+(``Utterance.snr_db``), so that a command lost to noise can be told so.
 """
 
 from __future__ import annotations
