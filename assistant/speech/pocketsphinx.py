@@ -306,6 +306,13 @@ class PocketSphinxRecognizer:
         self.phrases: frozenset[str] = frozenset(kept)
         self.missing_words: frozenset[str] = frozenset(missing)
         with tempfile.TemporaryDirectory() as tmp:
+
+            def add_fsg(name: str, text: str) -> None:
+                path = Path(tmp) / f"{name}.fsg"
+                path.write_text(text)
+                self._decoder.add_fsg(name, self._decoder.read_fsg(str(path)))
+
+            add_fsg(WARM_SEARCH, WARM_FSG)
             if mode == "fsg":
                 text = (
                     to_fsg(kept)
@@ -316,17 +323,11 @@ class PocketSphinxRecognizer:
                     for p in PHONES:
                         self._decoder.add_word(f"{GARBAGE_PREFIX}{p.lower()}", p, False)
                     text = garbage_fsg(text, loop=garbage_phone_prob)
-                fsg = Path(tmp) / "phrases.fsg"
-                fsg.write_text(text)
-                self._decoder.add_fsg("commands", self._decoder.read_fsg(str(fsg)))
+                add_fsg("commands", text)
             else:
                 kws = Path(tmp) / "phrases.kws"
                 kws.write_text("".join(f"{p} /{kws_threshold:g}/\n" for p in kept))
                 self._decoder.add_kws("commands", str(kws))
-        with tempfile.TemporaryDirectory() as tmp:
-            warm = Path(tmp) / "warm.fsg"
-            warm.write_text(WARM_FSG)
-            self._decoder.add_fsg(WARM_SEARCH, self._decoder.read_fsg(str(warm)))
         self._decoder.activate_search("commands")
         self._cpu_s = 0.0
         self._audio_s = 0.0
@@ -370,9 +371,11 @@ class PocketSphinxRecognizer:
         self._cpu_s += time.process_time() - t0
         self._audio_s += len(block.samples) / SAMPLE_RATE_HZ
 
-    def _with_floor(self, samples: np.ndarray) -> bytes:
-        """``samples`` plus the seeded floor (``NOISE_FLOOR_DBFS``), as the decoder's bytes."""
-        floor = self._rng.standard_normal(len(samples)) * (32768 * 10 ** (NOISE_FLOOR_DBFS / 20))
+    def _with_floor(self, samples: np.ndarray, rng: np.random.Generator | None = None) -> bytes:
+        """``samples`` plus the seeded floor (``NOISE_FLOOR_DBFS``), as the decoder's bytes;
+        drawn from ``rng``, else from the utterance's stream (``reset`` seeds it)."""
+        rng = rng if rng is not None else self._rng
+        floor = rng.standard_normal(len(samples)) * (32768 * 10 ** (NOISE_FLOOR_DBFS / 20))
         mixed = np.clip(samples.astype(np.float64) + floor, -32768, 32767)
         return mixed.astype("<i2").tobytes()
 
@@ -398,9 +401,8 @@ class PocketSphinxRecognizer:
         whatever was decoded before.
         """
         t0 = time.process_time()
-        self._rng = np.random.default_rng(0)
-        audio = self._with_floor(utterance.samples)
-        self.reset(warm=audio)
+        audio = self._with_floor(utterance.samples, np.random.default_rng(0))
+        self.reset(warm=audio)  # zeroes the CPU count: the warm pass is charged below
         self._decoder.process_raw(audio, False, True)
         self._cpu_s += time.process_time() - t0
         self._audio_s += utterance.duration_s
