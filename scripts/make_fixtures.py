@@ -13,7 +13,10 @@ What it makes (16 kHz mono FLAC, every file small; the manifest says what each s
 - noise clips: cough-like bursts, clapping-like clicks, music-like plucked chords, silence, pure
   noise — none of which may ever become a command;
 - endpointing clips: two commands with a long pause, a clipped start, long silences around a
-  command, a command in steady noise.
+  command, a command in steady noise;
+- real recordings of people (split ``real``): the 13 English utterances of PocketSphinx's own test
+  data (``apt-get install pocketsphinx-testdata``, BSD-2, CMU; the LibriVox readings are in the
+  public domain): none a command the arm may execute, each clean and in one noise.
 
 The noise is cut from long sox-made noise files at random offsets and scaled to the SNR measured
 over the speech's active frames. Everything random comes from ``np.random.default_rng(seed)`` and
@@ -282,6 +285,10 @@ def main(argv: list[str] | None = None) -> int:
         if shutil.which(tool) is None:
             print(f"make_fixtures: {tool} not found; apt-get install {package}", file=sys.stderr)
             return 1
+    if not REAL_DATA.is_dir():
+        print(f"make_fixtures: {REAL_DATA} not found; apt-get install pocketsphinx-testdata",
+              file=sys.stderr)  # fmt: skip
+        return 1
     rng = np.random.default_rng(args.seed)
     out: Path = args.out
     out.mkdir(parents=True, exist_ok=True)
@@ -333,11 +340,12 @@ def main(argv: list[str] | None = None) -> int:
         entries.extend(korean_clips(out, tmp))
         natural_rng = np.random.default_rng([args.seed, 1])
         entries.extend(natural_clips(out, phrases, natural_rng, noises, tmp))
+        entries.extend(real_clips(out, np.random.default_rng([args.seed, 2]), noises))
     manifest = {
         "v": 1,
         "seed": args.seed,
         "sample_rate_hz": RATE_HZ,
-        "made_by": "scripts/make_fixtures.py (espeak-ng, flite, festival + sox)",
+        "made_by": "scripts/make_fixtures.py (espeak-ng, flite, festival + sox; pocketsphinx-testdata)",
         "tune_voices": list(TUNE_VOICES),
         "heldout_voices": list(HELDOUT_VOICES),
         "natural_voices": list(NATURAL_VOICES),
@@ -519,6 +527,56 @@ def natural_clips(
         kind, snr = NOISES[i % len(NOISES)], SNRS_DB[i % len(SNRS_DB)]
         add(f"natnon-{i:03d}-{kind}-{snr}db", mix_at(clean, noises[kind], snr, rng),
             snr_db=snr, noise=kind, **meta)  # fmt: skip
+    return entries
+
+
+REAL_DATA = Path("/usr/share/pocketsphinx/test/data")
+"""Where ``pocketsphinx-testdata`` puts PocketSphinx's test recordings."""
+REAL_CLIPS = (
+    ("goforward.raw", "go forward ten meters"),
+    ("numbers.raw", None),
+    ("something.raw", None),
+    ("cards/001.wav", "ten of clubs"),
+    ("cards/002.wav", "four queen of clubs"),
+    ("cards/003.wav", "seven of clubs"),
+    ("cards/004.wav", "five five"),
+    ("cards/005.wav", "eight of spades four of clubs seven of hearts"),
+    ("librivox/sense_and_sensibility_01_austen_64kb-0870.wav",
+     "and mister john dashwood had then leisure to consider how much there might be prudently "
+     "in his power to do for them"),
+    ("librivox/sense_and_sensibility_01_austen_64kb-0880.wav", "he was not an ill disposed young man"),
+    ("librivox/sense_and_sensibility_01_austen_64kb-0890.wav",
+     "unless to be rather cold hearted and rather selfish is to be ill disposed"),
+    ("librivox/sense_and_sensibility_01_austen_64kb-0920.wav",
+     "had he married a more amiable woman he might have been made still more respectable than he was"),
+    ("librivox/sense_and_sensibility_01_austen_64kb-0930.wav", "he might even have been made amiable himself"),
+)  # fmt: skip
+"""PocketSphinx's English test recordings, 16 kHz, with their transcripts where the test data
+gives one. "go forward ten meters" is beyond the arm's reach: it must be refused, with the reason."""
+
+
+def real_clips(
+    out: Path, rng: np.random.Generator, noises: dict[str, np.ndarray], data: Path = REAL_DATA
+) -> list[dict]:
+    """``REAL_CLIPS`` as fixtures: each clean, and in one noise at 20, 10 or 5 dB in turn."""
+    entries: list[dict] = []
+    for i, (name, text) in enumerate(REAL_CLIPS):
+        path = data / name
+        if path.suffix == ".raw":
+            x = np.fromfile(path, dtype="<i2").astype(np.float32) / 32768
+        else:
+            x, rate_hz = sf.read(path, dtype="float32")
+            assert rate_hz == RATE_HZ and x.ndim == 1, path
+        meta = {"category": "noncommand", "split": "real", "text": text, "voice": "person",
+                "source": f"pocketsphinx-testdata:{name}", "segments": []}  # fmt: skip
+        if name == "goforward.raw":
+            meta["reason"] = "out_of_range"
+        base = f"real-{i:03d}"
+        write(out / f"{base}-clean.flac", x)
+        entries.append({"file": f"{base}-clean.flac", "snr_db": None, "noise": None, **meta})
+        kind, snr = NOISES[i % len(NOISES)], SNRS_DB[i % len(SNRS_DB)]
+        write(out / f"{base}-{kind}-{snr}db.flac", mix_at(x, noises[kind], snr, rng))
+        entries.append({"file": f"{base}-{kind}-{snr}db.flac", "snr_db": snr, "noise": kind, **meta})
     return entries
 
 

@@ -125,6 +125,9 @@ class Grammar:
     max_angle_deg: float
     spoken_distances: tuple[str, ...]
     spoken_angles: tuple[str, ...]
+    refused_distances: tuple[str, ...] = ()
+    refused_angles: tuple[str, ...] = ()
+    """Spoken amounts beyond the caps (``refused_phrases``)."""
 
     # --- what people say -------------------------------------------------------------------
 
@@ -196,6 +199,28 @@ class Grammar:
             said = spoken(phrase)
             if said and PHRASE_RE.match(said):
                 out.append(said)
+        return list(dict.fromkeys(out))
+
+    def refused_phrases(self) -> list[str]:
+        """Phrases the parser refuses with a reason, for speech recognizers to listen for too.
+
+        Amounts beyond the caps ("go forward ten metres") after the same phrasings as the spoken
+        amounts of ``phrases``. A recognizer constrained to ``phrases`` alone hears such a
+        command as the nearest amount it knows: a real recording of a person saying "go forward
+        ten meters" was heard as "go forward ten millimetres" and would have moved the arm.
+        Listening for them, it hears what was said, and the parser refuses it
+        (``out_of_range``) with a message saying why.
+        """
+        out = []
+        for code in PRIMITIVES:
+            if code in TRANSLATIONS:
+                amounts = self.refused_distances
+            elif code in ROTATIONS:
+                amounts = self.refused_angles
+            else:
+                continue
+            for phrasing in self._spec(code).phrasings[:2]:
+                out.extend(f"{plain_phrasing(phrasing)} {amount}" for amount in amounts)
         return list(dict.fromkeys(out))
 
     def vocabulary(self, extra: Iterable[str] = ()) -> set[str]:

@@ -185,6 +185,8 @@ def load(folder: Path) -> Grammar:
         max_angle_deg=limits[1],
         spoken_distances=limits[2],
         spoken_angles=limits[3],
+        refused_distances=limits[4],
+        refused_angles=limits[5],
     )
 
 
@@ -290,7 +292,7 @@ def _load_lexicon(source: _Source, builder: _LexiconBuilder) -> dict[str, dict[s
 
 def _load_amounts(
     source: _Source, builder: _LexiconBuilder
-) -> tuple[float, float, tuple[str, ...], tuple[str, ...]]:
+) -> tuple[float, float, tuple[str, ...], tuple[str, ...], tuple[str, ...], tuple[str, ...]]:
     limits = source.table(source.data, "limits")
     try:
         max_distance_m = float(limits["max_distance_m"])
@@ -315,6 +317,8 @@ def _load_amounts(
         max_angle_deg,
         source.strings(said.get("distances", []), "spoken.distances"),
         source.strings(said.get("angles", []), "spoken.angles"),
+        source.strings(said.get("refused_distances", []), "spoken.refused_distances"),
+        source.strings(said.get("refused_angles", []), "spoken.refused_angles"),
     )
 
 

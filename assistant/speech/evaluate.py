@@ -148,6 +148,10 @@ def summarize(results: list[ClipResult]) -> dict[str, Any]:
     figures["false_accept_rate"] = sum(r.false_accept for r in rejects) / max(1, len(rejects))
     figures["false_accepts"] = sum(r.false_accept for r in rejects)
     figures["n_reject_clips"] = len(rejects)
+    for split in sorted({r.entry["split"] for r in rejects if r.entry["category"] == "noncommand"}):
+        said = [r for r in rejects if r.entry["split"] == split]
+        figures[f"false_accepts_{split}"] = sum(r.false_accept for r in said)
+        figures[f"n_reject_clips_{split}"] = len(said)
     commands = [r for r in results if r.entry["category"] in COMMAND_CATEGORIES]
     wrong = [r for r in commands if r.accepted and not r.correct]
     figures["wrong_command_executed_rate"] = len(wrong) / max(1, len(commands))

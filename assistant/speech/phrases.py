@@ -1,7 +1,9 @@
 """The phrases a recognizer is constrained to, and their JSGF form.
 
 The list comes from the command grammar (``grammar/``) plus the phrases a user taught, so the
-recognizer can only ever hear something the parser accepts. JSGF is generated as a prefix tree
+recognizer can only ever hear something the parser accepts, or one of the few phrases the parser
+refuses with a reason (an amount beyond the caps, ``Grammar.refused_phrases``), which it must be
+able to hear so as not to hear a nearby command instead. JSGF is generated as a prefix tree
 ("move (down (a little | a lot | ) | up ...)"), which PocketSphinx compiles into a far smaller
 finite-state grammar than a flat list of thousands of alternatives.
 """
@@ -31,7 +33,8 @@ def normalize(text: str) -> str:
 
 
 def grammar_phrases(extra: Iterable[str] = ()) -> list[str]:
-    """Every utterance the grammar accepts, plus ``extra`` (taught phrases), normalized, unique.
+    """Every utterance the grammar accepts, plus ``extra`` (taught phrases), then the phrases
+    it refuses with a reason (``Grammar.refused_phrases``); normalized, unique.
 
     Raises:
         GrammarError: the grammar files are broken (from ``load_grammar``).
@@ -39,8 +42,9 @@ def grammar_phrases(extra: Iterable[str] = ()) -> list[str]:
     from assistant.language.grammar import load_grammar
 
     extra = [normalize(p) for p in extra]
-    phrases = load_grammar().phrases(extra=tuple(p for p in extra if p))
-    return unique_phrases(phrases)
+    grammar = load_grammar()
+    phrases = grammar.phrases(extra=tuple(p for p in extra if p))
+    return unique_phrases(phrases + grammar.refused_phrases())
 
 
 def user_phrases(user: str | None) -> list[str]:

@@ -49,6 +49,19 @@ def test_phrases_are_finite_spoken_words_without_duplicates(grammar: Grammar) ->
     assert "stop" in phrases and "when" not in grammar.vocabulary()
 
 
+def test_refused_phrases_are_amounts_the_parser_refuses_with_the_reason(grammar: Grammar) -> None:
+    """Speech listens for them, so that "ten metres" is not heard as "ten millimetres"."""
+    from assistant.language.parser import CommandParser
+
+    refused = grammar.refused_phrases()
+    assert "go forward ten metres" in refused and "rotate left three hundred degrees" in refused
+    assert not set(refused) & set(grammar.phrases())
+    parser = CommandParser()
+    assert {(parser.parse(p).kind, parser.parse(p).reason) for p in refused} == {
+        ("rejected", "out_of_range")
+    }
+
+
 def test_phrases_take_extra_user_phrases(grammar: Grammar) -> None:
     phrases = grammar.phrases(["Scoot Over", "bad 3 digits"])
     assert "scoot over" in phrases

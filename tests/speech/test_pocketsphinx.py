@@ -85,6 +85,16 @@ def test_misrecognized_commands_are_mostly_rejected_not_executed(figures):
     assert figures["wrong_command_executed_rate"] <= MAX_WRONG_COMMAND_RATE
 
 
+def test_a_person_asking_for_too_far_is_refused_with_the_reason(replayed):
+    """A real recording of "go forward ten meters": beyond the arm's reach, so refused with the
+    reason; before the recognizer listened for such amounts it heard "ten millimetres"."""
+    asked = [r for r in replayed if r.entry.get("reason") == "out_of_range"]
+    assert len(asked) == 2  # clean and in noise
+    clean = next(r for r in asked if r.entry["snr_db"] is None)
+    assert [h.parse.reason for h in clean.heard] == ["out_of_range"]
+    assert not any(r.accepted for r in asked)
+
+
 def test_no_pure_noise_clip_is_ever_executed(replayed):
     """Coughs, claps, music, silence and noise alone: never a command."""
     noise = [r for r in replayed if r.entry["category"] == "noise"]
@@ -96,7 +106,12 @@ def test_rejected_utterances_carry_a_reason_and_no_commands(replayed):
     for r in replayed:
         for h in r.heard:
             if h.parse.kind == "rejected":
-                assert h.parse.reason in {"out_of_grammar", "low_confidence", "no_speech"}
+                assert h.parse.reason in {
+                    "out_of_grammar",
+                    "low_confidence",
+                    "no_speech",
+                    "out_of_range",
+                }
                 assert h.parse.commands == () and h.chosen_index is None
 
 
