@@ -345,7 +345,8 @@ def main(argv: list[str] | None = None) -> int:
         "v": 1,
         "seed": args.seed,
         "sample_rate_hz": RATE_HZ,
-        "made_by": "scripts/make_fixtures.py (espeak-ng, flite, festival + sox; pocketsphinx-testdata)",
+        "made_by": "scripts/make_fixtures.py (espeak-ng, flite, festival + sox; "
+        "pocketsphinx-testdata)",
         "tune_voices": list(TUNE_VOICES),
         "heldout_voices": list(HELDOUT_VOICES),
         "natural_voices": list(NATURAL_VOICES),
@@ -532,6 +533,7 @@ def natural_clips(
 
 REAL_DATA = Path("/usr/share/pocketsphinx/test/data")
 """Where ``pocketsphinx-testdata`` puts PocketSphinx's test recordings."""
+_AUSTEN = "librivox/sense_and_sensibility_01_austen_64kb"
 REAL_CLIPS = (
     ("goforward.raw", "go forward ten meters"),
     ("numbers.raw", None),
@@ -541,18 +543,26 @@ REAL_CLIPS = (
     ("cards/003.wav", "seven of clubs"),
     ("cards/004.wav", "five five"),
     ("cards/005.wav", "eight of spades four of clubs seven of hearts"),
-    ("librivox/sense_and_sensibility_01_austen_64kb-0870.wav",
-     "and mister john dashwood had then leisure to consider how much there might be prudently "
-     "in his power to do for them"),
-    ("librivox/sense_and_sensibility_01_austen_64kb-0880.wav", "he was not an ill disposed young man"),
-    ("librivox/sense_and_sensibility_01_austen_64kb-0890.wav",
-     "unless to be rather cold hearted and rather selfish is to be ill disposed"),
-    ("librivox/sense_and_sensibility_01_austen_64kb-0920.wav",
-     "had he married a more amiable woman he might have been made still more respectable than he was"),
-    ("librivox/sense_and_sensibility_01_austen_64kb-0930.wav", "he might even have been made amiable himself"),
-)  # fmt: skip
-"""PocketSphinx's English test recordings, 16 kHz, with their transcripts where the test data
-gives one. "go forward ten meters" is beyond the arm's reach: it must be refused, with the reason."""
+    (
+        f"{_AUSTEN}-0870.wav",
+        "and mister john dashwood had then leisure to consider how much there might be "
+        "prudently in his power to do for them",
+    ),
+    (f"{_AUSTEN}-0880.wav", "he was not an ill disposed young man"),
+    (
+        f"{_AUSTEN}-0890.wav",
+        "unless to be rather cold hearted and rather selfish is to be ill disposed",
+    ),
+    (
+        f"{_AUSTEN}-0920.wav",
+        "had he married a more amiable woman he might have been made still more respectable "
+        "than he was",
+    ),
+    (f"{_AUSTEN}-0930.wav", "he might even have been made amiable himself"),
+)
+"""PocketSphinx's English test recordings, 16 kHz, with their transcripts where the test
+data gives one. "go forward ten meters" is beyond the arm's reach: it must be refused, with
+the reason."""
 
 
 def real_clips(
@@ -575,8 +585,9 @@ def real_clips(
         write(out / f"{base}-clean.flac", x)
         entries.append({"file": f"{base}-clean.flac", "snr_db": None, "noise": None, **meta})
         kind, snr = NOISES[i % len(NOISES)], SNRS_DB[i % len(SNRS_DB)]
-        write(out / f"{base}-{kind}-{snr}db.flac", mix_at(x, noises[kind], snr, rng))
-        entries.append({"file": f"{base}-{kind}-{snr}db.flac", "snr_db": snr, "noise": kind, **meta})
+        noisy = f"{base}-{kind}-{snr}db.flac"
+        write(out / noisy, mix_at(x, noises[kind], snr, rng))
+        entries.append({"file": noisy, "snr_db": snr, "noise": kind, **meta})
     return entries
 
 

@@ -3,13 +3,17 @@
 The wheel ships the en-US acoustic model and CMUdict, so a fresh install recognizes speech with
 no download. The grammar's phrases become one finite-state grammar (the weighted minimal
 automaton of the list, ``weighted_fsg``), whose priors spread evenly over what a phrase *means*
-rather than over the 8,452 strings (``meaning_weights``). A constrained grammar always "finds"
+rather than over the 8,684 strings (``meaning_weights``). A constrained grammar always "finds"
 some phrase, so the same grammar also holds a *garbage loop*: a path of single-phone words (one per
 English phone) that can absorb any sound. A command scores best through its phrase; the weather,
 a cough or music scores best through the loop and is rejected as ``out_of_grammar``. How costly
 each garbage phone is (``GARBAGE_PHONE_PROB``) trades false accepts against rejected commands; it
-was chosen on the tuning voices of ``recordings/fixtures/`` (docs/speech.md). One decoder, one
-pass: rejection costs no second decode.
+was chosen on the tuning voices of ``recordings/fixtures/`` (docs/speech.md). The loop also holds
+the few hundred most frequent everyday English words that no phrase uses (``background_words``):
+single phones model real speech poorly, so a person's short sentence ("four queen of clubs")
+scored better as the nearest command ("forward a little farther") than as phones; it now scores
+best with words.
+One decoder, one pass: rejection costs no second decode.
 
 Keyword spotting (``mode="kws"``) over the same phrases is available for comparison; the
 benchmark measures both (docs/speech.md says which wins and why).
@@ -93,6 +97,23 @@ command against 5.5 % at 0.3, for about 4 points of accuracy. (This tie-break wa
 held-out figures of both settings had been seen; docs/speech.md reports both.)
 Each garbage phone is a word, so it also pays the word insertion penalty: the best value
 depends on ``wip``."""
+BACKGROUND_WORDS_FILE = Path(__file__).parent / "data" / "background_words.txt"
+"""Everyday English words, most frequent first (``scripts/background_words.py`` makes it from the
+wheel's own English language model)."""
+BACKGROUND_WORD_COUNT = 200
+"""How many background words the garbage loop holds (``background_words``). Each costs CPU: on
+the tuning voices the recognizer's median CPU per second of audio was 0.070 without them, 0.088
+with 100, 0.093 with 150, 0.096 with 200 and 0.109 with 300 (one run, two at a time on two
+cores), and the tuning non-command "i left my keys on the kitchen table" was rejected from 200
+words on. 200 is the fewest that reject every tuning non-command, within the 0.1 budget."""
+BACKGROUND_WORD_WEIGHT = 1e-6
+"""A background word's weight in the loop, relative to its phones' (``GARBAGE_PHONE_PROB`` per
+phone). Swept on the tuning voices (all noise levels: 220 command clips, and their 18
+non-command sentences). At 1, commands are explained away as words: 7 of the first 39 clean
+commands right, against 25. 1e-3, 1e-4, 1e-5 and 1e-6 all reject every tuning non-command
+(without the words: 1 of 18 accepted), and recognize 115, 124, 126 and 128 commands (without:
+127); 1e-8 accepts one again. 1e-6 is the weakest tried that rejects them all, and the most
+accurate."""
 MEANING_WEIGHT_EXPONENT = 0.5
 """A phrase's prior is ``n ** -0.5`` where ``n`` is the number of phrases with the same meaning
 (``meaning_weights``). With uniform phrases (0), the magnitudes with many phrasings ("a tiny
@@ -151,10 +172,46 @@ def _decoder(**kwargs: object):
         ) from e
 
 
+def background_words(
+    exclude: Iterable[str],
+    pronounce: Callable[[str], str | None],
+    count: int = BACKGROUND_WORD_COUNT,
+) -> dict[str, int]:
+    """The ``count`` most frequent words of ``BACKGROUND_WORDS_FILE`` that are not in
+    ``exclude`` (the phrases' words: a command must never be explained away as background) and
+    that ``pronounce`` knows, each with its number of phones.
+
+    A missing word list (a broken install) gives no words, with a warning: the phone loop still
+    rejects, only less well.
+    """
+    try:
+        lines = BACKGROUND_WORDS_FILE.read_text().splitlines()
+    except OSError as e:
+        _LOGGER.warning("no background words (%s); rejection relies on the phone loop alone", e)
+        return {}
+    excluded = set(exclude)
+    words: dict[str, int] = {}
+    for word in (w.strip() for w in lines):
+        if len(words) == count:
+            break
+        if not word or word.startswith("#") or word in excluded:
+            continue
+        phones = pronounce(word)
+        if phones:
+            words[word] = len(phones.split())
+    return words
+
+
 def garbage_fsg(
-    fsg: str, *, entry: float = GARBAGE_ENTRY_PROB, loop: float = GARBAGE_PHONE_PROB
+    fsg: str,
+    *,
+    entry: float = GARBAGE_ENTRY_PROB,
+    loop: float = GARBAGE_PHONE_PROB,
+    words: Mapping[str, int] | None = None,
 ) -> str:
-    """Add a garbage loop of single-phone words beside the phrases of an FSG file's text."""
+    """Add a garbage loop of single-phone words beside the phrases of an FSG file's text, and
+    in it ``words`` (word → number of phones; ``background_words``), each weighing
+    ``BACKGROUND_WORD_WEIGHT`` times what its phones would cost there."""
     lines = fsg.strip().split("\n")
     n = int(lines[1].split()[1])
     final = int(lines[3].split()[1])
@@ -168,6 +225,10 @@ def garbage_fsg(
     for p in PHONES:
         out.append(f"TRANSITION 0 {g} {entry / len(PHONES):.6g} {GARBAGE_PREFIX}{p.lower()}")
         out.append(f"TRANSITION {g} {g} {loop:.6g} {GARBAGE_PREFIX}{p.lower()}")
+    for word, n_phones in (words or {}).items():
+        weight = BACKGROUND_WORD_WEIGHT * loop**n_phones
+        out.append(f"TRANSITION 0 {g} {min(1.0, entry * weight):.6g} {word}")
+        out.append(f"TRANSITION {g} {g} {min(1.0, weight):.6g} {word}")
     out.append(f"TRANSITION {g} {final} 0.5")
     out.append("FSG_END")
     return "\n".join(out) + "\n"
@@ -200,7 +261,7 @@ def weighted_fsg(weights: Mapping[str, float], *, name: str = "commands") -> str
     The phrase trie's weights are pushed towards the start (each arc's probability is the weight
     below it over the weight below its source), then states whose remaining word sequences *and*
     probabilities agree (to 4 digits) are merged: the weighted minimal automaton, a few hundred
-    states for the grammar's 8,452 phrases (``phrases.to_fsg`` is the unweighted case).
+    states for the grammar's 8,684 phrases (``phrases.to_fsg`` is the unweighted case).
     """
     root: dict = {}
     for phrase, w in weights.items():
@@ -322,7 +383,11 @@ class PocketSphinxRecognizer:
                 if reject:
                     for p in PHONES:
                         self._decoder.add_word(f"{GARBAGE_PREFIX}{p.lower()}", p, False)
-                    text = garbage_fsg(text, loop=garbage_phone_prob)
+                    vocabulary = {w for phrase in kept for w in phrase.split()}
+                    words = background_words(
+                        vocabulary, self._decoder.lookup_word, BACKGROUND_WORD_COUNT
+                    )
+                    text = garbage_fsg(text, loop=garbage_phone_prob, words=words)
                 add_fsg("commands", text)
             else:
                 kws = Path(tmp) / "phrases.kws"

@@ -24,8 +24,8 @@ FLOORS = {
     "accuracy_tune_10db": 0.49,
     "accuracy_tune_5db": 0.45,
     "accuracy_heldout_clean": 0.49,
-    "accuracy_heldout_20db": 0.31,
-    "accuracy_heldout_10db": 0.42,
+    "accuracy_heldout_20db": 0.29,
+    "accuracy_heldout_10db": 0.40,
     "accuracy_heldout_5db": 0.20,
     "accuracy_natural_clean": 0.93,
     "accuracy_natural_20db": 0.76,
@@ -33,10 +33,12 @@ FLOORS = {
     "accuracy_natural_5db": 0.40,
 }
 """Measured with the denoiser (55 clips per level for each espeak-ng split, 110 for the natural
-voices): tuning 0.673 / 0.582 / 0.545 / 0.509, held-out 0.545 / 0.364 / 0.473 / 0.255, natural
+voices): tuning 0.673 / 0.582 / 0.545 / 0.509, held-out 0.545 / 0.345 / 0.455 / 0.255, natural
 0.973 / 0.818 / 0.627 / 0.455; floors ~5 points under."""
-MAX_FALSE_ACCEPT_RATE = 0.06
-"""Measured 3/88 (3.4%) on non-command speech and noise; target 3%."""
+MAX_FALSE_ACCEPT_RATE = 0.05
+"""Measured 3/114 (2.6%) on non-command speech and noise (all three by real people); target 3%."""
+MAX_REAL_FALSE_ACCEPTS = 4
+"""Measured 3 of the 26 real recordings of people (5 without the background words)."""
 MAX_WRONG_COMMAND_RATE = 0.08
 """Measured 4.1% of command clips accepted as a different command."""
 DENOISE_GAIN_10DB = 0.08
@@ -78,6 +80,17 @@ def test_non_command_audio_is_rejected(figures, replayed):
         (r.entry["file"], [h.transcript.text for h in r.accepted])
         for r in replayed
         if r.false_accept
+    ]
+
+
+def test_real_people_saying_non_commands_are_mostly_rejected(figures, replayed):
+    """PocketSphinx's own recordings of people (card names, digits, a novel read aloud): the
+    phone loop alone let 5 of 26 through; the background words leave the measured 3."""
+    assert figures["n_reject_clips_real"] == 26
+    assert figures["false_accepts_real"] <= MAX_REAL_FALSE_ACCEPTS, [
+        (r.entry["file"], [h.transcript.text for h in r.accepted])
+        for r in replayed
+        if r.false_accept and r.entry["split"] == "real"
     ]
 
 
