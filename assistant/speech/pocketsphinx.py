@@ -9,11 +9,11 @@ English phone) that can absorb any sound. A command scores best through its phra
 a cough or music scores best through the loop and is rejected as ``out_of_grammar``. How costly
 each garbage phone is (``GARBAGE_PHONE_PROB``) trades false accepts against rejected commands; it
 was chosen on the tuning voices of ``recordings/fixtures/`` (docs/speech.md). The loop also holds
-the few hundred most frequent everyday English words that no phrase uses (``background_words``):
-single phones model real speech poorly, so a person's short sentence ("four queen of clubs")
-scored better as the nearest command ("forward a little farther") than as phones; it now scores
-best with words.
-One decoder, one pass: rejection costs no second decode.
+the 200 most frequent everyday English words that no phrase uses (``background_words``): single
+phones model real speech poorly, so a person's short sentence ("four queen of clubs") scored
+better as the nearest command ("forward a little farther") than as phones; it now scores best
+as words, and a transcript of background words alone is ``out_of_grammar`` too. One decoder, one
+pass: rejection costs no second decode.
 
 Keyword spotting (``mode="kws"``) over the same phrases is available for comparison; the
 benchmark measures both (docs/speech.md says which wins and why).
@@ -494,7 +494,7 @@ class PocketSphinxRecognizer:
             text = _last_phrase(text, self.phrases)  # every detection is reported; take the last
         if not text:
             return Transcript("", 0.0, (), self.name, 0.0, 0.0, "no_speech")
-        if text not in self.phrases:  # no final state reached: only part of a phrase fits
+        if text not in self.phrases:  # only background words, or no final state reached
             return Transcript(
                 text, 0.0, (Hypothesis(text, 0.0),), self.name, 0.0, 0.0, "out_of_grammar"
             )
