@@ -115,10 +115,13 @@ class Endpointer:
         cfg = self.config
         self._floor = NoiseFloor(_frames(cfg.floor_window_s * 1000), min_frames=3)
         self._window: deque[bool] = deque(maxlen=_frames(cfg.start_window_ms))
-        self._ring: deque[np.ndarray] = deque(
+        self._ring: deque[tuple[np.ndarray, float]] = deque(
             maxlen=_frames(cfg.pre_roll_ms) + _frames(cfg.start_window_ms)
         )
+        """Recent frames before an utterance, each with its energy (dBFS)."""
         self._collected: list[np.ndarray] | None = None
+        self._energies: list[float] = []
+        """The energy of each frame in ``_collected``, as measured for the voice detector."""
         self._start_s = 0.0
         self._voiced = 0
         self._silent_run = 0
@@ -190,8 +193,7 @@ class Endpointer:
         return self._close() if self._voiced >= _frames(self.config.min_voiced_ms) else self._drop()
 
     # ---- internals -----------------------------------------------------------------------
-    def _is_voiced(self, frame: np.ndarray) -> bool:
-        energy = frame_energy_db(frame)
+    def _is_voiced(self, frame: np.ndarray, energy: float) -> bool:
         floor = self._floor.level
         self._floor.add(energy)
         if energy < -70.0:  # digital silence or near it: never speech
@@ -202,10 +204,12 @@ class Endpointer:
 
     def _frame(self, frame: np.ndarray) -> list[Utterance]:
         cfg = self.config
-        voiced = self._is_voiced(frame)
+        energy = frame_energy_db(frame)
+        voiced = self._is_voiced(frame, energy)
         self._t += FRAME_MS / 1000
         if self._collected is not None:
             self._collected.append(frame)
+            self._energies.append(energy)
             self._voiced += voiced
             self._silent_run = 0 if voiced else self._silent_run + 1
             long = len(self._collected) >= _frames(cfg.max_utterance_s * 1000)
@@ -218,7 +222,7 @@ class Endpointer:
                     return self._close()
                 return self._drop()
             return []
-        self._ring.append(frame)
+        self._ring.append((frame, energy))
         self._window.append(voiced)
         opening_voiced = sum(self._window)
         if cfg.mode == "continuous" and opening_voiced >= _frames(cfg.start_voiced_ms):
@@ -227,7 +231,8 @@ class Endpointer:
         return []
 
     def _open(self) -> None:
-        self._collected = list(self._ring)
+        self._collected = [frame for frame, _ in self._ring]
+        self._energies = [energy for _, energy in self._ring]
         self._start_s = self._t - len(self._collected) * FRAME_MS / 1000
         self._ring.clear()
         self._window.clear()
@@ -235,21 +240,18 @@ class Endpointer:
         self._silent_run = 0
         self._open_floor_db = self._input_floor_db()
 
-    def _snr_db(self, samples: np.ndarray) -> float | None:
+    def _snr_db(self) -> float | None:
         """The utterance's speech level over the input's noise floor (None: no floor known).
 
         The floor is the input's, before noise suppression, so the figure says how noisy the
         room is, not how well RNNoise cleaned it; and it is the lower of the floor when the
         utterance opened and when it closed, so speech from the first sample of a stream (no
-        background heard yet) is not taken for the background."""
-        n = len(samples) // FRAME_SAMPLES
+        background heard yet) is not taken for the background. The frames' energies are the ones
+        the voice detector measured as they came in."""
         floor = min(self._open_floor_db, self._input_floor_db())
-        if n == 0 or floor <= SILENCE_DB:
+        if not self._energies or floor <= SILENCE_DB:
             return None
-        energies = [
-            frame_energy_db(samples[i * FRAME_SAMPLES : (i + 1) * FRAME_SAMPLES]) for i in range(n)
-        ]
-        return float(np.percentile(energies, SPEECH_LEVEL_PERCENTILE)) - floor
+        return float(np.percentile(self._energies, SPEECH_LEVEL_PERCENTILE)) - floor
 
     def _input_floor_db(self) -> float:
         return self._denoiser.noise_floor_db if self._denoiser is not None else self._floor.level
@@ -271,7 +273,7 @@ class Endpointer:
             source=self._source,
             path=self._path,
             end_of_speech_at=self._clock(),
-            snr_db=self._snr_db(samples),
+            snr_db=self._snr_db(),
         )
         _LOGGER.debug("utterance %.2f..%.2f s", utt.start_s, utt.end_s)
         return [utt]

@@ -92,12 +92,12 @@ def test_the_voiced_frames_that_open_an_utterance_count_toward_its_minimum(monke
     # utterance; all nine count against min_voiced_ms (210 ms), so it is kept, not dropped.
     flags = iter([False] * 10 + [True] * 9 + [False] * 30)
     ep = Endpointer(EndpointerConfig(), source="file")
-    monkeypatch.setattr(ep, "_is_voiced", lambda frame: next(flags))
+    monkeypatch.setattr(ep, "_is_voiced", lambda frame, energy: next(flags))
     out = [u for b in blocks_of(np.zeros(49 * 480, np.int16)) for u in ep.feed(b)]
     assert len(out) == 1
     flags = iter([False] * 10 + [True] * 6 + [False] * 30)  # 180 ms: too short, dropped
     ep = Endpointer(EndpointerConfig(), source="file")
-    monkeypatch.setattr(ep, "_is_voiced", lambda frame: next(flags))
+    monkeypatch.setattr(ep, "_is_voiced", lambda frame, energy: next(flags))
     assert [u for b in blocks_of(np.zeros(46 * 480, np.int16)) for u in ep.feed(b)] == []
 
 
