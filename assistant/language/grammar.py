@@ -211,16 +211,11 @@ class Grammar:
         Listening for them, it hears what was said, and the parser refuses it
         (``out_of_range``) with a message saying why.
         """
-        out = []
-        for code in PRIMITIVES:
-            if code in TRANSLATIONS:
-                amounts = self.refused_distances
-            elif code in ROTATIONS:
-                amounts = self.refused_angles
-            else:
-                continue
-            for phrasing in self._spec(code).phrasings[:2]:
-                out.extend(f"{plain_phrasing(phrasing)} {amount}" for amount in amounts)
+        out = [
+            phrase
+            for code in PRIMITIVES
+            for phrase in self._amount_phrases(code, self.refused_distances, self.refused_angles)
+        ]
         return list(dict.fromkeys(out))
 
     def vocabulary(self, extra: Iterable[str] = ()) -> set[str]:
@@ -248,14 +243,18 @@ class Grammar:
                     if "|" in phrasing:
                         for said in mspec.infix:
                             yield code, mag, plain_phrasing(phrasing.replace("|", f" {said} "))
-            amounts = ()
-            if code in TRANSLATIONS:
-                amounts = self.spoken_distances
-            elif code in ROTATIONS:
-                amounts = self.spoken_angles
-            for phrasing in spec.phrasings[:2]:
-                for amount in amounts:
-                    yield code, Magnitude.EXPLICIT, f"{plain_phrasing(phrasing)} {amount}"
+            for phrase in self._amount_phrases(code, self.spoken_distances, self.spoken_angles):
+                yield code, Magnitude.EXPLICIT, phrase
+
+    def _amount_phrases(
+        self, code: str, distances: tuple[str, ...], angles: tuple[str, ...]
+    ) -> Iterator[str]:
+        """Primitive ``code``'s first two phrasings, each followed by every amount of its kind
+        (``distances`` for a translation, ``angles`` for a rotation, none for the gripper)."""
+        amounts = distances if code in TRANSLATIONS else angles if code in ROTATIONS else ()
+        for phrasing in self._spec(code).phrasings[:2]:
+            for amount in amounts:
+                yield f"{plain_phrasing(phrasing)} {amount}"
 
 
 def plain_phrasing(phrasing: str) -> str:

@@ -144,7 +144,7 @@ def load(folder: Path) -> Grammar:
     primitives = _load_primitives(src["primitives.toml"])
     magnitudes = _load_magnitudes(src["magnitudes.toml"], builder)
     resolve = _load_lexicon(src["lexicon.toml"], builder)
-    limits = _load_amounts(src["amounts.toml"], builder)
+    amounts = _load_amounts(src["amounts.toml"], builder)
     meta, teach = _load_meta(src["meta.toml"], builder)
     aliases, literal = _load_corrections(src["corrections.toml"], builder)
     motions = {plain_phrasing(p): code for code, spec in primitives.items() for p in spec.phrasings}
@@ -181,12 +181,7 @@ def load(folder: Path) -> Grammar:
         aliases=aliases,
         literal=literal,
         resolve=resolve,
-        max_distance_m=limits[0],
-        max_angle_deg=limits[1],
-        spoken_distances=limits[2],
-        spoken_angles=limits[3],
-        refused_distances=limits[4],
-        refused_angles=limits[5],
+        **amounts,
     )
 
 
@@ -290,9 +285,9 @@ def _load_lexicon(source: _Source, builder: _LexiconBuilder) -> dict[str, dict[s
     return resolve
 
 
-def _load_amounts(
-    source: _Source, builder: _LexiconBuilder
-) -> tuple[float, float, tuple[str, ...], tuple[str, ...], tuple[str, ...], tuple[str, ...]]:
+def _load_amounts(source: _Source, builder: _LexiconBuilder) -> dict[str, Any]:
+    """The caps and the spoken amounts, as ``Grammar`` fields; the units and numbers go into
+    ``builder``."""
     limits = source.table(source.data, "limits")
     try:
         max_distance_m = float(limits["max_distance_m"])
@@ -312,14 +307,18 @@ def _load_amounts(
             raise source.error(f"numbers.{word}: not a number", f"{word} =")
         builder.add(word, Lexeme("num", float(value)), source, "numbers")
     said = source.table(source.data, "spoken")
-    return (
-        max_distance_m,
-        max_angle_deg,
-        source.strings(said.get("distances", []), "spoken.distances"),
-        source.strings(said.get("angles", []), "spoken.angles"),
-        source.strings(said.get("refused_distances", []), "spoken.refused_distances"),
-        source.strings(said.get("refused_angles", []), "spoken.refused_angles"),
-    )
+
+    def spoken(key: str) -> tuple[str, ...]:
+        return source.strings(said.get(key, []), f"spoken.{key}")
+
+    return {
+        "max_distance_m": max_distance_m,
+        "max_angle_deg": max_angle_deg,
+        "spoken_distances": spoken("distances"),
+        "spoken_angles": spoken("angles"),
+        "refused_distances": spoken("refused_distances"),
+        "refused_angles": spoken("refused_angles"),
+    }
 
 
 def _load_meta(
