@@ -102,6 +102,39 @@ def _pipeline_rtf(rec, parser, entries, quick: bool) -> dict[str, float]:
     return path_rtf_figures(rec, parser, clips[:: 8 if quick else 2], "pipeline")
 
 
+def _live_latency(rec, parser, entries, quick: bool) -> dict[str, float]:
+    """End of speech -> parsed command on the live path: command clips played in real time
+    through the microphone path (``FileInputStream``), decoded early (``EarlyRecognizer``, as
+    ``run --speech`` does) and, for comparison, whole at the close. Latency runs from the
+    capture of the audio that closed the utterance."""
+    import statistics
+
+    from assistant import paths
+    from assistant.speech.early import EarlyRecognizer
+    from assistant.speech.filestream import file_stream_factory
+    from assistant.speech.hear import hear
+    from assistant.speech.microphone import open_microphone
+
+    clips = [e for e in entries if e["category"] == "command" and e.get("split") == "natural"]
+    clips = clips[:: 40 if quick else 10]
+    early = EarlyRecognizer(rec)
+    out: dict[str, float] = {"live_clips": len(clips)}
+    try:
+        for name, on_draft in (("early", early.draft), ("at_close", None)):
+            lat = []
+            for e in clips:
+                factory = file_stream_factory(paths.FIXTURES_DIR / e["file"], realtime=True)
+                with open_microphone(stream_factory=factory, on_draft=on_draft) as listening:
+                    lat += [hear(u, early, parser).latency_ms for u in listening]
+            lat.sort()
+            out[f"live_{name}_latency_median_ms"] = statistics.median(lat)
+            out[f"live_{name}_latency_p95_ms"] = lat[int(0.95 * (len(lat) - 1))]
+    finally:
+        early.close()
+    out["live_drafts"], out["live_drafts_used"] = early.drafts, early.used
+    return out
+
+
 def run(quick: bool = False) -> dict[str, object]:
     from assistant.language.parser import CommandParser
     from assistant.speech.endpoint import EndpointerConfig
@@ -130,6 +163,7 @@ def run(quick: bool = False) -> dict[str, object]:
         }
     )
     figures.update(_pipeline_rtf(rec, parser, entries, quick))
+    figures.update(_live_latency(rec, parser, entries, quick))
 
     kws_entries = [e for e in entries if e.get("category") in ("command", "meta", "noncommand")
                    and e.get("snr_db") in (None, 10) and e.get("split") == "tune"]  # fmt: skip

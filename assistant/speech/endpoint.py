@@ -9,7 +9,9 @@ Continuous mode (the parameters, all in ``EndpointerConfig``):
 - an utterance *opens* when at least ``start_voiced_ms`` of the last ``start_window_ms`` are
   voiced; it starts ``pre_roll_ms`` before that window, so a clipped or soft onset is kept;
 - it *closes* after ``end_silence_ms`` of unvoiced frames (a pause inside a command is shorter),
-  or when it reaches ``max_utterance_s`` (a long noise never blocks the stream);
+  or when it reaches ``max_utterance_s`` (a long noise never blocks the stream), and keeps
+  ``trailing_silence_ms`` of that silence; from that point on, what it will hold is known, and
+  ``on_draft`` is told (``early``: the recognizer starts on it before the close);
 - an utterance with less than ``min_voiced_ms`` voiced in total is dropped (a click, a knock).
 
 Push-to-talk mode: ``press()`` opens and ``release()`` closes an utterance; everything between
@@ -55,6 +57,13 @@ class EndpointerConfig:
     """Milliseconds of voiced frames within the window that open an utterance."""
     end_silence_ms: int = 500
     """Milliseconds of unvoiced frames that close an utterance."""
+    trailing_silence_ms: int = 330
+    """Milliseconds of the closing silence kept at the end of an utterance (at most
+    ``end_silence_ms``). What the recognizer will decode is then known this long into the
+    silence, and it can start on it (``on_draft``) while the endpointer waits out the rest:
+    180 ms of decoding hidden in the wait. Chosen on the tuning voices (docs/speech.md): 240,
+    330 and 420 recognize 126, 127 and 127 of their 220 commands, as many as the whole 500 ms
+    (127), once the background words weigh 1e-5; 330 leaves the decode the longer head start."""
     pre_roll_ms: int = 300
     """Milliseconds kept before the opening window (a clipped start is not lost)."""
     max_utterance_s: float = 8.0
@@ -78,6 +87,8 @@ class EndpointerConfig:
             raise ValueError("start_voiced_ms cannot exceed start_window_ms")
         if self.end_silence_ms < FRAME_MS or self.max_utterance_s <= 0:
             raise ValueError("end_silence_ms and max_utterance_s must be positive")
+        if not FRAME_MS <= self.trailing_silence_ms <= self.end_silence_ms:
+            raise ValueError("trailing_silence_ms must be between one frame and end_silence_ms")
 
 
 def _frames(ms: float) -> int:
@@ -91,7 +102,12 @@ class Endpointer:
         config: the parameters.
         source: recorded in each ``Utterance``.
         path: recorded in each ``Utterance`` (the file replayed), or None.
-        clock: gives ``end_of_speech_at`` (``time.monotonic`` unless a test injects one).
+        clock: gives ``end_of_speech_at`` (``time.monotonic`` unless a test injects one) for
+            blocks that do not say when they were captured (``AudioBlock.captured_at``).
+        on_draft: called with the utterance as it will be closed, the moment its closing
+            silence reaches ``trailing_silence_ms``: a recognizer can start on it while the
+            endpointer waits out the rest of ``end_silence_ms`` (``early.EarlyRecognizer``). If
+            speech resumes, that draft is simply never closed. Continuous mode only.
     """
 
     def __init__(
@@ -101,6 +117,7 @@ class Endpointer:
         source: Source = "microphone",
         path: str | None = None,
         clock: Callable[[], float] = time.monotonic,
+        on_draft: Callable[[Utterance], None] | None = None,
     ):
         import webrtcvad
 
@@ -109,6 +126,11 @@ class Endpointer:
         self._source: Source = source
         self._path = path
         self._clock = clock
+        self._on_draft = on_draft
+        self._draft: Utterance | None = None
+        """The last draft handed to ``on_draft``, while the utterance may still close as it."""
+        self._captured_at: float | None = None
+        """When the block being consumed was captured (None: unknown, use ``clock``)."""
         self._pending = np.zeros(0, np.int16)
         self._t = 0.0
         """Seconds of stream consumed into frames so far."""
@@ -163,6 +185,7 @@ class Endpointer:
             raise ValueError(
                 f"expected {SAMPLE_RATE_HZ} Hz blocks, actually: {block.sample_rate_hz}"
             )
+        self._captured_at = block.captured_at
         samples = np.asarray(block.samples, np.int16).ravel()
         if self._denoiser is not None:
             samples = self._denoiser.process(samples)
@@ -212,6 +235,8 @@ class Endpointer:
             self._energies.append(energy)
             self._voiced += voiced
             self._silent_run = 0 if voiced else self._silent_run + 1
+            if voiced:
+                self._draft = None
             long = len(self._collected) >= _frames(cfg.max_utterance_s * 1000)
             if cfg.mode == "push":
                 return self._close() if long else []
@@ -221,6 +246,13 @@ class Endpointer:
                 if self._voiced >= _frames(cfg.min_voiced_ms):
                     return self._close()
                 return self._drop()
+            if (
+                self._on_draft is not None
+                and self._silent_run == _frames(cfg.trailing_silence_ms)
+                and self._voiced >= _frames(cfg.min_voiced_ms)
+            ):
+                self._draft = self._utterance(np.concatenate(self._collected))
+                self._on_draft(self._draft)
             return []
         self._ring.append((frame, energy))
         self._window.append(voiced)
@@ -259,21 +291,38 @@ class Endpointer:
     def _drop(self) -> list[Utterance]:
         _LOGGER.debug("dropped %d voiced frames as too short to be speech", self._voiced)
         self._collected = None
+        self._draft = None
         return []
 
     def _close(self) -> list[Utterance]:
         if self._collected is None:
             return []
-        samples = np.concatenate(self._collected) if self._collected else np.zeros(0, np.int16)
+        if self.config.mode == "continuous":
+            extra = self._silent_run - _frames(self.config.trailing_silence_ms)
+            if extra > 0:  # (a partial frame left at the end of a stream goes with them)
+                keep = len(self._energies) - extra
+                del self._collected[keep:], self._energies[keep:]
+        draft, self._draft = self._draft, None
+        if draft is not None and len(draft.samples) == sum(len(f) for f in self._collected):
+            samples = draft.samples  # the very array the draft was decoded from
+        elif self._collected:
+            samples = np.concatenate(self._collected)
+        else:
+            samples = np.zeros(0, np.int16)
+        utt = self._utterance(samples)
         self._collected = None
-        utt = Utterance(
-            samples=samples,
-            start_s=max(0.0, self._start_s),
-            end_s=max(0.0, self._start_s) + len(samples) / SAMPLE_RATE_HZ,
-            source=self._source,
-            path=self._path,
-            end_of_speech_at=self._clock(),
-            snr_db=self._snr_db(),
-        )
         _LOGGER.debug("utterance %.2f..%.2f s", utt.start_s, utt.end_s)
         return [utt]
+
+    def _utterance(self, samples: np.ndarray) -> Utterance:
+        """The open utterance with these samples, closed now."""
+        start = max(0.0, self._start_s)
+        return Utterance(
+            samples=samples,
+            start_s=start,
+            end_s=start + len(samples) / SAMPLE_RATE_HZ,
+            source=self._source,
+            path=self._path,
+            end_of_speech_at=self._clock() if self._captured_at is None else self._captured_at,
+            snr_db=self._snr_db(),
+        )

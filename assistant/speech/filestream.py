@@ -71,11 +71,11 @@ class FileInputStream:
             if self._stop.is_set():
                 break
             block = self._samples[i : i + self.blocksize]
-            self._callback(block, len(block), None, None)
-            if self._realtime:
+            if self._realtime:  # a sound card delivers a block once its last sample is in
                 delay = t0 + (i + len(block)) / self.samplerate / self._speed - time.monotonic()
                 if delay > 0:
                     time.sleep(delay)
+            self._callback(block, len(block), None, None)
         self.active = False
         if self._finished is not None:
             self._finished()

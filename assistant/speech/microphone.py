@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import logging
 import queue
+import time
 from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -25,7 +26,7 @@ import numpy as np
 
 from assistant.errors import AudioUnavailable
 from assistant.speech.endpoint import Endpointer, EndpointerConfig
-from assistant.speech.sources import to_int16
+from assistant.speech.sources import CaptureClock, Draft, to_int16
 from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock, Utterance
 
 _LOGGER = logging.getLogger(__name__)
@@ -135,6 +136,9 @@ class Listening:
         self._endpointer = endpointer
         self._queue = q
         self._t = 0.0
+        self._t_in = 0.0
+        """Seconds of input the sound card has delivered, at its own rate."""
+        self._clock = CaptureClock()
         self.overflows = 0
         """Blocks the sound card reported as lost (input overflow): the CPU fell behind."""
         self._resampler = None
@@ -171,13 +175,17 @@ class Listening:
                 continue
             if data is None:  # the stream ended
                 return
-            samples, status = data
+            samples, status, arrived_at = data
             if status:
                 self.overflows += 1
+            self._t_in += len(samples) / self._rate
+            captured_at = self._clock.captured_at(self._t_in, arrived_at)
             mono = samples.reshape(len(samples), -1)[:, 0] if samples.ndim > 1 else samples
             if self._resampler is not None:
                 mono = to_int16(self._resampler.resample_chunk(mono.astype(np.float32) / 32768.0))
-            block = AudioBlock(np.ascontiguousarray(mono, dtype=np.int16), SAMPLE_RATE_HZ, self._t)
+            block = AudioBlock(
+                np.ascontiguousarray(mono, dtype=np.int16), SAMPLE_RATE_HZ, self._t, captured_at
+            )
             self._t += block.duration_s
             yield block
 
@@ -200,6 +208,7 @@ def open_microphone(
     config: EndpointerConfig | None = None,
     stream_factory: Callable[..., Any] | None = None,
     devices: list[InputDevice] | None = None,
+    on_draft: Draft | None = None,
 ) -> Iterator[Listening]:
     """Open an input device and yield a ``Listening`` (an iterable of ``Utterance``).
 
@@ -211,6 +220,7 @@ def open_microphone(
         stream_factory: builds the input stream (default ``sounddevice.InputStream``); takes
             sounddevice's keyword arguments.
         devices: the device list to choose from (default: PortAudio's).
+        on_draft: the endpointer's ``on_draft`` (``early.EarlyRecognizer.draft``), or None.
 
     Raises:
         AudioUnavailable: PortAudio missing ("install libportaudio2"), no input device, no or
@@ -232,7 +242,7 @@ def open_microphone(
     q: queue.Queue = queue.Queue()
 
     def callback(indata: np.ndarray, frames: int, time_info: Any, status: Any) -> None:
-        q.put(("audio", (indata.copy(), bool(status))))
+        q.put(("audio", (indata.copy(), bool(status), time.monotonic())))
 
     def finished() -> None:
         q.put(("audio", None))
@@ -262,7 +272,7 @@ def open_microphone(
         raise AudioUnavailable(f"cannot start input device {name!r}: {e}") from e
     rate = int(getattr(stream, "samplerate", rate))
     _LOGGER.info("listening on %s at %d Hz (%s)", name, rate, mode)
-    endpointer = Endpointer(cfg, source="microphone")
+    endpointer = Endpointer(cfg, source="microphone", on_draft=on_draft)
     try:
         yield Listening(stream, rate, endpointer, q)
     finally:

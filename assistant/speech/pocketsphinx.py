@@ -106,14 +106,16 @@ the tuning voices the recognizer's median CPU per second of audio was 0.070 with
 with 100, 0.093 with 150, 0.096 with 200 and 0.109 with 300 (one run, two at a time on two
 cores), and the tuning non-command "i left my keys on the kitchen table" was rejected from 200
 words on. 200 is the fewest that reject every tuning non-command, within the 0.1 budget."""
-BACKGROUND_WORD_WEIGHT = 1e-6
+BACKGROUND_WORD_WEIGHT = 1e-5
 """A background word's weight in the loop, relative to its phones' (``GARBAGE_PHONE_PROB`` per
 phone). Swept on the tuning voices (all noise levels: 220 command clips, and their 18
 non-command sentences). At 1, commands are explained away as words: 7 of the first 39 clean
-commands right, against 25. 1e-3, 1e-4, 1e-5 and 1e-6 all reject every tuning non-command
-(without the words: 1 of 18 accepted), and recognize 115, 124, 126 and 128 commands (without:
-127); 1e-8 accepts one again. 1e-6 is the weakest tried that rejects them all, and the most
-accurate."""
+commands right, against 25. With the whole 500 ms closing silence in each utterance, 1e-3,
+1e-4, 1e-5 and 1e-6 all rejected every tuning non-command (without the words: 1 of 18
+accepted), and recognized 115, 124, 126 and 128 commands (without: 127); 1e-8 accepted one
+again. Since utterances keep 330 ms of it (``EndpointerConfig.trailing_silence_ms``), 1e-6
+accepts "i left my keys on the kitchen table" again (also with 250 or 300 words), and 1e-5
+rejects them all and recognizes 127: the weakest that rejects them all."""
 MEANING_WEIGHT_EXPONENT = 0.5
 """A phrase's prior is ``n ** -0.5`` where ``n`` is the number of phrases with the same meaning
 (``meaning_weights``). With uniform phrases (0), the magnitudes with many phrasings ("a tiny

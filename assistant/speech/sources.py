@@ -10,7 +10,9 @@ from __future__ import annotations
 
 import logging
 import sys
-from collections.abc import Iterator
+import time
+from collections import deque
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import BinaryIO
 
@@ -19,6 +21,9 @@ import numpy as np
 from assistant.errors import AudioFormatError
 from assistant.speech.endpoint import Endpointer, EndpointerConfig
 from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock, Source, Utterance
+
+Draft = Callable[[Utterance], None]
+"""``Endpointer``'s ``on_draft``: told of an utterance before it closes (``early``)."""
 
 _LOGGER = logging.getLogger(__name__)
 
@@ -82,6 +87,34 @@ def read_audio(path: Path | str) -> np.ndarray:
     return convert(data, rate)
 
 
+class CaptureClock:
+    """When a live stream's audio was captured, from when its blocks arrived.
+
+    A block reaches the endpointer late whenever Python is busy elsewhere (a decode holds the
+    interpreter lock), so its arrival time would make the audio look more recent than it is, and
+    a latency measured from it look shorter. A sound card delivers at a steady rate, so stream
+    time plus the *smallest* recent offset (arrival minus stream time) is when the audio was
+    captured; taking it over a window (``window_s``) follows a sound card clock that drifts
+    against the system's.
+    """
+
+    def __init__(self, window_s: float = 10.0):
+        self.window_s = window_s
+        self._offsets: deque[tuple[float, float]] = deque()
+        """(stream time, offset), offsets increasing: the window's minimum comes first."""
+
+    def captured_at(self, stream_s: float, arrived_at: float | None = None) -> float:
+        """``time.monotonic()`` of the capture of stream second ``stream_s``, which arrived at
+        ``arrived_at`` (default: now)."""
+        offset = (time.monotonic() if arrived_at is None else arrived_at) - stream_s
+        while self._offsets and self._offsets[-1][1] >= offset:
+            self._offsets.pop()
+        self._offsets.append((stream_s, offset))
+        while self._offsets[0][0] < stream_s - self.window_s:
+            self._offsets.popleft()
+        return stream_s + self._offsets[0][1]
+
+
 def blocks_of(samples: np.ndarray, *, block_ms: int = BLOCK_MS) -> Iterator[AudioBlock]:
     """Cut 16 kHz int16 ``samples`` into consecutive blocks (the last one may be shorter)."""
     step = SAMPLE_RATE_HZ * block_ms // 1000
@@ -100,9 +133,12 @@ def endpoint_blocks(
     source: Source,
     path: str | None = None,
     config: EndpointerConfig | None = None,
+    on_draft: Draft | None = None,
 ) -> Iterator[Utterance]:
     """Run the endpointer over ``blocks`` and yield each utterance as it closes."""
-    endpointer = Endpointer(config or EndpointerConfig(), source=source, path=path)
+    endpointer = Endpointer(
+        config or EndpointerConfig(), source=source, path=path, on_draft=on_draft
+    )
     for block in blocks:
         yield from endpointer.feed(block)
     yield from endpointer.flush()
@@ -150,7 +186,9 @@ def pcm_blocks(
 ) -> Iterator[AudioBlock]:
     """Blocks from raw signed 16-bit little-endian PCM (``arecord -f S16_LE``, ``sox -t raw``).
 
-    Other rates and channel counts are converted block by block with a streaming resampler.
+    Other rates and channel counts are converted block by block with a streaming resampler. Each
+    block says when it was captured (``CaptureClock``), as if the stream were live: a pipe from
+    ``arecord`` is.
     """
     if rate_hz <= 0 or channels <= 0:
         raise AudioFormatError(
@@ -164,6 +202,9 @@ def pcm_blocks(
 
         resampler = soxr.ResampleStream(rate_hz, SAMPLE_RATE_HZ, 1, dtype="float32")
     t = 0.0
+    read_s = 0.0
+    """Seconds of input read so far."""
+    clock = CaptureClock()
     pending = b""
     while True:
         data = stream.read(chunk)
@@ -175,11 +216,13 @@ def pcm_blocks(
         if not data:
             continue
         frames = np.frombuffer(data, dtype="<i2").reshape(-1, channels)
+        read_s += len(frames) / rate_hz
+        captured_at = clock.captured_at(read_s)
         mono = frames.astype(np.float32).mean(axis=1) / 32768.0
         if resampler is not None:
             mono = resampler.resample_chunk(mono)
         block = to_int16(mono)
-        yield AudioBlock(block, SAMPLE_RATE_HZ, t)
+        yield AudioBlock(block, SAMPLE_RATE_HZ, t, captured_at)
         t += len(block) / SAMPLE_RATE_HZ
     if resampler is not None:
         tail = to_int16(resampler.resample_chunk(np.zeros(0, np.float32), last=True))
@@ -193,11 +236,15 @@ def stdin_utterances(
     rate_hz: int = SAMPLE_RATE_HZ,
     channels: int = 1,
     config: EndpointerConfig | None = None,
+    on_draft: Draft | None = None,
 ) -> Iterator[Utterance]:
     """Utterances from raw s16le PCM on stdin (or ``stream``), endpointed as it reads."""
     stream = stream if stream is not None else sys.stdin.buffer
     return endpoint_blocks(
-        pcm_blocks(stream, rate_hz=rate_hz, channels=channels), source="stdin", config=config
+        pcm_blocks(stream, rate_hz=rate_hz, channels=channels),
+        source="stdin",
+        config=config,
+        on_draft=on_draft,
     )
 
 

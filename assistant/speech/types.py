@@ -31,6 +31,9 @@ class AudioBlock:
     """Samples per second of ``samples``."""
     t_start_s: float
     """Seconds from the start of the stream to the first sample of this block."""
+    captured_at: float | None = None
+    """``time.monotonic()`` when the block's last sample was captured, for a live source (the
+    microphone); None when it is not known (a file read as fast as it decodes)."""
 
     @property
     def duration_s(self) -> float:
@@ -53,7 +56,8 @@ class Utterance:
     path: str | None = None
     """The file it came from (for ``file``), else None; a saved copy may be set by the caller."""
     end_of_speech_at: float = 0.0
-    """``time.monotonic()`` when the endpointer closed the utterance: the latency clock's zero."""
+    """``time.monotonic()`` when the audio that closed the utterance was captured (live sources),
+    else when the endpointer closed it: the latency clock's zero."""
     snr_db: float | None = None
     """How far the speech stood above the background, in dB: the loudest tenth of the
     utterance's 30 ms frames over the noise floor of the *input* (before noise suppression).

@@ -88,13 +88,17 @@ def _run_speech(args: argparse.Namespace, assistant, console) -> int:
     import contextlib
 
     from assistant.errors import AudioUnavailable
+    from assistant.speech.early import EarlyRecognizer
     from assistant.speech.engines import make_recognizer
     from assistant.tui.prompt import typed_prompt
     from assistant.tui.speech import open_utterances, speech_conversation
 
     taught = list(assistant.phrasebook.phrases()) if assistant.phrasebook is not None else []
-    recognizer = make_recognizer(args.engine, extra_phrases=taught, vosk_model=args.vosk_model)
+    recognizer = EarlyRecognizer(
+        make_recognizer(args.engine, extra_phrases=taught, vosk_model=args.vosk_model)
+    )
     with contextlib.ExitStack() as stack:
+        stack.callback(recognizer.close)
         try:
             utterances = open_utterances(
                 stack,
@@ -103,6 +107,7 @@ def _run_speech(args: argparse.Namespace, assistant, console) -> int:
                 push_to_talk=args.push_to_talk,
                 denoise=not args.no_denoise,
                 console=console,
+                on_draft=recognizer.draft,
             )
         except AudioUnavailable as e:
             console.print(f"No speech input: {e}", style="yellow")

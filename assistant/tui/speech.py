@@ -36,12 +36,14 @@ def open_utterances(
     push_to_talk: bool = False,
     denoise: bool = True,
     console: Console | None = None,
+    on_draft: Any = None,
 ) -> Iterable[Any]:
     """Open the audio source now (so a missing device fails before the session starts).
 
     ``source`` is ``mic`` (the microphone), ``-`` (raw 16 kHz s16le PCM on stdin) or a file
     path, which is played through the microphone path, paced in real time. ``denoise`` runs
-    RNNoise on the stream before the endpointer (``EndpointerConfig.denoise``).
+    RNNoise on the stream before the endpointer (``EndpointerConfig.denoise``). ``on_draft``
+    is told of each utterance before it closes (``EarlyRecognizer.draft``), in continuous mode.
 
     Raises:
         AudioUnavailable: no PortAudio, no input device, or no such device.
@@ -54,10 +56,12 @@ def open_utterances(
     if source == STDIN:
         from assistant.speech.sources import stdin_utterances
 
-        return stdin_utterances(config=config)
+        return stdin_utterances(config=config, on_draft=on_draft)
     mode = "push" if push_to_talk else "continuous"
     if source == MIC:
-        listening = stack.enter_context(open_microphone(device, mode=mode, config=config))
+        listening = stack.enter_context(
+            open_microphone(device, mode=mode, config=config, on_draft=on_draft)
+        )
         if push_to_talk:
             _keys_drive(listening, console or Console())
         return listening
@@ -67,7 +71,13 @@ def open_utterances(
     read_audio(source)  # a bad file is refused here, with its name, before anything starts
     factory = file_stream_factory(source, realtime=True)
     return stack.enter_context(
-        open_microphone(str(source), mode="continuous", config=config, stream_factory=factory)
+        open_microphone(
+            str(source),
+            mode="continuous",
+            config=config,
+            stream_factory=factory,
+            on_draft=on_draft,
+        )
     )
 
 

@@ -167,3 +167,65 @@ def test_the_snr_estimate_follows_the_mixed_in_noise_level():
 def test_no_snr_estimate_without_a_background():
     (utt,) = _utts("vad-long-silence")  # digital silence around the command
     assert utt.snr_db is None
+
+
+def _run_flags(monkeypatch, flags, **cfg):
+    """Utterances and drafts of an endpointer whose voice detector answers ``flags``."""
+    drafts = []
+    ep = Endpointer(EndpointerConfig(**cfg), source="file", on_draft=drafts.append)
+    it = iter(flags)
+    monkeypatch.setattr(ep, "_is_voiced", lambda frame, energy: next(it))
+    out = [u for b in blocks_of(np.zeros(len(flags) * 480, np.int16)) for u in ep.feed(b)]
+    return out, drafts
+
+
+@pytest.mark.parametrize("keep_ms", [150, 330, 500])
+def test_an_utterance_keeps_trailing_silence_ms_of_its_closing_silence(monkeypatch, keep_ms):
+    # 10 silent frames (all in the pre-roll), 20 voiced, then silence: the utterance closes
+    # after 17 silent frames (500 ms) and keeps round(keep_ms / 30) of them.
+    out, _ = _run_flags(monkeypatch, [False] * 10 + [True] * 20 + [False] * 30,
+                        trailing_silence_ms=keep_ms)  # fmt: skip
+    assert len(out) == 1
+    assert len(out[0].samples) == (30 + round(keep_ms / 30)) * 480
+
+
+def test_the_draft_is_the_utterance_that_closes(monkeypatch):
+    out, drafts = _run_flags(monkeypatch, [False] * 10 + [True] * 20 + [False] * 30,
+                             trailing_silence_ms=330)  # fmt: skip
+    assert len(out) == 1 and len(drafts) == 1
+    assert drafts[0].samples is out[0].samples, "the draft decoded is the audio closed"
+    assert (drafts[0].start_s, drafts[0].end_s) == (out[0].start_s, out[0].end_s)
+
+
+def test_speech_resuming_after_a_draft_closes_a_longer_utterance(monkeypatch):
+    # A 420 ms pause inside a command: long enough for a draft (330 ms), too short to close.
+    flags = [False] * 10 + [True] * 20 + [False] * 14 + [True] * 10 + [False] * 30
+    out, drafts = _run_flags(monkeypatch, flags, trailing_silence_ms=330)
+    assert len(out) == 1 and len(drafts) == 2
+    assert out[0].samples is drafts[1].samples
+    assert len(out[0].samples) > len(drafts[0].samples)
+
+
+def test_no_draft_when_the_whole_closing_silence_is_kept(monkeypatch):
+    out, drafts = _run_flags(monkeypatch, [False] * 10 + [True] * 20 + [False] * 30,
+                             trailing_silence_ms=500)  # fmt: skip
+    assert len(out) == 1 and drafts == []
+
+
+def test_end_of_speech_is_when_the_closing_audio_was_captured(monkeypatch):
+    """A live block says when it was captured; the latency clock starts there, not when the
+    endpointer (perhaps busy) got to it."""
+    flags = iter([False] * 10 + [True] * 20 + [False] * 30)
+    ep = Endpointer(EndpointerConfig(), source="microphone", clock=lambda: 1e9)
+    monkeypatch.setattr(ep, "_is_voiced", lambda frame, energy: next(flags))
+    out = []
+    for i in range(60):
+        block = AudioBlock(np.zeros(480, np.int16), SAMPLE_RATE_HZ, i * 0.03, 100.0 + i * 0.03)
+        out += [(i, u) for u in ep.feed(block)]
+    ((i, utt),) = out
+    assert utt.end_of_speech_at == pytest.approx(100.0 + i * 0.03)
+
+
+def test_trailing_silence_cannot_exceed_the_closing_silence():
+    with pytest.raises(ValueError, match="trailing_silence_ms"):
+        EndpointerConfig(end_silence_ms=300, trailing_silence_ms=400)

@@ -33,16 +33,18 @@ FLOORS = {
     "accuracy_natural_5db": 0.40,
 }
 """Measured with the denoiser (55 clips per level for each espeak-ng split, 110 for the natural
-voices): tuning 0.673 / 0.582 / 0.545 / 0.509, held-out 0.545 / 0.345 / 0.455 / 0.255, natural
-0.973 / 0.818 / 0.627 / 0.455; floors ~5 points under."""
+voices): tuning 0.709 / 0.582 / 0.527 / 0.491, held-out 0.509 / 0.327 / 0.455 / 0.255, natural
+0.973 / 0.836 / 0.645 / 0.482; floors ~5 points under the lower of these and the round before
+(0.673 / 0.582 / 0.545 / 0.509, 0.545 / 0.345 / 0.455 / 0.255, 0.973 / 0.818 / 0.627 /
+0.455)."""
 MAX_FALSE_ACCEPT_RATE = 0.05
 """Measured 3/114 (2.6%) on non-command speech and noise (all three by real people); target 3%."""
 MAX_REAL_FALSE_ACCEPTS = 4
 """Measured 3 of the 26 real recordings of people (5 without the background words)."""
 MAX_WRONG_COMMAND_RATE = 0.08
-"""Measured 4.1% of command clips accepted as a different command."""
+"""Measured 4.7% of command clips accepted as a different command (4.1% the round before)."""
 DENOISE_GAIN_10DB = 0.08
-"""Natural voices at 10 dB: measured 0.491 without the denoiser, 0.627 with it."""
+"""Natural voices at 10 dB: measured 0.482 without the denoiser, 0.645 with it."""
 
 
 @pytest.fixture(scope="module")

@@ -11,6 +11,7 @@ import soundfile as sf
 from assistant.errors import AudioFormatError
 from assistant.paths import FIXTURES_DIR
 from assistant.speech.sources import (
+    CaptureClock,
     file_utterances,
     pcm_blocks,
     read_audio,
@@ -135,3 +136,25 @@ def test_raw_pcm_at_another_rate_and_odd_chunking_is_converted():
 def test_bad_pcm_parameters():
     with pytest.raises(AudioFormatError, match="positive"):
         list(pcm_blocks(io.BytesIO(b""), rate_hz=0))
+
+
+def test_capture_clock_sees_through_blocks_that_arrive_late():
+    """Blocks held up behind a 200 ms decode arrive in a burst; each is still dated when its
+    audio was captured."""
+    clock = CaptureClock()
+    t0 = 1000.0
+    for i in range(1, 11):
+        assert clock.captured_at(i * 0.03, t0 + i * 0.03) == pytest.approx(t0 + i * 0.03)
+    for i in range(11, 18):  # all arrive at once, 0.2 s after the last one was captured
+        assert clock.captured_at(i * 0.03, t0 + 0.53) == pytest.approx(t0 + i * 0.03)
+
+
+def test_capture_clock_follows_a_sound_card_that_drifts():
+    """A card 100 ppm slow against the system clock: after ten minutes the capture time has
+    moved with it (within a window's drift), where a fixed offset would be 60 ms off."""
+    clock = CaptureClock(window_s=10.0)
+    t0, drift = 50.0, 1e-4
+    for i in range(1, 20_001):
+        s = i * 0.03
+        got = clock.captured_at(s, t0 + s * (1 + drift))
+    assert got == pytest.approx(t0 + s * (1 + drift), abs=0.002)
