@@ -202,8 +202,7 @@ def pcm_blocks(
 
         resampler = soxr.ResampleStream(rate_hz, SAMPLE_RATE_HZ, 1, dtype="float32")
     t = 0.0
-    read_s = 0.0
-    """Seconds of input read so far."""
+    read_s = 0.0  # seconds of input read so far
     clock = CaptureClock()
     pending = b""
     while True:

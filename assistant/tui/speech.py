@@ -15,12 +15,15 @@ import sys
 import threading
 from collections.abc import Iterable, Iterator
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from rich.console import Console
 
 from assistant.dialogue.assistant import Assistant
 from assistant.tui.prompt import Conversation, heard_is_stop
+
+if TYPE_CHECKING:
+    from assistant.speech.sources import Draft
 
 _LOGGER = logging.getLogger(__name__)
 
@@ -36,7 +39,7 @@ def open_utterances(
     push_to_talk: bool = False,
     denoise: bool = True,
     console: Console | None = None,
-    on_draft: Any = None,
+    on_draft: Draft | None = None,
 ) -> Iterable[Any]:
     """Open the audio source now (so a missing device fails before the session starts).
 
