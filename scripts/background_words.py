@@ -36,8 +36,7 @@ def frequent_words(count: int) -> list[str]:
             words.add(word)
     unknown = lm.prob(["zzzzqqq"])  # the score of a word outside the LM
     scored = [(lm.prob([w]), w) for w in words]
-    ranked = sorted((s, w) for s, w in scored if s > unknown)
-    ranked.sort(key=lambda sw: (-sw[0], sw[1]))
+    ranked = sorted(((s, w) for s, w in scored if s > unknown), key=lambda sw: (-sw[0], sw[1]))
     return [w for _, w in ranked[:count]]
 
 

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from assistant.speech.levels import SILENCE_DB, NoiseFloor, frame_energy_db
-from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock, Source, Utterance
+from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock, Draft, Source, Utterance
 
 _LOGGER = logging.getLogger(__name__)
 
@@ -117,7 +117,7 @@ class Endpointer:
         source: Source = "microphone",
         path: str | None = None,
         clock: Callable[[], float] = time.monotonic,
-        on_draft: Callable[[Utterance], None] | None = None,
+        on_draft: Draft | None = None,
     ):
         import webrtcvad
 

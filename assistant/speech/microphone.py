@@ -26,8 +26,8 @@ import numpy as np
 
 from assistant.errors import AudioUnavailable
 from assistant.speech.endpoint import Endpointer, EndpointerConfig
-from assistant.speech.sources import CaptureClock, Draft, to_int16
-from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock, Utterance
+from assistant.speech.sources import CaptureClock, to_int16
+from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock, Draft, Utterance
 
 _LOGGER = logging.getLogger(__name__)
 

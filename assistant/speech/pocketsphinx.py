@@ -386,9 +386,7 @@ class PocketSphinxRecognizer:
                     for p in PHONES:
                         self._decoder.add_word(f"{GARBAGE_PREFIX}{p.lower()}", p, False)
                     vocabulary = {w for phrase in kept for w in phrase.split()}
-                    words = background_words(
-                        vocabulary, self._decoder.lookup_word, BACKGROUND_WORD_COUNT
-                    )
+                    words = background_words(vocabulary, self._decoder.lookup_word)
                     text = garbage_fsg(text, loop=garbage_phone_prob, words=words)
                 add_fsg("commands", text)
             else:

@@ -12,7 +12,7 @@ import logging
 import sys
 import time
 from collections import deque
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from pathlib import Path
 from typing import BinaryIO
 
@@ -20,10 +20,7 @@ import numpy as np
 
 from assistant.errors import AudioFormatError
 from assistant.speech.endpoint import Endpointer, EndpointerConfig
-from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock, Source, Utterance
-
-Draft = Callable[[Utterance], None]
-"""``Endpointer``'s ``on_draft``: told of an utterance before it closes (``early``)."""
+from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock, Draft, Source, Utterance
 
 _LOGGER = logging.getLogger(__name__)
 

@@ -8,6 +8,7 @@ dialogue consumes and the session log records.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, Literal, Protocol, runtime_checkable
 
@@ -133,6 +134,10 @@ class Heard:
             "snr_db": None if self.utterance.snr_db is None else round(self.utterance.snr_db, 1),
             "parse": self.parse.to_dict(),
         }
+
+
+Draft = Callable[[Utterance], None]
+"""``Endpointer``'s ``on_draft``: told of an utterance before it closes (``early``)."""
 
 
 @runtime_checkable

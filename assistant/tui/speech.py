@@ -23,7 +23,7 @@ from assistant.dialogue.assistant import Assistant
 from assistant.tui.prompt import Conversation, heard_is_stop
 
 if TYPE_CHECKING:
-    from assistant.speech.sources import Draft
+    from assistant.speech.types import Draft
 
 _LOGGER = logging.getLogger(__name__)
 

@@ -87,18 +87,23 @@ def test_short_clicks_are_dropped():
     assert out == []
 
 
+def _run_flags(monkeypatch, flags, **cfg):
+    """Utterances and drafts of an endpointer whose voice detector answers ``flags``."""
+    drafts = []
+    ep = Endpointer(EndpointerConfig(**cfg), source="file", on_draft=drafts.append)
+    it = iter(flags)
+    monkeypatch.setattr(ep, "_is_voiced", lambda frame, energy: next(it))
+    out = [u for b in blocks_of(np.zeros(len(flags) * 480, np.int16)) for u in ep.feed(b)]
+    return out, drafts
+
+
 def test_the_voiced_frames_that_open_an_utterance_count_toward_its_minimum(monkeypatch):
     # A short word ("no", "stop"): 9 voiced frames (270 ms) in all. Five of them open the
     # utterance; all nine count against min_voiced_ms (210 ms), so it is kept, not dropped.
-    flags = iter([False] * 10 + [True] * 9 + [False] * 30)
-    ep = Endpointer(EndpointerConfig(), source="file")
-    monkeypatch.setattr(ep, "_is_voiced", lambda frame, energy: next(flags))
-    out = [u for b in blocks_of(np.zeros(49 * 480, np.int16)) for u in ep.feed(b)]
+    out, _ = _run_flags(monkeypatch, [False] * 10 + [True] * 9 + [False] * 30)
     assert len(out) == 1
-    flags = iter([False] * 10 + [True] * 6 + [False] * 30)  # 180 ms: too short, dropped
-    ep = Endpointer(EndpointerConfig(), source="file")
-    monkeypatch.setattr(ep, "_is_voiced", lambda frame, energy: next(flags))
-    assert [u for b in blocks_of(np.zeros(46 * 480, np.int16)) for u in ep.feed(b)] == []
+    out, _ = _run_flags(monkeypatch, [False] * 10 + [True] * 6 + [False] * 30)  # 180 ms: dropped
+    assert out == []
 
 
 def test_push_to_talk_takes_everything_between_press_and_release():
@@ -167,16 +172,6 @@ def test_the_snr_estimate_follows_the_mixed_in_noise_level():
 def test_no_snr_estimate_without_a_background():
     (utt,) = _utts("vad-long-silence")  # digital silence around the command
     assert utt.snr_db is None
-
-
-def _run_flags(monkeypatch, flags, **cfg):
-    """Utterances and drafts of an endpointer whose voice detector answers ``flags``."""
-    drafts = []
-    ep = Endpointer(EndpointerConfig(**cfg), source="file", on_draft=drafts.append)
-    it = iter(flags)
-    monkeypatch.setattr(ep, "_is_voiced", lambda frame, energy: next(it))
-    out = [u for b in blocks_of(np.zeros(len(flags) * 480, np.int16)) for u in ep.feed(b)]
-    return out, drafts
 
 
 @pytest.mark.parametrize("keep_ms", [150, 330, 500])
