@@ -13,6 +13,8 @@ import logging
 import sys
 from pathlib import Path
 
+from assistant.speech.engines import ENGINES
+
 _LOGGER = logging.getLogger(__name__)
 
 
@@ -30,7 +32,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--pcm-rate", type=int, default=16_000, help="stdin PCM rate (Hz)")
     p.add_argument("--pcm-channels", type=int, default=1, help="stdin PCM channels")
     p.add_argument("--json", action="store_true", help="one JSON object per utterance and line")
-    p.add_argument("--engine", choices=("auto", "pocketsphinx", "vosk"), default="auto")
+    p.add_argument("--engine", choices=ENGINES, default="auto")
     p.add_argument("--vosk-model", type=Path, default=None, metavar="PATH")
     p.add_argument("--user", default=None, help="apply this user's taught phrases")
     p.add_argument(

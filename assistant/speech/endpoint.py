@@ -155,6 +155,11 @@ class Endpointer:
             from assistant.speech.denoise import open_denoiser
 
             self._denoiser = open_denoiser()
+        self._raw = _RawHistory(
+            int((cfg.max_utterance_s + (cfg.pre_roll_ms + cfg.start_window_ms) / 1000 + 1)
+                * SAMPLE_RATE_HZ)
+        )  # fmt: skip
+        """The input before noise suppression, long enough for any utterance."""
 
     @property
     def denoising(self) -> bool:
@@ -188,6 +193,7 @@ class Endpointer:
         self._captured_at = block.captured_at
         samples = np.asarray(block.samples, np.int16).ravel()
         if self._denoiser is not None:
+            self._raw.add(samples)
             samples = self._denoiser.process(samples)
         return self._frames_of(samples)
 
@@ -325,4 +331,32 @@ class Endpointer:
             path=self._path,
             end_of_speech_at=self._clock() if self._captured_at is None else self._captured_at,
             snr_db=self._snr_db(),
+            raw=None
+            if self._denoiser is None
+            else self._raw.span(round(start * SAMPLE_RATE_HZ), len(samples)),
         )
+
+
+class _RawHistory:
+    """The last ``capacity`` samples of the input, addressed by their index in the stream."""
+
+    def __init__(self, capacity: int):
+        self._capacity = capacity
+        self._buf = np.zeros(0, np.int16)
+        self._first = 0
+        """Stream index of ``_buf[0]``."""
+
+    def add(self, samples: np.ndarray) -> None:
+        self._buf = np.concatenate([self._buf, samples])
+        if len(self._buf) > 2 * self._capacity:  # trim now and then, not on every block
+            cut = len(self._buf) - self._capacity
+            self._buf = self._buf[cut:]
+            self._first += cut
+
+    def span(self, start: int, n: int) -> np.ndarray:
+        """``n`` samples from stream index ``start``; zeros where the history does not reach."""
+        out = np.zeros(n, np.int16)
+        lo, hi = max(start, self._first), min(start + n, self._first + len(self._buf))
+        if hi > lo:
+            out[lo - start : hi - start] = self._buf[lo - self._first : hi - self._first]
+        return out

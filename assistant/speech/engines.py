@@ -2,7 +2,9 @@
 
 ``auto`` prefers an installed *English* Vosk model (a folder under ``models/vosk/`` whose name
 says ``en``), because the design card names Vosk; otherwise it falls back to PocketSphinx, which
-needs no download. The phrase list always comes from the grammar plus the user's taught phrases.
+needs no download. ``whisper`` is Whisper tiny.en held to the phrases (the ``whisper`` extra), and
+``pocketsphinx+whisper`` asks it only about what PocketSphinx rejects (``fallback.py``). The
+phrase list always comes from the grammar plus the user's taught phrases.
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ from assistant.speech.types import Recognizer
 
 _LOGGER = logging.getLogger(__name__)
 
-ENGINES: tuple[str, ...] = ("auto", "pocketsphinx", "vosk")
+ENGINES: tuple[str, ...] = ("auto", "pocketsphinx", "vosk", "whisper", "pocketsphinx+whisper")
 VOSK_DIR = paths.MODELS_DIR / "vosk"
 """Where ``models fetch`` installs Vosk models, one folder each."""
 
@@ -75,14 +77,15 @@ def make_recognizer(
     """Build the recognizer for ``engine``, constrained to the grammar's phrases.
 
     Args:
-        engine: ``auto``, ``pocketsphinx`` or ``vosk``.
+        engine: one of ``ENGINES``.
         extra_phrases: phrases the user taught (from ``PhraseBook.phrases()``).
         vosk_model: a Vosk model folder (overrides ``models/vosk/``).
         phrases: the complete phrase list, instead of the grammar's (tests, benchmarks).
         vosk_dir: where installed Vosk models are looked for.
 
     Raises:
-        ModelMissing: ``vosk`` without a model (with what to do), or a model that will not load.
+        ModelMissing: ``vosk`` without a model, or ``whisper`` without its extra installed (the
+            message says what to do), or a model that will not load.
         ValueError: an unknown engine name.
     """
     if engine not in ENGINES:
@@ -107,7 +110,20 @@ def make_recognizer(
         path = find_vosk_model(vosk_model, vosk_dir)
         _LOGGER.info("speech engine: Vosk, model %s", path)
         return VoskRecognizer(load_model(path), phrase_list, name=path.name)
+    whisper = None
+    if engine in ("whisper", "pocketsphinx+whisper"):
+        from assistant.speech.whisper import WhisperRecognizer
+
+        _LOGGER.info("speech engine: Whisper tiny.en (%d phrases)", len(phrase_list))
+        whisper = WhisperRecognizer(phrase_list)
+        if engine == "whisper":
+            return whisper
     from assistant.speech.pocketsphinx import PocketSphinxRecognizer
 
     _LOGGER.info("speech engine: PocketSphinx (%d phrases)", len(phrase_list))
-    return PocketSphinxRecognizer(phrase_list)
+    pocketsphinx = PocketSphinxRecognizer(phrase_list)
+    if whisper is None:
+        return pocketsphinx
+    from assistant.speech.fallback import FallbackRecognizer
+
+    return FallbackRecognizer(pocketsphinx, whisper)

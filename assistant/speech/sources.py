@@ -160,14 +160,16 @@ def file_utterances(
     if whole:
         import time
 
+        raw = samples
         if (config or EndpointerConfig()).denoise:
             from assistant.speech.denoise import open_denoiser
 
             denoiser = open_denoiser()
-            samples = denoiser.whole(samples) if denoiser is not None else samples
+            samples = denoiser.whole(raw) if denoiser is not None else raw
 
         utt = Utterance(
             samples=samples,
+            raw=raw if raw is not samples else None,
             start_s=0.0,
             end_s=len(samples) / SAMPLE_RATE_HZ,
             source="file",

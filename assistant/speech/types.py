@@ -63,6 +63,9 @@ class Utterance:
     """How far the speech stood above the background, in dB: the loudest tenth of the
     utterance's 30 ms frames over the noise floor of the *input* (before noise suppression).
     None when there was no background to measure (digital silence, or too little audio)."""
+    raw: np.ndarray | None = None
+    """The same stretch of the input before noise suppression (int16), when the endpointer
+    denoised it; None when ``samples`` are the input. Whisper hears this (``whisper.py``)."""
 
     @property
     def duration_s(self) -> float:

@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from assistant.speech.engines import ENGINES
+
 OBJECTS = ("comb", "spoon", "tweezers", "key", "clip")
 
 
@@ -28,9 +30,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--device", default=None, help="microphone by index or (part of its) name")
     p.add_argument(
         "--engine",
-        choices=("auto", "pocketsphinx", "vosk"),
+        choices=ENGINES,
         default="auto",
-        help="speech recogniser (auto: an installed English Vosk model, else PocketSphinx)",
+        help="speech recogniser (auto: an installed English Vosk model, else PocketSphinx; "
+        "pocketsphinx+whisper: Whisper re-hears what PocketSphinx rejects, for noisy rooms)",
     )
     p.add_argument("--vosk-model", type=Path, default=None, help="a Vosk model folder")
     p.add_argument(

@@ -1,0 +1,71 @@
+"""Two recognizers in turn: the second is asked only when the first finds no phrase.
+
+PocketSphinx is fast and rejects well, but in loud noise and babble it rejects most commands
+(docs/speech.md, "What limits accuracy in noise"). Whisper hears more of them, at a few times
+the CPU. So ``pocketsphinx+whisper`` keeps PocketSphinx's answer whenever it has one, and only an
+utterance it rejects as out of grammar gets a second hearing. A quiet room costs what
+PocketSphinx costs; what PocketSphinx accepted is never second-guessed.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+
+from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock, Recognizer, Transcript, Utterance
+
+SECOND_HEARING = ("out_of_grammar",)
+"""The first recognizer's rejections the second is asked about (silence, ``no_speech``, is not)."""
+
+
+class FallbackRecognizer:
+    """``first``'s transcript, or ``second``'s when ``first`` rejects the audio as no phrase.
+
+    The latency runs from the end of speech to the transcript returned, both decodes included;
+    the RTF is the CPU of both (the second's only when it was asked) over the audio heard.
+    """
+
+    def __init__(self, first: Recognizer, second: Recognizer):
+        self.first, self.second = first, second
+        self.name = f"{first.name}+{second.name.split(':')[0]}"
+        self.asked = 0
+        """How many utterances the second recognizer was asked about."""
+        self._blocks: list[AudioBlock] = []
+        self._cpu_s = 0.0
+        self._audio_s = 0.0
+
+    def transcribe(self, utterance: Utterance) -> Transcript:
+        t0 = time.process_time()
+        out = self.first.transcribe(utterance)
+        if out.reason in SECOND_HEARING:
+            self.asked += 1
+            out = self.second.transcribe(utterance)
+        return self._done(out, t0, utterance.duration_s)
+
+    def reset(self) -> None:
+        self.first.reset()
+        self._blocks = []
+
+    def accept(self, block: AudioBlock) -> None:
+        t0 = time.process_time()
+        self.first.accept(block)
+        self._blocks.append(block)
+        self._cpu_s += time.process_time() - t0
+
+    def result(self, *, end_of_speech_at: float | None = None) -> Transcript:
+        t0 = time.process_time()
+        blocks, self._blocks = self._blocks, []
+        out = self.first.result(end_of_speech_at=end_of_speech_at)
+        if out.reason in SECOND_HEARING:
+            self.asked += 1
+            self.second.reset()
+            for b in blocks:
+                self.second.accept(b)
+            out = self.second.result(end_of_speech_at=end_of_speech_at)
+        return self._done(out, t0, sum(len(b.samples) for b in blocks) / SAMPLE_RATE_HZ)
+
+    def _done(self, out: Transcript, t0: float, audio_s: float) -> Transcript:
+        self._cpu_s += time.process_time() - t0
+        self._audio_s += audio_s
+        rtf = self._cpu_s / self._audio_s if self._audio_s else 0.0
+        return dataclasses.replace(out, engine=self.name, rtf=rtf)
