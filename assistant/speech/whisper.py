@@ -9,7 +9,8 @@ Whisper is an open-vocabulary model, so it is constrained after the fact, in thr
    the sentence, so that "move down" does not win over "move down a little" by being shorter.
 
 The best candidate is accepted only when it is nearly as likely as the free decode
-(``MAX_MARGIN``) and likely in itself (``MIN_LOG_PROB``): when the audio says something else
+(``MAX_MARGIN``), likely in itself (``MIN_LOG_PROB``) and clearly ahead of the other candidates
+(``MIN_SHARE``): when the audio says something else
 ("ten of clubs", a cough), the free decode is far likelier than any phrase. Both thresholds were
 chosen on the tuning voices and the tuning non-commands only (docs/speech.md).
 
@@ -50,6 +51,9 @@ MAX_MARGIN = 4.0
 """Reject when the best phrase is this many nats less likely than the free decode."""
 MIN_LOG_PROB = -10.0
 """Reject when the best phrase's own log-probability (nats) is below this."""
+MIN_SHARE = 0.6
+"""Reject when the best phrase holds less than this share of the candidates' probability: two
+phrases fit equally well (music heard as "no" 0.51 against "ok" 0.45, a tuning noise clip)."""
 MAX_FREE_TOKENS = 40
 """A command is a few words; a longer free decode is Whisper looping on noise."""
 INSTALL_HINT = "pip install -e '.[whisper]' (or bash scripts/install.sh --dev)"
@@ -261,7 +265,8 @@ class WhisperRecognizer:
         if best_lp - free_lp < -MAX_MARGIN or best_lp < MIN_LOG_PROB:
             return Transcript(heard, 0.0, (Hypothesis(heard, 0.0),), self.name, 0.0, 0.0,
                               "out_of_grammar")  # fmt: skip
-        return Transcript(best, nbest[0].confidence, nbest, self.name, 0.0, 0.0)
+        reason = "low_confidence" if nbest[0].confidence < MIN_SHARE else None
+        return Transcript(best, nbest[0].confidence, nbest, self.name, 0.0, 0.0, reason)
 
     def _log_probs(self, encoded, texts: list[str], n_frames: int) -> list[float]:
         """log P(text | audio) of each text, the decoder forced through them in one batch."""

@@ -142,8 +142,11 @@ def test_a_missing_model_folder_says_what_to_install(tmp_path):
 
 
 FALLBACK_FLOORS = {"accuracy_natural_10db": 0.68, "accuracy_tune_10db": 0.58}
-"""PocketSphinx alone measured natural 0.645 and tuning 0.527 at 10 dB (test_pocketsphinx)."""
-MAX_FALLBACK_WRONG = 0.08
+"""Measured natural 0.718 and tuning 0.618 at 10 dB; PocketSphinx alone 0.645 and 0.527."""
+MAX_FALLBACK_WRONG = 0.06
+"""Measured 3.6% of these command clips accepted as a different command."""
+MAX_FALLBACK_FALSE_ACCEPT_RATE = 0.036
+"""Measured 3 of 114 (2.6%), PocketSphinx's own three (real people saying card names)."""
 
 
 def test_the_fallback_hears_more_in_noise_without_more_false_accepts(fallback, parser):
@@ -155,5 +158,5 @@ def test_the_fallback_hears_more_in_noise_without_more_false_accepts(fallback, p
     shown = {k: round(v, 3) for k, v in figures.items() if isinstance(v, float)}
     for key, floor in FALLBACK_FLOORS.items():
         assert figures[key] >= floor, shown
-    assert figures["false_accept_rate"] <= 0.05, shown
+    assert figures["false_accept_rate"] <= MAX_FALLBACK_FALSE_ACCEPT_RATE, shown
     assert figures["wrong_command_executed_rate"] <= MAX_FALLBACK_WRONG, shown
