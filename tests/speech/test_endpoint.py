@@ -224,3 +224,17 @@ def test_end_of_speech_is_when_the_closing_audio_was_captured(monkeypatch):
 def test_trailing_silence_cannot_exceed_the_closing_silence():
     with pytest.raises(ValueError, match="trailing_silence_ms"):
         EndpointerConfig(end_silence_ms=300, trailing_silence_ms=400)
+
+
+def test_the_input_before_the_denoiser_is_kept_with_each_utterance_late_in_a_long_stream():
+    """``Utterance.raw`` is the same stretch of the input, after the history has been trimmed."""
+    from assistant.speech.sources import endpoint_blocks
+
+    noise = read_audio(fixture_path("noise-pink-only"))
+    command = read_audio(fixture_path("nat-011-0-pink-20db"))
+    stream = np.concatenate([np.tile(noise, 1 + 25 * SAMPLE_RATE_HZ // len(noise)), command])
+    *_, utt = endpoint_blocks(blocks_of(stream), source="file", config=EndpointerConfig())
+    assert utt.start_s > 24.0
+    start = round(utt.start_s * SAMPLE_RATE_HZ)
+    assert np.array_equal(utt.raw, stream[start : start + len(utt.samples)])
+    assert not np.array_equal(utt.raw, utt.samples), "samples are the denoised stream"
