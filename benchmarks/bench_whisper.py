@@ -11,6 +11,8 @@ hears the audio from before the denoiser):
 - ``whisper_*``: ``--engine whisper``, Whisper alone;
 - ``*_path_*_rtf_*``: CPU seconds per audio second of the whole path (denoiser, endpointer,
   recognizers, parser) on one core, per clip, for the clean and the 10 dB command clips;
+- ``fallback_live_*``: end of speech -> parsed command for natural command clips played in real
+  time through the microphone path, decoded early as ``run --speech`` does (``benchmarks speech``);
 - ``whisper_rss_mb``: resident memory a fresh interpreter gains by loading the model.
 """
 
@@ -18,7 +20,7 @@ from __future__ import annotations
 
 import statistics
 
-from benchmarks.bench_speech import _rss_delta_mb
+from benchmarks.bench_speech import _live_latency, _rss_delta_mb
 
 
 def _path_rtf(rec, parser, entries, prefix: str) -> dict[str, float]:
@@ -56,6 +58,9 @@ def run(quick: bool = False) -> dict[str, object]:
     figures["fallback_asked"] = fallback.asked
     figures["fallback_utterances"] = sum(len(r.heard) for r in results)
     figures.update(_path_rtf(fallback, parser, entries, "fallback"))
+    figures.update(
+        {f"fallback_{k}": v for k, v in _live_latency(fallback, parser, entries, quick).items()}
+    )
     alone = summarize(replay_manifest(whisper, parser, entries))
     figures.update({f"whisper_{k}": v for k, v in alone.items()})
     figures["whisper_rss_mb"] = _rss_delta_mb("whisper")

@@ -121,7 +121,7 @@ def test_engine_choice(ko_model_path, tmp_path):
     auto = make_recognizer("auto", phrases=KO_PHRASES, vosk_model=ko_model_path)
     assert auto.name.startswith("vosk")
     with pytest.raises(ValueError, match="engine"):
-        make_recognizer("whisper", phrases=["stop"])
+        make_recognizer("julius", phrases=["stop"])
 
 
 def test_auto_prefers_an_english_vosk_model_else_pocketsphinx(tmp_path, ko_model_path):
