@@ -141,10 +141,10 @@ def test_a_missing_model_folder_says_what_to_install(tmp_path):
         whisper.find_whisper_model(tmp_path)
 
 
-FALLBACK_FLOORS = {"accuracy_natural_10db": 0.68, "accuracy_tune_10db": 0.58}
-"""Measured natural 0.718 and tuning 0.618 at 10 dB; PocketSphinx alone 0.645 and 0.527."""
+FALLBACK_FLOORS = {"accuracy_natural_10db": 0.70, "accuracy_tune_10db": 0.70}
+"""Measured natural 0.745 and tuning 0.764 at 10 dB; PocketSphinx alone 0.645 and 0.527."""
 MAX_FALLBACK_WRONG = 0.06
-"""Measured 3.6% of these command clips accepted as a different command."""
+"""Measured 3.0% of these command clips accepted as a different command."""
 MAX_FALLBACK_FALSE_ACCEPT_RATE = 0.036
 """Measured 3 of 114 (2.6%), PocketSphinx's own three (real people saying card names)."""
 
