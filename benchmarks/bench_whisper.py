@@ -9,8 +9,9 @@ hears the audio from before the denoiser):
 - ``fallback_*``: ``--engine pocketsphinx+whisper``, where Whisper is asked only about the
   utterances PocketSphinx rejects as out of grammar (``fallback_asked`` of ``fallback_utterances``);
 - ``whisper_*``: ``--engine whisper``, Whisper alone;
-- ``*_path_*_rtf_*``: CPU seconds per audio second of the whole path (denoiser, endpointer,
-  recognizers, parser) on one core, per clip, for the clean and the 10 dB command clips;
+- ``*_path_{clean,10db}_denoise_rtf_*``: CPU seconds per audio second of the whole path
+  (denoiser, endpointer, recognizers, parser) on one core, per clip, for the clean and the 10 dB
+  command clips;
 - ``fallback_live_*``: end of speech -> parsed command for natural command clips played in real
   time through the microphone path, decoded early as ``run --speech`` does (``benchmarks speech``);
 - ``whisper_rss_mb``: resident memory a fresh interpreter gains by loading the model.
@@ -18,22 +19,18 @@ hears the audio from before the denoiser):
 
 from __future__ import annotations
 
-import statistics
-
 from benchmarks.bench_speech import _live_latency, _rss_delta_mb
 
 
 def _path_rtf(rec, parser, entries, prefix: str) -> dict[str, float]:
-    from assistant.speech.evaluate import path_cpu_ratios
+    from assistant.speech.evaluate import path_rtf_figures
 
     out: dict[str, float] = {}
     for level in (None, 10):
         clips = [e for e in entries if e["category"] in ("command", "meta")
                  and e.get("snr_db") == level]  # fmt: skip
-        ratios = sorted(path_cpu_ratios(rec, parser, clips, denoise=True))
         name = "clean" if level is None else f"{level}db"
-        out[f"{prefix}_path_{name}_rtf_median"] = statistics.median(ratios)
-        out[f"{prefix}_path_{name}_rtf_p95"] = ratios[int(0.95 * (len(ratios) - 1))]
+        out.update(path_rtf_figures(rec, parser, clips, f"{prefix}_path_{name}", denoise=(True,)))
     return out
 
 
@@ -47,7 +44,9 @@ def run(quick: bool = False) -> dict[str, object]:
 
     entries = load_manifest()
     if quick:
-        entries = [e for e in entries if e.get("split") in ("tune", "none")][:40]
+        entries = [e for e in entries if e.get("split") in ("tune", "none")][:40] + [
+            e for e in entries if e.get("split") == "natural"
+        ][:40]  # the live latency is measured on natural voices
     parser = CommandParser()
     phrases = grammar_phrases()
     whisper = WhisperRecognizer(phrases)

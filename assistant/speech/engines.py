@@ -111,13 +111,13 @@ def make_recognizer(
         _LOGGER.info("speech engine: Vosk, model %s", path)
         return VoskRecognizer(load_model(path), phrase_list, name=path.name)
     whisper = None
-    if engine in ("whisper", "pocketsphinx+whisper"):
+    if engine in ("whisper", "pocketsphinx+whisper"):  # first: without the extra, fail at once
         from assistant.speech.whisper import WhisperRecognizer
 
         _LOGGER.info("speech engine: Whisper tiny.en (%d phrases)", len(phrase_list))
         whisper = WhisperRecognizer(phrase_list)
-        if engine == "whisper":
-            return whisper
+    if engine == "whisper":
+        return whisper
     from assistant.speech.pocketsphinx import PocketSphinxRecognizer
 
     _LOGGER.info("speech engine: PocketSphinx (%d phrases)", len(phrase_list))

@@ -114,12 +114,18 @@ def path_cpu_ratios(
 
 
 def path_rtf_figures(
-    recognizer: Recognizer, parser: Parser, entries: list[dict[str, Any]], prefix: str
+    recognizer: Recognizer,
+    parser: Parser,
+    entries: list[dict[str, Any]],
+    prefix: str,
+    *,
+    denoise: tuple[bool, ...] = (True, False),
 ) -> dict[str, float]:
-    """``path_cpu_ratios`` with and without the denoiser: ``{prefix}_denoise_rtf_median``,
+    """``path_cpu_ratios`` with and/or without the denoiser: ``{prefix}_denoise_rtf_median``,
     ``..._p95``, ``{prefix}_nodenoise_rtf_median``, ``..._p95`` and ``{prefix}_clips``."""
     out: dict[str, float] = {}
-    for name, on in (("denoise", True), ("nodenoise", False)):
+    for on in denoise:
+        name = "denoise" if on else "nodenoise"
         ratios = sorted(path_cpu_ratios(recognizer, parser, entries, denoise=on))
         out[f"{prefix}_{name}_rtf_median"] = statistics.median(ratios)
         out[f"{prefix}_{name}_rtf_p95"] = ratios[int(0.95 * (len(ratios) - 1))]

@@ -242,10 +242,10 @@ class WhisperRecognizer:
     def _constrained(self, samples: np.ndarray) -> Transcript:
         if len(samples) < SAMPLE_RATE_HZ // 10 or not np.any(samples):
             return Transcript("", 0.0, (), self.name, 0.0, 0.0, "no_speech")
-        pad_s = min(PAD_S, WINDOW_S - len(samples) / SAMPLE_RATE_HZ - 0.1)
-        samples = samples[: int((WINDOW_S - 0.1) * SAMPLE_RATE_HZ)]
-        pad = np.zeros(max(0, int(pad_s * SAMPLE_RATE_HZ)), np.int16)
-        feats = log_mel(np.concatenate([np.asarray(samples, np.int16), pad]))
+        window = int(WINDOW_S * SAMPLE_RATE_HZ)
+        audio = np.asarray(samples, np.int16)[:window]
+        pad = np.zeros(min(int(PAD_S * SAMPLE_RATE_HZ), window - len(audio)), np.int16)
+        feats = log_mel(np.concatenate([audio, pad]))
         encoded = self._model.encode(
             self._ct2.StorageView.from_array(np.ascontiguousarray(feats[None]))
         )
