@@ -13,7 +13,7 @@ import logging
 import sys
 from pathlib import Path
 
-from assistant.speech.engines import ENGINES
+from assistant.speech.engines import ENGINES, WHISPER_MODEL_HELP
 
 _LOGGER = logging.getLogger(__name__)
 
@@ -34,6 +34,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--json", action="store_true", help="one JSON object per utterance and line")
     p.add_argument("--engine", choices=ENGINES, default="auto")
     p.add_argument("--vosk-model", type=Path, default=None, metavar="PATH")
+    p.add_argument(
+        "--whisper-model", type=Path, default=None, metavar="PATH", help=WHISPER_MODEL_HELP
+    )
     p.add_argument("--user", default=None, help="apply this user's taught phrases")
     p.add_argument(
         "--whole", action="store_true", help="each file is one utterance (no endpointing)"
@@ -77,7 +80,10 @@ def _replay(args: argparse.Namespace) -> int:
 
         parser = CommandParser(phrasebook=PhraseBook.load(args.user))
     recognizer = make_recognizer(
-        args.engine, extra_phrases=user_phrases(args.user), vosk_model=args.vosk_model
+        args.engine,
+        extra_phrases=user_phrases(args.user),
+        vosk_model=args.vosk_model,
+        whisper_model=args.whisper_model,
     )
     assistant = None
     if args.execute:

@@ -1,4 +1,4 @@
-"""Choosing and building a recognizer: ``make_recognizer(engine, extra_phrases=, vosk_model=)``.
+"""Choosing and building a recognizer: ``make_recognizer(engine, extra_phrases=, ...)``.
 
 ``auto`` prefers an installed *English* Vosk model (a folder under ``models/vosk/`` whose name
 says ``en``), because the design card names Vosk; otherwise it falls back to PocketSphinx, which
@@ -14,12 +14,17 @@ from collections.abc import Iterable
 from pathlib import Path
 
 from assistant import paths
-from assistant.errors import ModelMissing
+from assistant.errors import ConfigError, ModelMissing
 from assistant.speech.types import Recognizer
 
 _LOGGER = logging.getLogger(__name__)
 
 ENGINES: tuple[str, ...] = ("auto", "pocketsphinx", "vosk", "whisper", "pocketsphinx+whisper")
+WHISPER_ENGINES: tuple[str, ...] = ("whisper", "pocketsphinx+whisper")
+WHISPER_MODEL_HELP = (
+    "a CTranslate2 Whisper folder (model.bin, tokenizer.json) for --engine whisper or "
+    "pocketsphinx+whisper, e.g. faster-whisper-base.en; default: tiny.en from the whisper extra"
+)
 VOSK_DIR = paths.MODELS_DIR / "vosk"
 """Where ``models fetch`` installs Vosk models, one folder each."""
 
@@ -71,6 +76,7 @@ def make_recognizer(
     *,
     extra_phrases: Iterable[str] = (),
     vosk_model: Path | None = None,
+    whisper_model: Path | None = None,
     phrases: Iterable[str] | None = None,
     vosk_dir: Path = VOSK_DIR,
 ) -> Recognizer:
@@ -80,6 +86,7 @@ def make_recognizer(
         engine: one of ``ENGINES``.
         extra_phrases: phrases the user taught (from ``PhraseBook.phrases()``).
         vosk_model: a Vosk model folder (overrides ``models/vosk/``).
+        whisper_model: a CTranslate2 Whisper folder (overrides tiny.en from the ``whisper`` extra).
         phrases: the complete phrase list, instead of the grammar's (tests, benchmarks).
         vosk_dir: where installed Vosk models are looked for.
 
@@ -90,6 +97,11 @@ def make_recognizer(
     """
     if engine not in ENGINES:
         raise ValueError(f"expected engine one of {ENGINES}, actually: {engine!r}")
+    if whisper_model is not None and engine not in WHISPER_ENGINES:
+        raise ConfigError(
+            f"a Whisper model is used only by --engine {' or '.join(WHISPER_ENGINES)}",
+            key="--whisper-model",
+        )
     if phrases is None:
         from assistant.speech.phrases import grammar_phrases
 
@@ -111,11 +123,11 @@ def make_recognizer(
         _LOGGER.info("speech engine: Vosk, model %s", path)
         return VoskRecognizer(load_model(path), phrase_list, name=path.name)
     whisper = None
-    if engine in ("whisper", "pocketsphinx+whisper"):  # first: without the extra, fail at once
+    if engine in WHISPER_ENGINES:  # first: without the extra, fail at once
         from assistant.speech.whisper import WhisperRecognizer
 
-        _LOGGER.info("speech engine: Whisper tiny.en (%d phrases)", len(phrase_list))
-        whisper = WhisperRecognizer(phrase_list)
+        whisper = WhisperRecognizer(phrase_list, model_dir=whisper_model)
+        _LOGGER.info("speech engine: %s (%d phrases)", whisper.name, len(phrase_list))
     if engine == "whisper":
         return whisper
     from assistant.speech.pocketsphinx import PocketSphinxRecognizer

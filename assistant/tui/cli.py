@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from assistant.speech.engines import ENGINES
+from assistant.speech.engines import ENGINES, WHISPER_MODEL_HELP
 
 OBJECTS = ("comb", "spoon", "tweezers", "key", "clip")
 
@@ -36,6 +36,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "pocketsphinx+whisper: Whisper re-hears what PocketSphinx rejects, for noisy rooms)",
     )
     p.add_argument("--vosk-model", type=Path, default=None, help="a Vosk model folder")
+    p.add_argument(
+        "--whisper-model", type=Path, default=None, metavar="PATH", help=WHISPER_MODEL_HELP
+    )
     p.add_argument(
         "--push-to-talk", action="store_true", help="press Enter to start and to end speaking"
     )
@@ -98,7 +101,12 @@ def _run_speech(args: argparse.Namespace, assistant, console) -> int:
 
     taught = list(assistant.phrasebook.phrases()) if assistant.phrasebook is not None else []
     recognizer = EarlyRecognizer(
-        make_recognizer(args.engine, extra_phrases=taught, vosk_model=args.vosk_model)
+        make_recognizer(
+            args.engine,
+            extra_phrases=taught,
+            vosk_model=args.vosk_model,
+            whisper_model=args.whisper_model,
+        )
     )
     with contextlib.ExitStack() as stack:
         stack.callback(recognizer.close)

@@ -49,6 +49,14 @@ def test_vosk_without_a_model_is_one_line(tmp_path, capsys):
     assert "not a Vosk model folder" in err and "Traceback" not in err
 
 
+def test_a_whisper_model_without_whisper_is_one_line(tmp_path, capsys):
+    code = main(["replay", "--engine", "pocketsphinx", "--whisper-model", str(tmp_path),
+                 str(FIXTURES_DIR / "vad-pause.flac")])  # fmt: skip
+    assert code == 1
+    err = capsys.readouterr().err
+    assert "--whisper-model: a Whisper model is used only by" in err and "Traceback" not in err
+
+
 def test_devices_and_models_list(capsys):
     assert main(["devices"]) in (0, 1)
     captured = capsys.readouterr()

@@ -135,11 +135,35 @@ def test_make_recognizer_builds_the_fallback(phrases):
     assert isinstance(rec, FallbackRecognizer) and rec.name == "pocketsphinx+whisper"
 
 
-def test_a_missing_model_folder_says_what_to_install(tmp_path):
+def test_a_folder_without_a_model_says_what_it_should_hold(tmp_path):
     from assistant.errors import ModelMissing
 
-    with pytest.raises(ModelMissing, match="whisper"):
+    with pytest.raises(ModelMissing, match=r"Whisper model folder \(expected model\.bin"):
         whisper.find_whisper_model(tmp_path)
+
+
+def test_a_whisper_model_folder_can_be_given(phrases, parser):
+    """--whisper-model: the same tiny.en, passed as a folder, hears the same command."""
+    folder = whisper.find_whisper_model()
+    rec = make_recognizer("whisper", phrases=phrases, whisper_model=folder)
+    assert rec.name == f"whisper:{folder.name}"
+    (h,) = _heard(rec, parser, "nat-011-0-clean")
+    assert h.parse.kind == "command" and h.parse.commands[0].primitive == "D"
+
+
+def test_a_bad_whisper_model_folder_is_a_clear_message(tmp_path):
+    from assistant.errors import ConfigError, ModelMissing
+
+    with pytest.raises(ModelMissing, match="no such folder"):
+        make_recognizer("whisper", phrases=["stop"], whisper_model=tmp_path / "none")
+    with pytest.raises(ModelMissing, match=r"expected model\.bin and tokenizer\.json\)$"):
+        make_recognizer("whisper", phrases=["stop"], whisper_model=tmp_path)
+    (tmp_path / "model.bin").write_bytes(b"not a model")
+    (tmp_path / "tokenizer.json").write_text("{}")
+    with pytest.raises(ModelMissing, match="won't load"):
+        make_recognizer("pocketsphinx+whisper", phrases=["stop"], whisper_model=tmp_path)
+    with pytest.raises(ConfigError, match="only by --engine whisper or pocketsphinx"):
+        make_recognizer("pocketsphinx", phrases=["stop"], whisper_model=tmp_path)
 
 
 FALLBACK_FLOORS = {"accuracy_natural_10db": 0.70, "accuracy_tune_10db": 0.70}
