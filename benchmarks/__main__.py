@@ -46,6 +46,7 @@ def main(argv: list[str] | None = None) -> int:
             "python": platform.python_version(),
             "cpus": os.cpu_count(),
             "machine": platform.machine(),
+            "quick": args.quick,
             "figures": figures,
         }
         (results_dir / f"{area}.json").write_text(json.dumps(record, indent=2) + "\n")
