@@ -138,4 +138,4 @@ def make_recognizer(
         return pocketsphinx
     from assistant.speech.fallback import FallbackRecognizer
 
-    return FallbackRecognizer(pocketsphinx, whisper)
+    return FallbackRecognizer(pocketsphinx, whisper, proposer=pocketsphinx.forced_phrase)

@@ -5,12 +5,21 @@ PocketSphinx is fast and rejects well, but in loud noise and babble it rejects m
 the CPU. So ``pocketsphinx+whisper`` keeps PocketSphinx's answer whenever it has one, and only an
 utterance it rejects as out of grammar gets a second hearing. A quiet room costs what
 PocketSphinx costs; what PocketSphinx accepted is never second-guessed.
+
+The first recognizer can also hand the second a phrase to weigh (``proposer``: PocketSphinx's
+decode without its garbage loop, ``PocketSphinxRecognizer.forced_phrase``). Two recognizers that
+hear the audio independently and agree are better evidence than either alone: Whisper accepts
+its own best phrase on looser terms when it means what the proposal means (``whisper.py``).
+Measured: more commands heard in noise, no more false accepts (docs/speech.md).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import time
+from collections.abc import Callable
+
+import numpy as np
 
 from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock, Recognizer, Transcript, Utterance
 
@@ -25,8 +34,17 @@ class FallbackRecognizer:
     the RTF is the CPU of both (the second's only when it was asked) over the audio heard.
     """
 
-    def __init__(self, first: Recognizer, second: Recognizer):
+    def __init__(
+        self,
+        first: Recognizer,
+        second: Recognizer,
+        *,
+        proposer: Callable[[np.ndarray], str | None] | None = None,
+    ):
         self.first, self.second = first, second
+        self.proposer = proposer
+        """The audio's phrase by another route, passed to ``second`` as ``proposal=`` (which it
+        must then accept); None: ``second`` is asked with no proposal."""
         self.name = f"{first.name}+{second.name.split(':')[0]}"
         self.asked = 0
         """How many utterances the second recognizer was asked about."""
@@ -39,7 +57,11 @@ class FallbackRecognizer:
         out = self.first.transcribe(utterance)
         if out.reason in SECOND_HEARING:
             self.asked += 1
-            out = self.second.transcribe(utterance)
+            if self.proposer is None:
+                out = self.second.transcribe(utterance)
+            else:
+                proposal = self.proposer(utterance.samples)
+                out = self.second.transcribe(utterance, proposal=proposal)
         return self._done(out, t0, utterance.duration_s)
 
     def reset(self) -> None:
@@ -61,7 +83,12 @@ class FallbackRecognizer:
             self.second.reset()
             for b in blocks:
                 self.second.accept(b)
-            out = self.second.result(end_of_speech_at=end_of_speech_at)
+            if self.proposer is None:
+                out = self.second.result(end_of_speech_at=end_of_speech_at)
+            else:
+                samples = np.concatenate([b.samples for b in blocks]) if blocks else np.zeros(0)
+                proposal = self.proposer(samples.astype(np.int16))
+                out = self.second.result(end_of_speech_at=end_of_speech_at, proposal=proposal)
         return self._done(out, t0, sum(len(b.samples) for b in blocks) / SAMPLE_RATE_HZ)
 
     def _done(self, out: Transcript, t0: float, audio_s: float) -> Transcript:

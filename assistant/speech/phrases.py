@@ -10,9 +10,10 @@ finite-state grammar than a flat list of thousands of alternatives.
 
 from __future__ import annotations
 
+import functools
 import logging
 import re
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Hashable, Iterable
 
 _LOGGER = logging.getLogger(__name__)
 
@@ -187,3 +188,22 @@ def to_jsgf(phrases: Iterable[str], *, name: str = "commands") -> str:
         raise ValueError("a grammar needs at least one phrase")
     body = _expr(_trie(phrases))
     return f"#JSGF V1.0;\ngrammar {name};\npublic <{name}> = {body};\n"
+
+
+def parser_meaning(phrase: str) -> Hashable:
+    """What a phrase means to the command parser (None: the parser rejects it)."""
+    r = _command_parser().parse(phrase)
+    if r.kind == "rejected":
+        return None
+    return (
+        r.kind,
+        tuple((c.primitive, c.magnitude.value) for c in r.commands),
+        r.meta.name if r.meta else None,
+    )
+
+
+@functools.cache
+def _command_parser():
+    from assistant.language.parser import CommandParser
+
+    return CommandParser()

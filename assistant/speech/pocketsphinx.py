@@ -22,7 +22,6 @@ benchmark measures both (docs/speech.md says which wins and why).
 from __future__ import annotations
 
 import dataclasses
-import functools
 import logging
 import statistics
 import tempfile
@@ -34,7 +33,13 @@ from pathlib import Path
 import numpy as np
 
 from assistant.errors import ModelMissing
-from assistant.speech.phrases import normalize, split_pronounceable, to_fsg, unique_phrases
+from assistant.speech.phrases import (
+    normalize,
+    parser_meaning,
+    split_pronounceable,
+    to_fsg,
+    unique_phrases,
+)
 from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock, Hypothesis, Transcript, Utterance
 
 _LOGGER = logging.getLogger(__name__)
@@ -147,6 +152,9 @@ an utterance after ``end_silence_ms`` (500 ms) of unvoiced audio, so a longer "p
 is voiced audio the phrase does not explain: "please read me a story" heard as "please
 <sil 0.85 s> do". Measured: no correctly recognized command has one over 0.28 s (natural
 voices; 0 on espeak-ng), so this rejects only what the phrase leaves unexplained."""
+FORCED_SEARCH = "forced"
+"""The same phrases without the garbage loop: the phrase the grammar would give any audio
+(``forced_phrase``), a second opinion for ``pocketsphinx+whisper``, never executed by itself."""
 WARM_SEARCH = "warm"
 WARM_FSG = (
     "FSG_BEGIN warm\nNUM_STATES 2\nSTART_STATE 0\nFINAL_STATE 1\nTRANSITION 0 1 1 a\nFSG_END\n"
@@ -313,25 +321,6 @@ def weighted_fsg(weights: Mapping[str, float], *, name: str = "commands") -> str
     return "\n".join(lines) + "\n"
 
 
-def parser_meaning(phrase: str) -> Hashable:
-    """What a phrase means to the command parser (None: the parser rejects it)."""
-    r = _command_parser().parse(phrase)
-    if r.kind == "rejected":
-        return None
-    return (
-        r.kind,
-        tuple((c.primitive, c.magnitude.value) for c in r.commands),
-        r.meta.name if r.meta else None,
-    )
-
-
-@functools.cache
-def _command_parser():
-    from assistant.language.parser import CommandParser
-
-    return CommandParser()
-
-
 class PocketSphinxRecognizer:
     """Grammar-constrained PocketSphinx with garbage-loop rejection.
 
@@ -383,6 +372,7 @@ class PocketSphinxRecognizer:
                     else weighted_fsg(meaning_weights(kept, meaning))
                 )
                 if reject:
+                    add_fsg(FORCED_SEARCH, text)
                     for p in PHONES:
                         self._decoder.add_word(f"{GARBAGE_PREFIX}{p.lower()}", p, False)
                     vocabulary = {w for phrase in kept for w in phrase.split()}
@@ -412,13 +402,8 @@ class PocketSphinxRecognizer:
         """
         if self._started:
             self._decoder.end_utt()
-        self._decoder.reinit_feat()
-        if warm is not None:
-            self._decoder.activate_search(WARM_SEARCH)
-            self._decoder.start_utt()
-            self._decoder.process_raw(warm, False, True)
-            self._decoder.end_utt()
-            self._decoder.activate_search("commands")
+        self._warm_up(warm)
+        self._decoder.activate_search("commands")
         self._decoder.start_utt()
         self._rng = np.random.default_rng(0)  # the same audio always gets the same floor
         self._started = True
@@ -473,7 +458,40 @@ class PocketSphinxRecognizer:
         self._audio_s += utterance.duration_s
         return self.result(end_of_speech_at=utterance.end_of_speech_at or None)
 
+    def forced_phrase(self, samples: np.ndarray) -> str | None:
+        """The phrase this audio decodes to with the garbage loop taken out (None: no phrase).
+
+        Every sound "is" some phrase to a grammar without its loop, so this is only a second
+        opinion: ``pocketsphinx+whisper`` accepts a phrase on it only when Whisper, hearing the
+        audio independently, also puts a phrase of the same meaning first (``whisper.py``). The
+        front end is warmed as in ``transcribe``; the next utterance starts afresh.
+        """
+        if self.mode != "fsg" or not self.reject:
+            return None
+        if self._started:
+            self._decoder.end_utt()
+            self._started = False
+        audio = self._with_floor(np.asarray(samples, np.int16), np.random.default_rng(0))
+        self._warm_up(audio)
+        self._decoder.activate_search(FORCED_SEARCH)
+        self._decoder.start_utt()
+        self._decoder.process_raw(audio, False, True)
+        self._decoder.end_utt()
+        hyp = self._decoder.hyp()  # the active search's: read before switching back
+        self._decoder.activate_search("commands")
+        text = normalize(hyp.hypstr) if hyp is not None else ""
+        return text if text in self.phrases else None
+
     # ---- internals -------------------------------------------------------------------------
+    def _warm_up(self, warm: bytes | None) -> None:
+        """A fresh front end, which has heard ``warm`` first when given (``reset``)."""
+        self._decoder.reinit_feat()
+        if warm is not None:
+            self._decoder.activate_search(WARM_SEARCH)
+            self._decoder.start_utt()
+            self._decoder.process_raw(warm, False, True)
+            self._decoder.end_utt()
+
     def _longest_inner_pause_s(self) -> float:
         """Seconds of the longest silence or filler between the first and the last word."""
         seg = [(s.word, s.start_frame, s.end_frame) for s in self._decoder.seg()]

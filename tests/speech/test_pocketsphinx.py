@@ -186,3 +186,18 @@ def test_a_clip_decodes_the_same_whatever_was_decoded_before_it(phrases):
     for u in target:
         a, b = alone.transcribe(u), after.transcribe(u)
         assert (a.text, a.reason) == (b.text, b.reason)
+
+
+def test_the_forced_phrase_is_a_phrase_and_leaves_the_decoder_as_it_was(sphinx):
+    """Without its garbage loop the grammar gives even a cough a phrase (a second opinion for
+    ``pocketsphinx+whisper``, never executed alone); decoding after it is unchanged."""
+    (cough,) = file_utterances(FIXTURES_DIR / "noise-cough-1.flac")
+    (command,) = file_utterances(FIXTURES_DIR / "nat-011-0-clean.flac")
+    before = sphinx.transcribe(cough)
+    assert before.reason == "out_of_grammar"
+    assert sphinx.forced_phrase(cough.samples) in sphinx.phrases
+    assert sphinx.forced_phrase(command.samples) == "move down a little"
+    after = sphinx.transcribe(cough)
+    assert (after.text, after.reason) == (before.text, before.reason)
+    assert sphinx.transcribe(command).text == "move down a little"
+    assert PocketSphinxRecognizer(["stop", "go"], reject=False).forced_phrase(cough.samples) is None

@@ -6,7 +6,8 @@ import math
 
 import pytest
 
-from assistant.speech.pocketsphinx import meaning_weights, parser_meaning, weighted_fsg
+from assistant.speech.phrases import parser_meaning
+from assistant.speech.pocketsphinx import meaning_weights, weighted_fsg
 
 
 def _paths(fsg: str) -> dict[str, float]:

@@ -16,9 +16,15 @@ from assistant.paths import FIXTURES_DIR
 from assistant.speech import whisper
 from assistant.speech.endpoint import EndpointerConfig
 from assistant.speech.engines import make_recognizer
-from assistant.speech.evaluate import load_manifest, replay_manifest, summarize
+from assistant.speech.evaluate import (
+    expectation,
+    heard_key,
+    load_manifest,
+    replay_manifest,
+    summarize,
+)
 from assistant.speech.fallback import FallbackRecognizer
-from assistant.speech.hear import hear
+from assistant.speech.hear import hear, heard_from
 from assistant.speech.sources import file_utterances, read_audio
 from assistant.speech.types import Hypothesis, Transcript, Utterance
 
@@ -32,7 +38,8 @@ def whisper_rec(phrases):
 
 @pytest.fixture(scope="module")
 def fallback(sphinx, whisper_rec):
-    return FallbackRecognizer(sphinx, whisper_rec)
+    """As ``make_recognizer("pocketsphinx+whisper")`` builds it."""
+    return FallbackRecognizer(sphinx, whisper_rec, proposer=sphinx.forced_phrase)
 
 
 def _heard(rec, parser, name: str):
@@ -96,14 +103,40 @@ def test_the_fallback_rescues_a_command_pocketsphinx_rejects_in_babble(sphinx, f
     assert h.transcript.engine == "pocketsphinx+whisper"
 
 
+def test_pocketsphinx_and_whisper_agreeing_is_enough(sphinx, whisper_rec, parser, entries):
+    """Babble at 10 dB: neither hears "point the gripper a little more up" alone, together they
+    do. PocketSphinx without its loop proposes it; Whisper's nearest phrase means the same."""
+    (u,) = file_utterances(FIXTURES_DIR / "cmd-042-tune-babble-10db.flac")
+    assert hear(u, sphinx, parser).parse.kind == "rejected"
+    assert hear(u, whisper_rec, parser).parse.kind == "rejected"
+    proposal = sphinx.forced_phrase(u.samples)
+    assert proposal == "point the gripper a little more up"
+    both = heard_from(u, whisper_rec.transcribe(u, proposal=proposal), parser)
+    assert both.transcript.reason is None
+    (expected,) = entries["cmd-042-tune-babble-10db"]["segments"]
+    assert heard_key(both) == expectation(expected)  # tilt up, more
+    # A proposal Whisper's own candidates do not share is not enough, whatever it is.
+    assert whisper_rec.transcribe(u, proposal="close the gripper").reason is not None
+
+
+def test_a_proposal_alone_accepts_no_noise(sphinx, whisper_rec):
+    """Every sound gets a forced phrase ("up" for a cough); Whisper does not agree with it."""
+    (u,) = file_utterances(FIXTURES_DIR / "noise-cough-1.flac")
+    proposal = sphinx.forced_phrase(u.samples)
+    assert proposal in sphinx.phrases
+    assert whisper_rec.transcribe(u, proposal=proposal).reason is not None
+
+
 class _Scripted:
     """A recognizer that answers with a fixed reason, counting its calls."""
 
     def __init__(self, name: str, reason: str | None):
         self.name, self.reason, self.calls = name, reason, 0
+        self.proposals: list[str | None] = []
 
-    def transcribe(self, utterance: Utterance) -> Transcript:
+    def transcribe(self, utterance: Utterance, **proposal) -> Transcript:
         self.calls += 1
+        self.proposals += proposal.values()
         text = "" if self.reason else "move down"
         nbest = () if self.reason else (Hypothesis(text, 1.0),)
         return Transcript(text, 0.0 if self.reason else 1.0, nbest, self.name, 0.0, 0.0,
@@ -113,8 +146,8 @@ class _Scripted:
 
     def accept(self, block) -> None: ...
 
-    def result(self, *, end_of_speech_at=None) -> Transcript:
-        return self.transcribe(None)  # type: ignore[arg-type]
+    def result(self, *, end_of_speech_at=None, **proposal) -> Transcript:
+        return self.transcribe(None, **proposal)  # type: ignore[arg-type]
 
 
 @pytest.mark.parametrize(
@@ -130,9 +163,32 @@ def test_the_second_is_asked_only_when_the_first_finds_no_phrase(first_reason, a
     assert (second.calls, rec.asked) == (2 * asked, 2 * asked)
 
 
+def test_the_proposer_is_asked_only_with_the_second_and_its_phrase_passed_on():
+    from assistant.speech.types import AudioBlock
+
+    heard: list[int] = []
+
+    def proposer(samples: np.ndarray) -> str:
+        heard.append(len(samples))
+        return "move down"
+
+    second = _Scripted("b", None)
+    rec = FallbackRecognizer(_Scripted("a", "out_of_grammar"), second, proposer=proposer)
+    rec.transcribe(Utterance(np.zeros(1600, np.int16), 0.0, 0.1, "file"))
+    rec.reset()
+    for _ in range(2):
+        rec.accept(AudioBlock(np.zeros(480, np.int16), 16_000, 0.0))
+    rec.result()
+    assert heard == [1600, 960] and second.proposals == ["move down", "move down"]
+    quiet = FallbackRecognizer(_Scripted("a", None), _Scripted("b", None), proposer=proposer)
+    quiet.transcribe(Utterance(np.zeros(1600, np.int16), 0.0, 0.1, "file"))
+    assert heard == [1600, 960]
+
+
 def test_make_recognizer_builds_the_fallback(phrases):
     rec = make_recognizer("pocketsphinx+whisper", phrases=phrases[:50])
     assert isinstance(rec, FallbackRecognizer) and rec.name == "pocketsphinx+whisper"
+    assert rec.proposer == rec.first.forced_phrase
 
 
 def test_a_folder_without_a_model_says_what_it_should_hold(tmp_path):
