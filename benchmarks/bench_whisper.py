@@ -36,8 +36,8 @@ def _path_rtf(rec, parser, entries, prefix: str) -> dict[str, float]:
 
 def run(quick: bool = False) -> dict[str, object]:
     from assistant.language.parser import CommandParser
+    from assistant.speech.engines import whisper_fallback
     from assistant.speech.evaluate import load_manifest, replay_manifest, summarize
-    from assistant.speech.fallback import FallbackRecognizer
     from assistant.speech.phrases import grammar_phrases
     from assistant.speech.pocketsphinx import PocketSphinxRecognizer
     from assistant.speech.whisper import WhisperRecognizer
@@ -50,7 +50,7 @@ def run(quick: bool = False) -> dict[str, object]:
     parser = CommandParser()
     phrases = grammar_phrases()
     whisper = WhisperRecognizer(phrases)
-    fallback = FallbackRecognizer(PocketSphinxRecognizer(phrases), whisper)
+    fallback = whisper_fallback(PocketSphinxRecognizer(phrases), whisper)
     figures: dict[str, object] = {}
     results = replay_manifest(fallback, parser, entries)
     figures.update({f"fallback_{k}": v for k, v in summarize(results).items()})

@@ -12,10 +12,16 @@ from __future__ import annotations
 import logging
 from collections.abc import Iterable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from assistant import paths
 from assistant.errors import ConfigError, ModelMissing
 from assistant.speech.types import Recognizer
+
+if TYPE_CHECKING:
+    from assistant.speech.fallback import FallbackRecognizer
+    from assistant.speech.pocketsphinx import PocketSphinxRecognizer
+    from assistant.speech.whisper import WhisperRecognizer
 
 _LOGGER = logging.getLogger(__name__)
 
@@ -136,6 +142,14 @@ def make_recognizer(
     pocketsphinx = PocketSphinxRecognizer(phrase_list)
     if whisper is None:
         return pocketsphinx
+    return whisper_fallback(pocketsphinx, whisper)
+
+
+def whisper_fallback(
+    pocketsphinx: PocketSphinxRecognizer, whisper: WhisperRecognizer
+) -> FallbackRecognizer:
+    """``pocketsphinx+whisper``: Whisper re-hears what PocketSphinx rejects, weighing the phrase
+    PocketSphinx gives it without its garbage loop (``fallback.py``)."""
     from assistant.speech.fallback import FallbackRecognizer
 
     return FallbackRecognizer(pocketsphinx, whisper, proposer=pocketsphinx.forced_phrase)

@@ -15,7 +15,7 @@ import pytest
 from assistant.paths import FIXTURES_DIR
 from assistant.speech import whisper
 from assistant.speech.endpoint import EndpointerConfig
-from assistant.speech.engines import make_recognizer
+from assistant.speech.engines import make_recognizer, whisper_fallback
 from assistant.speech.evaluate import (
     expectation,
     heard_key,
@@ -39,7 +39,7 @@ def whisper_rec(phrases):
 @pytest.fixture(scope="module")
 def fallback(sphinx, whisper_rec):
     """As ``make_recognizer("pocketsphinx+whisper")`` builds it."""
-    return FallbackRecognizer(sphinx, whisper_rec, proposer=sphinx.forced_phrase)
+    return whisper_fallback(sphinx, whisper_rec)
 
 
 def _heard(rec, parser, name: str):
