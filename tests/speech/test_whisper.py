@@ -222,8 +222,9 @@ def test_a_bad_whisper_model_folder_is_a_clear_message(tmp_path):
         make_recognizer("pocketsphinx", phrases=["stop"], whisper_model=tmp_path)
 
 
-FALLBACK_FLOORS = {"accuracy_natural_10db": 0.70, "accuracy_tune_10db": 0.70}
-"""Measured natural 0.745 and tuning 0.764 at 10 dB; PocketSphinx alone 0.645 and 0.527."""
+FALLBACK_FLOORS = {"accuracy_natural_10db": 0.73, "accuracy_tune_10db": 0.79}
+"""Measured natural 0.773 and tuning 0.836 at 10 dB (0.745 and 0.764 without PocketSphinx's
+proposal); PocketSphinx alone 0.645 and 0.527."""
 MAX_FALLBACK_WRONG = 0.06
 """Measured 3.0% of these command clips accepted as a different command."""
 MAX_FALLBACK_FALSE_ACCEPT_RATE = 0.036
