@@ -466,7 +466,7 @@ class PocketSphinxRecognizer:
         audio independently, also puts a phrase of the same meaning first (``whisper.py``). The
         front end is warmed as in ``transcribe``; the next utterance starts afresh.
         """
-        if self.mode != "fsg" or not self.reject:
+        if self.mode != "fsg" or not self.reject or len(samples) == 0:
             return None
         if self._started:
             self._decoder.end_utt()

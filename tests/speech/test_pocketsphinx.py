@@ -201,3 +201,4 @@ def test_the_forced_phrase_is_a_phrase_and_leaves_the_decoder_as_it_was(sphinx):
     assert (after.text, after.reason) == (before.text, before.reason)
     assert sphinx.transcribe(command).text == "move down a little"
     assert PocketSphinxRecognizer(["stop", "go"], reject=False).forced_phrase(cough.samples) is None
+    assert sphinx.forced_phrase(np.zeros(0, np.int16)) is None
