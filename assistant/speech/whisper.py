@@ -55,13 +55,6 @@ PAD_S = 8.0
 with 1 s after a command it hears speech going on and repeats the phrase ("drop down a lot drop
 down lot dropdown"). Tuning voices, clean / 10 dB, Whisper alone: 1 s 47.3 / 29.1%, 4 s 70.9 /
 49.1%, 8 s 72.7 / 54.5%, 25 s 72.7 / 56.4%, at an RTF of 0.074, 0.09, 0.12 and 0.44."""
-SCORE_TAIL_S = 2.0
-"""The candidates are scored against the encoder's output for the utterance and 2 s after it, not
-for all of the padding: the encoder has still heard the 8 s of silence, but the decoder's
-cross-attention, which costs per frame and per candidate, has less to read. Tuning voices,
-``pocketsphinx+whisper``: the scoring pass's CPU per second of utterance 0.053 with the whole
-output, 0.029 with 2 s; commands right 183 of 220 against 184, no false accept either way
-(docs/speech.md)."""
 WINDOW_S = 30.0
 """Whisper's longest input."""
 CANDIDATES = 8
@@ -315,10 +308,7 @@ class WhisperRecognizer:
                               "out_of_grammar")  # fmt: skip
         own = " " + (free_text if free_text[-1:] in ".?!" else free_text + ".")
         candidates = near if proposal in (None, *near) else [*near, proposal]
-        frames = (len(audio) + SCORE_TAIL_S * SAMPLE_RATE_HZ) / HOP
-        scored = np.asarray(encoded)[:, : int(frames / 2) + 1]  # the encoder halves the rate
-        texts = [own, *(written(p) for p in candidates)]
-        scores = self._log_probs(scored, texts, 2 * scored.shape[1])
+        scores = self._log_probs(encoded, [own, *(written(p) for p in candidates)], feats.shape[1])
         free_lp, ranked = scores[0], sorted(zip(scores[1:], candidates, strict=True), reverse=True)
         best_lp, best = ranked[0]
         _LOGGER.debug("whisper free %r (%.2f), best %r (%.2f)", free_text, free_lp, best, best_lp)
