@@ -57,11 +57,7 @@ class FallbackRecognizer:
         out = self.first.transcribe(utterance)
         if out.reason in SECOND_HEARING:
             self.asked += 1
-            if self.proposer is None:
-                out = self.second.transcribe(utterance)
-            else:
-                proposal = self.proposer(utterance.samples)
-                out = self.second.transcribe(utterance, proposal=proposal)
+            out = self.second.transcribe(utterance, **self._proposal(utterance.samples))
         return self._done(out, t0, utterance.duration_s)
 
     def reset(self) -> None:
@@ -83,13 +79,13 @@ class FallbackRecognizer:
             self.second.reset()
             for b in blocks:
                 self.second.accept(b)
-            if self.proposer is None:
-                out = self.second.result(end_of_speech_at=end_of_speech_at)
-            else:
-                samples = np.concatenate([b.samples for b in blocks]) if blocks else np.zeros(0)
-                proposal = self.proposer(samples.astype(np.int16))
-                out = self.second.result(end_of_speech_at=end_of_speech_at, proposal=proposal)
+            samples = np.concatenate([np.zeros(0, np.int16), *(b.samples for b in blocks)])
+            out = self.second.result(end_of_speech_at=end_of_speech_at, **self._proposal(samples))
         return self._done(out, t0, sum(len(b.samples) for b in blocks) / SAMPLE_RATE_HZ)
+
+    def _proposal(self, samples: np.ndarray) -> dict[str, str | None]:
+        """The ``proposal=`` keyword for ``second``, when there is a proposer."""
+        return {} if self.proposer is None else {"proposal": self.proposer(samples)}
 
     def _done(self, out: Transcript, t0: float, audio_s: float) -> Transcript:
         self._cpu_s += time.process_time() - t0
