@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from assistant.cli import main
 from assistant.paths import FIXTURES_DIR
 
@@ -41,20 +43,20 @@ def test_replay_only_bad_files_exits_1(tmp_path, capsys):
     assert line["kind"] == "rejected" and line["error"]
 
 
-def test_vosk_without_a_model_is_one_line(tmp_path, capsys):
-    code = main(["replay", "--engine", "vosk", "--vosk-model", str(tmp_path),
+@pytest.mark.parametrize(
+    ("engine", "option", "message"),
+    [
+        ("vosk", "--vosk-model", "not a Vosk model folder"),
+        ("pocketsphinx", "--whisper-model", "--whisper-model: a Whisper model is used only by"),
+    ],
+    ids=["vosk without a model", "a whisper model without whisper"],
+)
+def test_a_model_option_that_cannot_be_used_is_one_line(engine, option, message, tmp_path, capsys):
+    code = main(["replay", "--engine", engine, option, str(tmp_path),
                  str(FIXTURES_DIR / "vad-pause.flac")])  # fmt: skip
     assert code == 1
     err = capsys.readouterr().err
-    assert "not a Vosk model folder" in err and "Traceback" not in err
-
-
-def test_a_whisper_model_without_whisper_is_one_line(tmp_path, capsys):
-    code = main(["replay", "--engine", "pocketsphinx", "--whisper-model", str(tmp_path),
-                 str(FIXTURES_DIR / "vad-pause.flac")])  # fmt: skip
-    assert code == 1
-    err = capsys.readouterr().err
-    assert "--whisper-model: a Whisper model is used only by" in err and "Traceback" not in err
+    assert message in err and "Traceback" not in err
 
 
 def test_devices_and_models_list(capsys):
