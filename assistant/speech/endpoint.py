@@ -12,7 +12,10 @@ Continuous mode (the parameters, all in ``EndpointerConfig``):
   or when it reaches ``max_utterance_s`` (a long noise never blocks the stream), and keeps
   ``trailing_silence_ms`` of that silence; from that point on, what it will hold is known, and
   ``on_draft`` is told (``early``: the recognizer starts on it before the close);
-- an utterance with less than ``min_voiced_ms`` voiced in total is dropped (a click, a knock).
+- an utterance with less than ``min_voiced_ms`` voiced in total is dropped (a click, a knock);
+  so is one in which Silero VAD hears less than ``min_speech_ms`` of speech (``silero``: a
+  keyboard's clicks pass webrtcvad and the energy gate, but hold no speech), and in the others
+  what Silero hears as no speech is turned down to ``non_speech_gain``.
 
 Push-to-talk mode: ``press()`` opens and ``release()`` closes an utterance; everything between
 (plus the pre-roll) is the utterance, voiced or not, up to ``max_utterance_s``.
@@ -32,6 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from assistant.speech.levels import SILENCE_DB, NoiseFloor, frame_energy_db
+from assistant.speech.silero import speech_ms
 from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock, Draft, Source, Utterance
 
 _LOGGER = logging.getLogger(__name__)
@@ -70,6 +74,13 @@ class EndpointerConfig:
     """Seconds after which an utterance is closed whatever it holds."""
     min_voiced_ms: int = 210
     """Milliseconds of voiced frames below which a closed utterance is dropped."""
+    min_speech_ms: int = 100
+    """Milliseconds of speech, by Silero VAD, below which a closed utterance is dropped
+    (continuous mode; 0 turns the check off). Every command fixture holds at least 256 ms; real
+    key presses hold none (docs/speech.md)."""
+    non_speech_gain: float = 0.05
+    """Gain on the parts of a kept utterance that Silero hears as no speech, more than 96 ms from
+    any it does (``silero.quiet_non_speech``); 1 leaves them as they are."""
     energy_margin_db: float = 3.0
     """Decibels a frame must stand above the noise floor to count as voiced."""
     floor_window_s: float = 3.0
@@ -155,6 +166,14 @@ class Endpointer:
             from assistant.speech.denoise import open_denoiser
 
             self._denoiser = open_denoiser()
+        self._speech = None
+        if cfg.min_speech_ms > 0 and cfg.mode == "continuous":
+            from assistant.speech.silero import open_speech_detector
+
+            self._speech = open_speech_detector()
+        self._checked: tuple[int, np.ndarray | None] | None = None
+        """(length, what ``_speech_of`` gave) for the last audio checked, so that a close that
+        keeps its draft's audio is not checked twice."""
         self._raw = _RawHistory(
             int((cfg.max_utterance_s + (cfg.pre_roll_ms + cfg.start_window_ms) / 1000 + 1)
                 * SAMPLE_RATE_HZ)
@@ -257,8 +276,10 @@ class Endpointer:
                 and self._silent_run == _frames(cfg.trailing_silence_ms)
                 and self._voiced >= _frames(cfg.min_voiced_ms)
             ):
-                self._draft = self._utterance(np.concatenate(self._collected))
-                self._on_draft(self._draft)
+                speech = self._speech_of(np.concatenate(self._collected))
+                if speech is not None:
+                    self._draft = self._utterance(speech)
+                    self._on_draft(self._draft)
             return []
         self._ring.append((frame, energy))
         self._window.append(voiced)
@@ -276,6 +297,7 @@ class Endpointer:
         self._window.clear()
         self._voiced = 0
         self._silent_run = 0
+        self._checked = None
         self._open_floor_db = self._input_floor_db()
 
     def _snr_db(self) -> float | None:
@@ -294,8 +316,27 @@ class Endpointer:
     def _input_floor_db(self) -> float:
         return self._denoiser.noise_floor_db if self._denoiser is not None else self._floor.level
 
+    def _speech_of(self, samples: np.ndarray) -> np.ndarray | None:
+        """None if Silero VAD hears less than ``min_speech_ms`` of speech in ``samples``; else
+        ``samples`` with what it hears as no speech turned down to ``non_speech_gain``."""
+        if self._speech is None:
+            return samples
+        if self._checked is None or self._checked[0] != len(samples):
+            probabilities = self._speech.probabilities(samples)
+            heard_ms = speech_ms(probabilities, self._speech.window_ms)
+            kept = None
+            if heard_ms >= self.config.min_speech_ms:
+                kept = self._speech.quiet_non_speech(
+                    samples, probabilities, self.config.non_speech_gain
+                )
+            else:
+                _LOGGER.debug("%.0f ms of speech in %d voiced frames: not speech", heard_ms,
+                              self._voiced)  # fmt: skip
+            self._checked = (len(samples), kept)
+        return self._checked[1]
+
     def _drop(self) -> list[Utterance]:
-        _LOGGER.debug("dropped %d voiced frames as too short to be speech", self._voiced)
+        _LOGGER.debug("dropped an utterance of %d voiced frames", self._voiced)
         self._collected = None
         self._draft = None
         return []
@@ -311,10 +352,11 @@ class Endpointer:
         draft, self._draft = self._draft, None
         if draft is not None and len(draft.samples) == sum(len(f) for f in self._collected):
             samples = draft.samples  # the very array the draft was decoded from
-        elif self._collected:
-            samples = np.concatenate(self._collected)
         else:
-            samples = np.zeros(0, np.int16)
+            heard = np.concatenate(self._collected) if self._collected else np.zeros(0, np.int16)
+            samples = self._speech_of(heard)  # (push mode: no check, the samples as they are)
+            if samples is None:
+                return self._drop()
         utt = self._utterance(samples)
         self._collected = None
         _LOGGER.debug("utterance %.2f..%.2f s", utt.start_s, utt.end_s)

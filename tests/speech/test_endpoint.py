@@ -88,9 +88,11 @@ def test_short_clicks_are_dropped():
 
 
 def _run_flags(monkeypatch, flags, **cfg):
-    """Utterances and drafts of an endpointer whose voice detector answers ``flags``."""
+    """Utterances and drafts of an endpointer whose voice detector answers ``flags`` (on
+    silent audio, so without Silero's check, which would find no speech in it)."""
     drafts = []
-    ep = Endpointer(EndpointerConfig(**cfg), source="file", on_draft=drafts.append)
+    config = EndpointerConfig(**{"min_speech_ms": 0, **cfg})
+    ep = Endpointer(config, source="file", on_draft=drafts.append)
     it = iter(flags)
     monkeypatch.setattr(ep, "_is_voiced", lambda frame, energy: next(it))
     out = [u for b in blocks_of(np.zeros(len(flags) * 480, np.int16)) for u in ep.feed(b)]
@@ -211,7 +213,8 @@ def test_end_of_speech_is_when_the_closing_audio_was_captured(monkeypatch):
     """A live block says when it was captured; the latency clock starts there, not when the
     endpointer (perhaps busy) got to it."""
     flags = iter([False] * 10 + [True] * 20 + [False] * 30)
-    ep = Endpointer(EndpointerConfig(), source="microphone", clock=lambda: 1e9)
+    config = EndpointerConfig(min_speech_ms=0)  # silent audio: no Silero check (_run_flags)
+    ep = Endpointer(config, source="microphone", clock=lambda: 1e9)
     monkeypatch.setattr(ep, "_is_voiced", lambda frame, energy: next(flags))
     out = []
     for i in range(60):

@@ -191,7 +191,8 @@ def test_a_clip_decodes_the_same_whatever_was_decoded_before_it(phrases):
 def test_the_forced_phrase_is_a_phrase_and_leaves_the_decoder_as_it_was(sphinx):
     """Without its garbage loop the grammar gives even a cough a phrase (a second opinion for
     ``pocketsphinx+whisper``, never executed alone); decoding after it is unchanged."""
-    (cough,) = file_utterances(FIXTURES_DIR / "noise-cough-1.flac")
+    unchecked = EndpointerConfig(min_speech_ms=0)  # (Silero's check drops the cough itself)
+    (cough,) = file_utterances(FIXTURES_DIR / "noise-cough-1.flac", config=unchecked)
     (command,) = file_utterances(FIXTURES_DIR / "nat-011-0-clean.flac")
     before = sphinx.transcribe(cough)
     assert before.reason == "out_of_grammar"

@@ -42,8 +42,13 @@ def fallback(sphinx, whisper_rec):
     return whisper_fallback(sphinx, whisper_rec)
 
 
-def _heard(rec, parser, name: str):
-    return [hear(u, rec, parser) for u in file_utterances(FIXTURES_DIR / f"{name}.flac")]
+def _heard(rec, parser, name: str, config: EndpointerConfig | None = None):
+    path = FIXTURES_DIR / f"{name}.flac"
+    return [hear(u, rec, parser) for u in file_utterances(path, config=config)]
+
+
+UNCHECKED = EndpointerConfig(min_speech_ms=0)
+"""Without Silero's check, which drops the noise clips before any recognizer hears them."""
 
 
 def test_log_mel_is_whispers_own_front_end():
@@ -72,7 +77,8 @@ def test_a_clean_command_is_heard(whisper_rec, parser):
 
 @pytest.mark.parametrize("name", ["noise-cough-1", "noise-music-0", "noise-babble-only"])
 def test_noise_is_rejected(whisper_rec, parser, name):
-    assert all(h.parse.kind == "rejected" for h in _heard(whisper_rec, parser, name))
+    heard = _heard(whisper_rec, parser, name, UNCHECKED)
+    assert heard and all(h.parse.kind == "rejected" for h in heard)
 
 
 def test_a_person_asking_for_too_far_is_refused_not_moved(whisper_rec, parser):
@@ -105,12 +111,13 @@ def test_the_fallback_rescues_a_command_pocketsphinx_rejects_in_babble(sphinx, f
 
 def test_pocketsphinx_and_whisper_agreeing_is_enough(sphinx, whisper_rec, parser, entries):
     """Babble at 10 dB: neither hears "point the gripper a little more up" alone, together they
-    do. PocketSphinx without its loop proposes it; Whisper's nearest phrase means the same."""
+    do. PocketSphinx without its loop proposes a phrase of that meaning ("point the gripper up a
+    little further"); Whisper's nearest phrase means the same."""
     (u,) = file_utterances(FIXTURES_DIR / "cmd-042-tune-babble-10db.flac")
     assert hear(u, sphinx, parser).parse.kind == "rejected"
     assert hear(u, whisper_rec, parser).parse.kind == "rejected"
     proposal = sphinx.forced_phrase(u.samples)
-    assert proposal == "point the gripper a little more up"
+    assert proposal == "point the gripper up a little further"
     both = heard_from(u, whisper_rec.transcribe(u, proposal=proposal), parser)
     assert both.transcript.reason is None
     (expected,) = entries["cmd-042-tune-babble-10db"]["segments"]
@@ -121,7 +128,7 @@ def test_pocketsphinx_and_whisper_agreeing_is_enough(sphinx, whisper_rec, parser
 
 def test_a_proposal_alone_accepts_no_noise(sphinx, whisper_rec):
     """Every sound gets a forced phrase ("up" for a cough); Whisper does not agree with it."""
-    (u,) = file_utterances(FIXTURES_DIR / "noise-cough-1.flac")
+    (u,) = file_utterances(FIXTURES_DIR / "noise-cough-1.flac", config=UNCHECKED)
     proposal = sphinx.forced_phrase(u.samples)
     assert proposal in sphinx.phrases
     assert whisper_rec.transcribe(u, proposal=proposal).reason is not None
