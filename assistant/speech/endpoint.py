@@ -78,7 +78,7 @@ class EndpointerConfig:
     """Milliseconds of speech, by Silero VAD, below which a closed utterance is dropped
     (continuous mode; 0 turns the check off). Every command fixture holds at least 256 ms; real
     key presses hold none (docs/speech.md)."""
-    non_speech_gain: float = 0.05
+    non_speech_gain: float = 0.3
     """Gain on the parts of a kept utterance that Silero hears as no speech, more than 96 ms from
     any it does (``silero.quiet_non_speech``); 1 leaves them as they are."""
     energy_margin_db: float = 3.0
