@@ -167,7 +167,7 @@ def _engines(phrases: list[str]) -> list[tuple[str, object, object]]:
 
 def run(quick: bool = False) -> dict[str, object]:
     from assistant.language.parser import CommandParser
-    from assistant.speech.evaluate import replay_manifest
+    from assistant.speech.evaluate import replay_manifest, summarize
     from assistant.speech.phrases import grammar_phrases
 
     missing = _missing()
@@ -180,20 +180,17 @@ def run(quick: bool = False) -> dict[str, object]:
         entries = _clips(folder, np.random.default_rng(SEED), quick)
         for name, recognizer, config in _engines(grammar_phrases()):
             results = replay_manifest(recognizer, parser, entries, folder=folder, config=config)
-            commands = [r for r in results if r.entry["category"] != "noise"]
+            measured = summarize(results)  # accuracy per split (the noise) and level
             for kind in NOISES:
                 for snr in LEVELS_DB:
-                    said = [r for r in commands if r.entry["split"] == kind
-                            and r.entry["snr_db"] == snr]  # fmt: skip
-                    figures[f"{name}_accuracy_{kind}_{snr}db"] = sum(r.correct for r in said) / len(
-                        said
-                    )
-            wrong = [r for r in commands if r.accepted and not r.correct]
-            figures[f"{name}_wrong_command_executed_rate"] = len(wrong) / len(commands)
+                    key = f"accuracy_{kind}_{snr}db"
+                    figures[f"{name}_{key}"] = measured[key]
+            key = "wrong_command_executed_rate"
+            figures[f"{name}_{key}"] = measured[key]
             for kind in NOISES:
-                alone = [r for r in results if r.entry["category"] == "noise"
-                         and r.entry["split"] == kind]  # fmt: skip
-                figures[f"{name}_false_accepts_{kind}"] = sum(bool(r.accepted) for r in alone)
+                alone = [r for r in results if r.entry["split"] == kind]
+                figures[f"{name}_false_accepts_{kind}"] = sum(r.false_accept for r in alone)
+        commands = [e for e in entries if e["category"] != "noise"]
         figures["n_commands_per_level"] = len(commands) // (len(NOISES) * len(LEVELS_DB))
         figures.update({f"n_alone_{kind}": sum(e["category"] == "noise" and e["split"] == kind
                                                for e in entries) for kind in NOISES})  # fmt: skip
