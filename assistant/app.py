@@ -8,14 +8,18 @@ from __future__ import annotations
 
 import logging
 import time
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from assistant import paths
 from assistant.dialogue.assistant import Assistant
 from assistant.dialogue.types import DialogueConfig
 from assistant.robot.types import Robot
 from assistant.sessions.store import SessionWriter, new_session_id, user_sessions_dir
+
+if TYPE_CHECKING:
+    from assistant.speech.pipeline import SpeechPipeline
 
 _LOGGER = logging.getLogger(__name__)
 
@@ -151,3 +155,47 @@ def build_assistant(
         phrasebook=phrasebook,
         session_info=info,
     )
+
+
+def build_speech_pipeline(
+    engine: str = "auto",
+    *,
+    parser: Any = None,
+    extra_phrases: Iterable[str] = (),
+    vosk_model: Path | None = None,
+    whisper_model: Path | None = None,
+    push_to_talk: bool = False,
+    denoise: bool = True,
+) -> SpeechPipeline:
+    """The speech pipeline for ``engine`` (``speech.pipeline``), held to the grammar's phrases.
+
+    Args:
+        parser: the command parser to decide with (default: the grammar's, no taught phrases).
+        extra_phrases: phrases the user taught, which the recognizer must be able to hear.
+        push_to_talk: utterances are cut by press and release, not by the voice detector.
+        denoise: let RNNoise clean the utterances of an engine that needs it (PocketSphinx);
+            Whisper always hears the audio as it is (RNNoise's output made it worse).
+
+    Raises:
+        ModelMissing, ConfigError: from ``make_recognizer`` (the message says what to do).
+    """
+    from assistant.speech.endpoint import EndpointerConfig
+    from assistant.speech.engines import make_recognizer
+    from assistant.speech.pipeline import SpeechPipeline
+
+    if parser is None:
+        from assistant.language.parser import CommandParser
+
+        parser = CommandParser()
+    from assistant.speech.hear import meaning
+
+    recognizer = make_recognizer(
+        engine,
+        extra_phrases=extra_phrases,
+        vosk_model=vosk_model,
+        whisper_model=whisper_model,
+        meaning=lambda phrase: meaning(parser.parse(phrase)),
+    )
+    config = EndpointerConfig(mode="push" if push_to_talk else "continuous")
+    cleaned = denoise and recognizer.name == "pocketsphinx"
+    return SpeechPipeline(recognizer, parser, config=config, denoise=cleaned)

@@ -23,7 +23,8 @@ _LOGGER = logging.getLogger(__name__)
 SUBCOMMAND_MODULES: tuple[str, ...] = (
     "assistant.tui.cli",  # run
     "assistant.language.cli",  # parse
-    "assistant.speech.cli",  # replay, devices, models
+    "assistant.tui.replay",  # replay
+    "assistant.speech.cli",  # devices, models
     "assistant.study.cli",  # corpus, experiment
     "assistant.learning.cli",  # learn
     "assistant.study.experiments.cli",  # experiment

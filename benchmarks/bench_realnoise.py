@@ -15,14 +15,12 @@ at run time and never committed):
 
 Each is mixed into the natural voices' clean command clips at 20, 10 and 5 dB SNR, the way the
 fixtures are (``scripts/make_fixtures.py``: SNR over the speech's active frames), and played
-alone as audio that must never become a command. Figures, per engine (``pocketsphinx``, and
-``pocketsphinx+whisper`` when the ``whisper`` extra is installed):
+alone as audio that must never become a command. Figures, per engine (``whisper``, the default,
+and ``pocketsphinx``), each through the whole speech pipeline:
 
 - ``{engine}_accuracy_{noise}_{level}``: command clips right (primitive and magnitude exact);
 - ``{engine}_wrong_command_executed_rate``: command clips where another command was executed;
-- ``{engine}_false_accepts_{noise}`` of ``n_alone_{noise}`` clips of the noise alone;
-- ``unchecked_*``: PocketSphinx again without Silero VAD's check on each utterance
-  (``EndpointerConfig(min_speech_ms=0)``), as it was before the check.
+- ``{engine}_false_accepts_{noise}`` of ``n_alone_{noise}`` clips of the noise alone.
 
 Everything random comes from one seed, so a run reproduces exactly.
 """
@@ -42,6 +40,7 @@ VOICES_DIR = Path("/usr/share/games/fillets-ng/sound")
 APT_PACKAGES = ("bucklespring-data", "fillets-ng-data-nl")
 NOISES = ("typing", "talker", "chatter")
 LEVELS_DB = (20, 10, 5)
+ENGINES = ("whisper", "pocketsphinx")
 NOISE_S = 90.0
 """Seconds of each noise made; every clip takes a random slice of it."""
 ALONE_CLIPS = 12
@@ -141,34 +140,16 @@ def _clips(folder: Path, rng: np.random.Generator, quick: bool) -> list[dict]:
     return entries
 
 
-def _engines(phrases: list[str]) -> list[tuple[str, object, object]]:
-    """(name, recognizer, endpointer config) for each run."""
-    from assistant.errors import ModelMissing
-    from assistant.speech.endpoint import EndpointerConfig
-    from assistant.speech.engines import whisper_fallback
-    from assistant.speech.pocketsphinx import PocketSphinxRecognizer
+def _pipelines(parser) -> list[tuple[str, object]]:
+    """(name, speech pipeline) for each engine measured."""
+    from assistant.app import build_speech_pipeline
 
-    sphinx = PocketSphinxRecognizer(phrases)
-    engines: list[tuple[str, object, object]] = [
-        ("pocketsphinx", sphinx, None),
-        ("unchecked", sphinx, EndpointerConfig(min_speech_ms=0)),
-    ]
-    try:
-        from assistant.speech.whisper import WhisperRecognizer
-
-        whisper = WhisperRecognizer(phrases)
-    except (ImportError, ModelMissing) as exc:
-        print(f"realnoise: pocketsphinx+whisper left out ({exc})")
-    else:
-        fallback = whisper_fallback(PocketSphinxRecognizer(phrases), whisper)
-        engines.append(("fallback", fallback, None))
-    return engines
+    return [(name, build_speech_pipeline(name, parser=parser)) for name in ENGINES]
 
 
 def run(quick: bool = False) -> dict[str, object]:
     from assistant.language.parser import CommandParser
     from assistant.speech.evaluate import replay_manifest, summarize
-    from assistant.speech.phrases import grammar_phrases
 
     missing = _missing()
     if missing:
@@ -178,8 +159,9 @@ def run(quick: bool = False) -> dict[str, object]:
     with tempfile.TemporaryDirectory(prefix="realnoise-") as tmp:
         folder = Path(tmp)
         entries = _clips(folder, np.random.default_rng(SEED), quick)
-        for name, recognizer, config in _engines(grammar_phrases()):
-            results = replay_manifest(recognizer, parser, entries, folder=folder, config=config)
+        for name, pipeline in _pipelines(parser):
+            with pipeline:
+                results = replay_manifest(pipeline, entries, folder=folder)
             measured = summarize(results)  # accuracy per split (the noise) and level
             for kind in NOISES:
                 for snr in LEVELS_DB:

@@ -4,16 +4,12 @@
 # what is missing.
 #
 #   bash scripts/install.sh          # to run the assistant
-#   bash scripts/install.sh --dev    # also the test tools, the fixture-making tools and the
-#                                    # Whisper engine (the tests run it)
-#   bash scripts/install.sh --whisper  # the assistant and the Whisper engine
+#   bash scripts/install.sh --dev    # also the test tools and the fixture-making tools
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 dev=0
-whisper=0
-[ "${1:-}" = "--dev" ] && dev=1 && whisper=1
-[ "${1:-}" = "--whisper" ] && whisper=1
+[ "${1:-}" = "--dev" ] && dev=1
 
 # System packages: PortAudio for the microphone (sounddevice); for --dev, espeak-ng, flite,
 # festival (with two US English voices) and sox, which scripts/make_fixtures.py uses to
@@ -54,8 +50,7 @@ fi
 
 [ -x .venv/bin/python ] || "$python" -m venv .venv
 extra=""
-[ "$whisper" = 1 ] && extra="[whisper]"
-[ "$dev" = 1 ] && extra="[dev,whisper]"
+[ "$dev" = 1 ] && extra="[dev]"
 log=$(mktemp)
 if ! .venv/bin/python -m pip install --quiet --disable-pip-version-check -e ".$extra" >"$log" 2>&1; then
   grep -v -e "^WARNING: Location" "$log" >&2 || true

@@ -341,6 +341,7 @@ def main(argv: list[str] | None = None) -> int:
         natural_rng = np.random.default_rng([args.seed, 1])
         entries.extend(natural_clips(out, phrases, natural_rng, noises, tmp))
         entries.extend(real_clips(out, np.random.default_rng([args.seed, 2]), noises))
+        entries.extend(speech_commands_entries(out))
     manifest = {
         "v": 1,
         "seed": args.seed,
@@ -581,13 +582,47 @@ def real_clips(
                 "source": f"pocketsphinx-testdata:{name}", "segments": []}  # fmt: skip
         if name == "goforward.raw":
             meta["reason"] = "out_of_range"
-        base = f"real-{i:03d}"
+        base = f"real/pocketsphinx-testdata/real-{i:03d}"
+        (out / base).parent.mkdir(parents=True, exist_ok=True)
         write(out / f"{base}-clean.flac", x)
         entries.append({"file": f"{base}-clean.flac", "snr_db": None, "noise": None, **meta})
         kind, snr = NOISES[i % len(NOISES)], SNRS_DB[i % len(SNRS_DB)]
         noisy = f"{base}-{kind}-{snr}db.flac"
         write(out / noisy, mix_at(x, noises[kind], snr, rng))
         entries.append({"file": noisy, "snr_db": snr, "noise": kind, **meta})
+    return entries
+
+
+SPEECH_COMMANDS = "real/speech-commands"
+"""Real people's command words (Speech Commands v0.01, CC BY 4.0), committed as they came, with
+their ``ATTRIBUTION.md`` and ``manifest.tsv``; this script only lists them in the manifest."""
+SPEECH_COMMANDS_MEANING = {
+    "down": ("command", "D"), "left": ("command", "L"), "right": ("command", "R"),
+    "up": ("command", "U"), "stop": ("meta", "stop"), "yes": ("meta", "yes"),
+    "no": ("meta", "no"),
+}  # fmt: skip
+"""What each word must do; the others ("go", "on", "off") are not commands."""
+
+
+def speech_commands_entries(out: Path) -> list[dict]:
+    """The manifest entries of the committed Speech Commands clips."""
+    import csv
+
+    entries = []
+    with open(out / SPEECH_COMMANDS / "manifest.tsv", newline="") as f:
+        for row in csv.DictReader(f, delimiter="\t"):
+            word = row["word"]
+            entry = {"file": f"{SPEECH_COMMANDS}/{row['file']}", "snr_db": None, "noise": None,
+                     "split": "real", "text": word, "voice": "person",
+                     "source": f"speech-commands:{row['speaker']}"}  # fmt: skip
+            kind, what = SPEECH_COMMANDS_MEANING.get(word, ("noncommand", None))
+            if kind == "noncommand":
+                entries.append({**entry, "category": "noncommand", "segments": []})
+                continue
+            commands = [{"primitive": what, "magnitude": "default"}] if kind == "command" else []
+            segment = {"kind": kind, "commands": commands, "meta": what if kind == "meta" else None}
+            category = "meta" if kind == "meta" else "command"
+            entries.append({**entry, "category": category, "segments": [segment]})
     return entries
 
 

@@ -153,7 +153,9 @@ class Assistant:
         fields = heard.to_dict() if hasattr(heard, "to_dict") else {}
         fields.pop("parse", None)
         source = fields.pop("source", "microphone")
-        return self.handle_parse(heard.parse, source=source, stage=stage, utterance=fields)
+        ask = bool(getattr(heard, "ask", False))
+        return self.handle_parse(heard.parse, source=source, stage=stage, utterance=fields,
+                                 ask=ask)  # fmt: skip
 
     def handle_parse(
         self,
@@ -162,8 +164,11 @@ class Assistant:
         source: str = "typed",
         stage: str | None = None,
         utterance: dict[str, Any] | None = None,
+        ask: bool = False,
     ) -> Reply:
-        """Act on an already parsed utterance; records it, executes it, returns the reply."""
+        """Act on an already parsed utterance; records it, executes it, returns the reply.
+
+        ``ask``: the recognizer is not sure of it; the user is asked to confirm first."""
         with self._lock:
             self._record(
                 "utterance",
@@ -180,6 +185,7 @@ class Assistant:
                 robot=robot_state,
                 object_xyz=self.robot.object_position(),
                 stage=stage,
+                ask=ask,
             )
             results: list[ActionResult] = []
             messages: list[Message] = []

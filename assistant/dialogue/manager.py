@@ -57,8 +57,19 @@ def _on_heard(config: DialogueConfig, state: DialogueState, event: UtteranceHear
         return state, (StopMotion(), Record("meta", {"name": "stop"}), Say("stopped"))
     if state.finished:
         return state, (Say("finished"),)
+    answer = parse.meta.name if parse.kind == "meta" and parse.meta is not None else None
+    if state.unconfirmed is not None and answer in ("yes", "no"):
+        return _on_confirmation(config, state, event)
+    if state.unconfirmed is not None:  # anything else said instead: that was a no
+        state = replace(state, unconfirmed=None)
     if parse.kind == "rejected":
         return state, (_say_rejected(parse),)
+    if event.ask:
+        state = replace(state, unconfirmed=parse)
+        return state, (
+            Record("confirmation", {"text": parse.text, "confirmed": None}),
+            Say("did_you_say", {"phrase": parse.text}),
+        )
     if parse.kind == "meta" and parse.meta is not None:
         return _on_meta(config, state, event)
     if not parse.commands:  # a "command" parse always has commands; be safe anyway
@@ -81,6 +92,20 @@ def _on_heard(config: DialogueConfig, state: DialogueState, event: UtteranceHear
     )
     effects.append(_execute(first, event.robot, event.object_xyz, event.stage, parse.text))
     return state, tuple(effects)
+
+
+def _on_confirmation(
+    config: DialogueConfig, state: DialogueState, event: UtteranceHeard
+) -> Transition:
+    """Yes or no to "did you say ...?": act on what was asked about, or wait for it again."""
+    assert state.unconfirmed is not None and event.parse.meta is not None
+    asked, state = state.unconfirmed, replace(state, unconfirmed=None)
+    yes = event.parse.meta.name == "yes"
+    record = Record("confirmation", {"text": asked.text, "confirmed": yes})
+    if not yes:
+        return state, (record, Say("say_again"))
+    new_state, effects = _on_heard(config, state, replace(event, parse=asked, ask=False))
+    return new_state, (record, *effects)
 
 
 def _say_rejected(parse: ParseResult) -> Say:

@@ -149,6 +149,8 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
             str(p.get("reason")),
             f"I can't learn that: '{p.get('meaning')}' is not a command I know.",
         )
+    if key == "did_you_say":
+        return f"Did you say '{p.get('phrase')}'? (yes/no)"
     if key == "grasped":
         return f"Grasped the {p.get('object', 'object')}! Well done."
     fixed = {
@@ -163,6 +165,7 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
         "undoing": "Undoing the last move.",
         "repeating": "Repeating.",
         "declined": "All right, I'll stay here.",
+        "say_again": "All right. Say it again, please.",
         "rest_cancelled": "I didn't carry out the rest of that command.",
     }
     return fixed.get(key, key)

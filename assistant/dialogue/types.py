@@ -60,6 +60,8 @@ class DialogueState:
     undo_stack: tuple[RobotAction, ...] = ()
     """Executed actions, newest last, for "undo"."""
     pending: PendingMove | None = None
+    unconfirmed: ParseResult | None = None
+    """What the user may have said, asked about ("did you say ...?") and awaiting yes or no."""
     queued: tuple[Command, ...] = ()
     """The rest of a compound command ("down and left"), planned one at a time."""
     queued_stage: str | None = None
@@ -86,6 +88,8 @@ class UtteranceHeard:
     object_xyz: Vec3
     stage: str | None = None
     """The stage label when the speaker knows it (simulated users); None for people."""
+    ask: bool = False
+    """The recognizer was not sure: confirm ("did you say ...?") before acting on it."""
 
 
 @dataclass(frozen=True, slots=True)

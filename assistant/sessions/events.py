@@ -14,6 +14,8 @@ Event types (DESIGN.md, "Sessions"):
 - ``autonomous_move``: ``reason``, ``target_xyz``, ``announced`` (bool), ``accepted`` (bool),
   ``ok``, ``stopped`` (bool).
 - ``meta``: ``name`` and ``argument`` (stop, undo, teach...).
+- ``confirmation``: ``text`` (what the recognizer was not sure of) and ``confirmed`` (null when
+  "did you say ...?" is asked, then true or false with the answer).
 - ``grasp``: ``success``, ``object``, ``both_fingers``, ``lifted_m``.
 - ``session_end``: ``reason`` (grasped | quit | gave_up | error), ``commands``, ``grasped``.
 
@@ -29,7 +31,16 @@ SCHEMA_VERSION = 1
 """Bumped when an event's fields change meaning; loaders accept this version and older."""
 
 EVENT_TYPES: frozenset[str] = frozenset(
-    {"session_start", "utterance", "command", "autonomous_move", "meta", "grasp", "session_end"}
+    {
+        "session_start",
+        "utterance",
+        "command",
+        "autonomous_move",
+        "meta",
+        "confirmation",
+        "grasp",
+        "session_end",
+    }
 )
 
 STAGES: tuple[str, ...] = ("R", "T", "G", "M")

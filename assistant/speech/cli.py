@@ -1,4 +1,4 @@
-"""Sub-commands ``replay``, ``devices`` and ``models``: speech from files, sound cards, model setup.
+"""Sub-commands ``devices`` and ``models``: sound cards and speech model setup.
 
 Heavy imports (PocketSphinx, Vosk, sounddevice) happen inside each ``func`` so ``--help`` stays
 fast. Environment failures raise ``AssistantError`` subclasses, which ``assistant.cli`` prints
@@ -13,42 +13,11 @@ import logging
 import sys
 from pathlib import Path
 
-from assistant.speech.engines import ENGINES, WHISPER_MODEL_HELP
-
 _LOGGER = logging.getLogger(__name__)
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    """Add ``replay``, ``devices`` and ``models`` to the ``grasp-assistant`` parser."""
-    p = subparsers.add_parser(
-        "replay",
-        help="recognize audio files as if spoken into the microphone",
-        description="For each file: what was heard, the n-best, the confidence, the parsed "
-        "command and the latency. With --execute the commands move the simulated arm.",
-    )
-    p.add_argument(
-        "files", nargs="+", metavar="FILE", help="WAV/FLAC/OGG at any rate; - for raw PCM on stdin"
-    )
-    p.add_argument("--pcm-rate", type=int, default=16_000, help="stdin PCM rate (Hz)")
-    p.add_argument("--pcm-channels", type=int, default=1, help="stdin PCM channels")
-    p.add_argument("--json", action="store_true", help="one JSON object per utterance and line")
-    p.add_argument("--engine", choices=ENGINES, default="auto")
-    p.add_argument("--vosk-model", type=Path, default=None, metavar="PATH")
-    p.add_argument(
-        "--whisper-model", type=Path, default=None, metavar="PATH", help=WHISPER_MODEL_HELP
-    )
-    p.add_argument("--user", default=None, help="apply this user's taught phrases")
-    p.add_argument(
-        "--whole", action="store_true", help="each file is one utterance (no endpointing)"
-    )
-    p.add_argument(
-        "--no-denoise", action="store_true", help="do not run RNNoise noise suppression first"
-    )
-    p.add_argument("--execute", action="store_true", help="run the commands on the simulated arm")
-    p.add_argument("--object", default="spoon", help="the object for --execute (default spoon)")
-    p.add_argument("--record", action="store_true", help="with --execute, write a session log")
-    p.set_defaults(func=_replay)
-
+    """Add ``devices`` and ``models`` to the ``grasp-assistant`` parser."""
     d = subparsers.add_parser("devices", help="list the audio input devices")
     d.add_argument("--json", action="store_true")
     d.set_defaults(func=_devices)
@@ -65,67 +34,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     ls.add_argument("--dest", type=Path, default=None)
     ls.set_defaults(func=_models_list)
     m.set_defaults(func=lambda args: (m.print_help(), 2)[1])
-
-
-def _replay(args: argparse.Namespace) -> int:
-    from assistant.dialogue.prompts import noise_hint
-    from assistant.language.parser import CommandParser
-    from assistant.speech.engines import make_recognizer
-    from assistant.speech.phrases import user_phrases
-    from assistant.speech.replay import describe, replay_file
-
-    parser = CommandParser()
-    if args.user:
-        from assistant.language.phrasebook import PhraseBook
-
-        parser = CommandParser(phrasebook=PhraseBook.load(args.user))
-    recognizer = make_recognizer(
-        args.engine,
-        extra_phrases=user_phrases(args.user),
-        vosk_model=args.vosk_model,
-        whisper_model=args.whisper_model,
-    )
-    assistant = None
-    if args.execute:
-        from assistant.app import build_assistant
-
-        assistant = build_assistant(
-            object_name=args.object, user=args.user or "replay", record=args.record
-        )
-    from assistant.speech.endpoint import EndpointerConfig
-
-    config = EndpointerConfig(denoise=not args.no_denoise)
-    failed = 0
-    try:
-        for path in args.files:
-            pcm = {"pcm_rate_hz": args.pcm_rate, "pcm_channels": args.pcm_channels}
-            results = replay_file(path, recognizer, parser, whole=args.whole, config=config, **pcm)
-            for result in results:
-                failed += result.error is not None
-                record = result.to_dict()
-                lines: list[str] = []
-                if assistant is not None and result.heard is not None:
-                    reply = assistant.handle_heard(result.heard)
-                    lines = list(reply.lines)
-                    record["executed"] = [r.ok for r in reply.results]
-                    record["replies"] = lines
-                if args.json:
-                    print(json.dumps(record, ensure_ascii=False))
-                else:
-                    print(describe(result))
-                    hint = noise_hint(record["snr_db"]) if record["kind"] == "rejected" else None
-                    for line in lines + ([hint] if hint else []):
-                        print(f"    {line}")
-                sys.stdout.flush()
-                if assistant is not None and assistant.done:
-                    break
-    finally:
-        if assistant is not None:
-            assistant.finish("quit")
-            close = getattr(assistant.robot, "close", None)
-            if close is not None:
-                close()
-    return 1 if failed == len(args.files) and failed else 0
 
 
 def _devices(args: argparse.Namespace) -> int:

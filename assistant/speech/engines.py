@@ -1,35 +1,32 @@
 """Choosing and building a recognizer: ``make_recognizer(engine, extra_phrases=, ...)``.
 
 ``auto`` prefers an installed *English* Vosk model (a folder under ``models/vosk/`` whose name
-says ``en``), because the design card names Vosk; otherwise it falls back to PocketSphinx, which
-needs no download. ``whisper`` is Whisper tiny.en held to the phrases (the ``whisper`` extra), and
-``pocketsphinx+whisper`` asks it only about what PocketSphinx rejects (``fallback.py``). The
-phrase list always comes from the grammar plus the user's taught phrases.
+says ``en``), because the design card names Vosk; otherwise Whisper tiny.en held to the phrases,
+which ships with the package and did best on real people's voices (docs/speech.md).
+``pocketsphinx`` stays selectable (its model ships in its wheel too). The phrase list always
+comes from the grammar plus the user's taught phrases.
 """
 
 from __future__ import annotations
 
 import logging
-from collections.abc import Iterable
+from collections.abc import Callable, Hashable, Iterable
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from assistant import paths
 from assistant.errors import ConfigError, ModelMissing
 from assistant.speech.types import Recognizer
 
-if TYPE_CHECKING:
-    from assistant.speech.fallback import FallbackRecognizer
-    from assistant.speech.pocketsphinx import PocketSphinxRecognizer
-    from assistant.speech.whisper import WhisperRecognizer
-
 _LOGGER = logging.getLogger(__name__)
 
-ENGINES: tuple[str, ...] = ("auto", "pocketsphinx", "vosk", "whisper", "pocketsphinx+whisper")
-WHISPER_ENGINES: tuple[str, ...] = ("whisper", "pocketsphinx+whisper")
+ENGINES: tuple[str, ...] = ("auto", "whisper", "pocketsphinx", "vosk")
+ENGINE_HELP = (
+    "speech recogniser (auto: an installed English Vosk model, else Whisper tiny.en, which ships "
+    "with the package; pocketsphinx: CMU's embedded model, lighter but worse on real voices)"
+)
 WHISPER_MODEL_HELP = (
-    "a CTranslate2 Whisper folder (model.bin, tokenizer.json) for --engine whisper or "
-    "pocketsphinx+whisper, e.g. faster-whisper-base.en; default: tiny.en from the whisper extra"
+    "another CTranslate2 Whisper folder (model.bin, tokenizer.json) for the Whisper engine, e.g. "
+    "faster-whisper-base.en; default: the bundled tiny.en"
 )
 VOSK_DIR = paths.MODELS_DIR / "vosk"
 """Where ``models fetch`` installs Vosk models, one folder each."""
@@ -85,6 +82,7 @@ def make_recognizer(
     whisper_model: Path | None = None,
     phrases: Iterable[str] | None = None,
     vosk_dir: Path = VOSK_DIR,
+    meaning: Callable[[str], Hashable] | None = None,
 ) -> Recognizer:
     """Build the recognizer for ``engine``, constrained to the grammar's phrases.
 
@@ -95,6 +93,8 @@ def make_recognizer(
         whisper_model: a CTranslate2 Whisper folder (overrides tiny.en from the ``whisper`` extra).
         phrases: the complete phrase list, instead of the grammar's (tests, benchmarks).
         vosk_dir: where installed Vosk models are looked for.
+        meaning: what a phrase means to the parser (PocketSphinx spreads its priors over
+            meanings rather than phrasings); None: uniform phrases.
 
     Raises:
         ModelMissing: ``vosk`` without a model, or ``whisper`` without its extra installed (the
@@ -103,11 +103,8 @@ def make_recognizer(
     """
     if engine not in ENGINES:
         raise ValueError(f"expected engine one of {ENGINES}, actually: {engine!r}")
-    if whisper_model is not None and engine not in WHISPER_ENGINES:
-        raise ConfigError(
-            f"a Whisper model is used only by --engine {' or '.join(WHISPER_ENGINES)}",
-            key="--whisper-model",
-        )
+    if whisper_model is not None and engine not in ("auto", "whisper"):
+        raise ConfigError("a Whisper model is used only by --engine whisper", key="--whisper-model")
     if phrases is None:
         from assistant.speech.phrases import grammar_phrases
 
@@ -118,38 +115,25 @@ def make_recognizer(
         phrase_list = unique_phrases([*phrases, *extra_phrases])
     if engine == "auto":
         try:
-            path = find_vosk_model(vosk_model, vosk_dir, english=vosk_model is None)
-            engine = "vosk"
+            find_vosk_model(vosk_model, vosk_dir, english=vosk_model is None)
+            engine = "vosk" if whisper_model is None else "whisper"
         except ModelMissing:
-            engine = "pocketsphinx"
+            engine = "whisper"
     if engine == "vosk":
         from assistant.speech.vosk import VoskRecognizer, load_model
 
         path = find_vosk_model(vosk_model, vosk_dir)
         _LOGGER.info("speech engine: Vosk, model %s", path)
         return VoskRecognizer(load_model(path), phrase_list, name=path.name)
-    whisper = None
-    if engine in WHISPER_ENGINES:  # first: without the extra, fail at once
+    if engine == "whisper":
+        from assistant.speech.phrases import stop_phrases
         from assistant.speech.whisper import WhisperRecognizer
 
-        whisper = WhisperRecognizer(phrase_list, model_dir=whisper_model)
+        whisper = WhisperRecognizer(phrase_list, stop_phrases=stop_phrases(),
+                                    model_dir=whisper_model)  # fmt: skip
         _LOGGER.info("speech engine: %s (%d phrases)", whisper.name, len(phrase_list))
-    if engine == "whisper":
         return whisper
     from assistant.speech.pocketsphinx import PocketSphinxRecognizer
 
     _LOGGER.info("speech engine: PocketSphinx (%d phrases)", len(phrase_list))
-    pocketsphinx = PocketSphinxRecognizer(phrase_list)
-    if whisper is None:
-        return pocketsphinx
-    return whisper_fallback(pocketsphinx, whisper)
-
-
-def whisper_fallback(
-    pocketsphinx: PocketSphinxRecognizer, whisper: WhisperRecognizer
-) -> FallbackRecognizer:
-    """``pocketsphinx+whisper``: Whisper re-hears what PocketSphinx rejects, weighing the phrase
-    PocketSphinx gives it without its garbage loop (``fallback.py``)."""
-    from assistant.speech.fallback import FallbackRecognizer
-
-    return FallbackRecognizer(pocketsphinx, whisper, proposer=pocketsphinx.forced_phrase)
+    return PocketSphinxRecognizer(phrase_list, meaning=meaning)

@@ -1,7 +1,7 @@
 """Score a recognizer on the fixture manifest: command accuracy per noise level, false accepts.
 
-Shared by the tests (which assert the measured rates) and ``benchmarks/bench_speech.py`` (which
-reports them). A command clip counts as right when exactly one utterance is accepted and its
+Used by ``benchmarks/bench_speech.py``, which reports the rates (tests check behaviours on
+a few clips each). A command clip counts as right when exactly one utterance is accepted and its
 parse has the expected kind, primitives and magnitudes (or meta name); a non-command or noise
 clip is a false accept when any of its utterances is accepted.
 """
@@ -16,10 +16,8 @@ from pathlib import Path
 from typing import Any
 
 from assistant import paths
-from assistant.speech.endpoint import EndpointerConfig
-from assistant.speech.hear import Parser, hear
-from assistant.speech.sources import file_utterances
-from assistant.speech.types import Heard, Recognizer
+from assistant.speech.pipeline import SpeechPipeline
+from assistant.speech.types import Heard
 
 COMMAND_CATEGORIES = ("command", "meta")
 REJECT_CATEGORIES = ("noncommand", "noise")
@@ -71,66 +69,43 @@ class ClipResult:
 
 
 def replay_manifest(
-    recognizer: Recognizer,
-    parser: Parser,
+    pipeline: SpeechPipeline,
     entries: Iterable[dict[str, Any]],
     folder: Path = paths.FIXTURES_DIR,
-    config: EndpointerConfig | None = None,
 ) -> list[ClipResult]:
-    """Replay every entry's file through the endpointer (denoiser included unless ``config``
-    turns it off), recognizer and parser."""
-    out = []
-    for e in entries:
-        utterances = file_utterances(folder / e["file"], config=config)
-        heard = tuple(hear(u, recognizer, parser) for u in utterances)
-        out.append(ClipResult(e, heard))
-    return out
+    """Replay every entry's file through the speech pipeline, as from a microphone."""
+    return [ClipResult(e, tuple(pipeline.hear_file(folder / e["file"]))) for e in entries]
 
 
 def path_cpu_ratios(
-    recognizer: Recognizer,
-    parser: Parser,
+    pipeline: SpeechPipeline,
     entries: Iterable[dict[str, Any]],
-    *,
-    denoise: bool,
     folder: Path = paths.FIXTURES_DIR,
 ) -> list[float]:
-    """CPU seconds per audio second of each entry's whole path (denoiser, endpointer,
-    recognizer, parser) on this one thread: the real-time factor of the pipeline, per clip."""
+    """CPU seconds per audio second of each entry's whole path (endpointer, denoiser when on,
+    recognizer, decision), on every thread of this process: the pipeline's real-time factor."""
     import time
 
     from assistant.speech.sources import read_audio
 
     ratios = []
-    config = EndpointerConfig(denoise=denoise)
     for e in entries:
         path = folder / e["file"]
         seconds = len(read_audio(path)) / 16_000
         t0 = time.process_time()
-        for u in file_utterances(path, config=config):
-            hear(u, recognizer, parser)
+        pipeline.hear_file(path)
         ratios.append((time.process_time() - t0) / seconds)
     return ratios
 
 
-def path_rtf_figures(
-    recognizer: Recognizer,
-    parser: Parser,
-    entries: list[dict[str, Any]],
-    prefix: str,
-    *,
-    denoise: tuple[bool, ...] = (True, False),
-) -> dict[str, float]:
-    """``path_cpu_ratios`` with and/or without the denoiser: ``{prefix}_denoise_rtf_median``,
-    ``..._p95``, ``{prefix}_nodenoise_rtf_median``, ``..._p95`` and ``{prefix}_clips``."""
-    out: dict[str, float] = {}
-    for on in denoise:
-        name = "denoise" if on else "nodenoise"
-        ratios = sorted(path_cpu_ratios(recognizer, parser, entries, denoise=on))
-        out[f"{prefix}_{name}_rtf_median"] = statistics.median(ratios)
-        out[f"{prefix}_{name}_rtf_p95"] = ratios[int(0.95 * (len(ratios) - 1))]
-    out[f"{prefix}_clips"] = len(entries)
-    return out
+def rtf_figures(pipeline: SpeechPipeline, entries: list[dict[str, Any]], prefix: str) -> dict:
+    """``path_cpu_ratios`` summarized: ``{prefix}_rtf_median``, ``_rtf_p95``, ``_clips``."""
+    ratios = sorted(path_cpu_ratios(pipeline, entries))
+    return {
+        f"{prefix}_rtf_median": statistics.median(ratios),
+        f"{prefix}_rtf_p95": ratios[int(0.95 * (len(ratios) - 1))],
+        f"{prefix}_clips": len(entries),
+    }
 
 
 def _level(e: dict[str, Any]) -> str:

@@ -1,10 +1,18 @@
-"""From an utterance to what the dialogue acts on: recognize, pick the best parsable hypothesis.
+"""From a transcript to what the dialogue acts on: the stop rule, then execute, ask or refuse.
 
-The recognizer is constrained to the grammar, so its best hypothesis almost always parses; the
-n-best walk matters when a taught phrase or a near-miss sits lower in the list. Nothing is ever
-executed on a guess: a transcript the recognizer itself does not vouch for (low confidence, out of
-grammar, no speech), or one whose every hypothesis the parser rejects, becomes a rejected
-``ParseResult`` with a reason code; the dialogue says "I didn't catch that".
+The recognizer gives each hypothesis a confidence (Whisper: its own posterior over the grammar's
+nearest phrases, every phrase of "stop" and whatever else it heard). The costs of the outcomes
+are asymmetric, and the decision follows from them, not from a threshold fitted to recordings:
+
+- a needless halt costs little and is always safe, a motion where a halt was asked is the worst
+  outcome: so when the hypotheses that mean "stop" hold ``STOP_SHARE`` of the probability (one
+  chance in ten), the utterance is a stop, whatever else was likelier;
+- a wrong motion costs about ten questions: a command is executed when its meaning holds
+  ``EXECUTE_CONFIDENCE``; from ``ASK_CONFIDENCE`` (likelier right than wrong) the assistant asks
+  "Did you say 'move left'?" and waits for yes or no; below, "I didn't catch that".
+
+A meaning's confidence is the sum over the hypotheses that parse to it ("go down" and "move
+down" are one command). Nothing is ever executed on a guess.
 """
 
 from __future__ import annotations
@@ -14,76 +22,111 @@ import time
 from typing import Protocol
 
 from assistant.language.types import ParseResult
-from assistant.speech.types import Heard, Recognizer, Transcript, Utterance
+from assistant.speech.types import Heard, Transcript, Utterance
 
 _LOGGER = logging.getLogger(__name__)
 
-MIN_HYPOTHESIS_CONFIDENCE = 0.05
-"""A lower n-best entry is only tried if its own share of the confidence is at least this."""
+STOP_SHARE = 0.1
+"""Share of the probability held by "stop" hypotheses from which an utterance is a stop."""
+EXECUTE_CONFIDENCE = 0.9
+"""Confidence of a meaning from which it is executed without asking."""
+ASK_CONFIDENCE = 0.5
+"""Confidence of a meaning from which the assistant asks "did you say ...?"."""
+MIN_HYPOTHESIS_CONFIDENCE = 0.01
+"""Hypotheses less likely than this are not parsed (they cannot change the decision)."""
 
 
 class Parser(Protocol):
-    """What ``hear`` needs of the command parser."""
+    """What ``decide`` needs of the command parser."""
 
     def parse(self, text: str) -> ParseResult: ...
 
 
-def decide(transcript: Transcript, parser: Parser) -> tuple[ParseResult, int | None]:
-    """The parse to act on and the index of the hypothesis it came from (None: rejected)."""
-    if transcript.reason is not None or not transcript.nbest:
-        reason = transcript.reason or "no_speech"
-        return ParseResult(text=transcript.text, kind="rejected", reason=reason), None
-    first: ParseResult | None = None
-    for i, hyp in enumerate(transcript.nbest):
-        if i > 0 and hyp.confidence < MIN_HYPOTHESIS_CONFIDENCE:
-            break
-        parse = parser.parse(hyp.text)
-        first = first or parse
-        if parse.kind != "rejected":
-            return parse, i
-    assert first is not None
-    reason = "out_of_grammar" if first.reason in (None, "no_match") else first.reason
+def meaning(parse: ParseResult) -> tuple | None:
+    """What a parse asks for: kind, (primitive, magnitude) pairs, meta name; None if rejected."""
+    if parse.kind == "rejected":
+        return None
     return (
-        ParseResult(
-            text=transcript.text,
-            kind="rejected",
-            suggestions=first.suggestions,
-            confidence=first.confidence,
-            reason=reason,
-        ),
-        None,
+        parse.kind,
+        tuple((c.primitive, c.magnitude.value) for c in parse.commands),
+        parse.meta.name if parse.meta else None,
     )
 
 
-def hear(utterance: Utterance, recognizer: Recognizer, parser: Parser) -> Heard:
-    """Recognize ``utterance`` and parse the best hypothesis that parses.
+def is_stop(parse: ParseResult) -> bool:
+    """Whether a parse is the stop command."""
+    return parse.kind == "meta" and parse.meta is not None and parse.meta.name == "stop"
 
-    Args:
-        utterance: 16 kHz mono int16 audio closed by the endpointer.
-        recognizer: any ``Recognizer``.
-        parser: the command parser (``CommandParser``), with the user's phrasebook.
 
-    Returns:
-        ``Heard`` whose ``parse.kind`` is ``rejected`` (reason ``low_confidence``,
-        ``out_of_grammar``, ``no_speech``...) whenever nothing should be executed, and whose
-        ``latency_ms`` runs from ``utterance.end_of_speech_at`` to the parsed command.
+def decide(transcript: Transcript, parser: Parser) -> tuple[ParseResult, int | None, bool]:
+    """The parse to act on, the index of its hypothesis (None: refused), and whether to ask.
+
+    >>> from assistant.language.parser import CommandParser
+    >>> from assistant.speech.types import Hypothesis
+    >>> t = Transcript("move left", 0.8, (Hypothesis("move left", 0.8), Hypothesis("stop", 0.2)),
+    ...                "test", 0.0, 0.0)
+    >>> parse, index, ask = decide(t, CommandParser())
+    >>> parse.meta.name, index, ask
+    ('stop', 1, False)
     """
-    transcript = recognizer.transcribe(utterance)
-    return heard_from(utterance, transcript, parser)
+    if not transcript.nbest:
+        reason = transcript.reason or "no_speech"
+        return ParseResult(text=transcript.text, kind="rejected", reason=reason), None, False
+    parses: list[tuple[int, ParseResult, float]] = []
+    for i, hyp in enumerate(transcript.nbest):
+        if i > 0 and hyp.confidence < MIN_HYPOTHESIS_CONFIDENCE:
+            break
+        parses.append((i, parser.parse(hyp.text), hyp.confidence))
+    stops = [(i, p, c) for i, p, c in parses if is_stop(p)]
+    if stops and sum(c for _, _, c in stops) >= STOP_SHARE:
+        i, parse, _ = stops[0]
+        return parse, i, False
+    first = parses[0][1]
+    if transcript.reason is not None:
+        return _refused(transcript, first, transcript.reason), None, False
+    by_meaning: dict[tuple, float] = {}
+    for _, p, c in parses:
+        key = meaning(p)
+        if key is not None:
+            by_meaning[key] = by_meaning.get(key, 0.0) + c
+    for i, parse, _ in parses:
+        key = meaning(parse)
+        if key is None:
+            continue
+        confidence = by_meaning[key]
+        if confidence >= EXECUTE_CONFIDENCE:
+            return parse, i, False
+        confirmable = not (parse.kind == "meta" and parse.meta and parse.meta.name in ("yes", "no"))
+        if confidence >= ASK_CONFIDENCE and confirmable:
+            return parse, i, True
+        return _refused(transcript, parse, "low_confidence"), None, False
+    reason = "out_of_grammar" if first.reason in (None, "no_match") else first.reason
+    return _refused(transcript, first, reason), None, False
+
+
+def _refused(transcript: Transcript, parse: ParseResult, reason: str) -> ParseResult:
+    return ParseResult(
+        text=transcript.text,
+        kind="rejected",
+        suggestions=parse.suggestions,
+        confidence=parse.confidence,
+        reason=reason,
+    )
 
 
 def heard_from(utterance: Utterance, transcript: Transcript, parser: Parser) -> Heard:
-    """``hear`` for a transcript already made (the streaming path)."""
-    parse, index = decide(transcript, parser)
+    """What the dialogue acts on, from an utterance and its transcript."""
+    parse, index, ask = decide(transcript, parser)
     latency = (
         (time.monotonic() - utterance.end_of_speech_at) * 1e3 if utterance.end_of_speech_at else 0.0
     )
     _LOGGER.debug(
-        "heard %r conf=%.2f -> %s (%s) in %.1f ms",
+        "heard %r conf=%.2f -> %s (%s%s) in %.1f ms",
         transcript.text,
         transcript.confidence,
         parse.kind,
         parse.reason,
+        ", ask" if ask else "",
         latency,
     )
-    return Heard(utterance, transcript, parse, index, latency_ms=latency)
+    return Heard(utterance, transcript, parse, index, latency_ms=latency, ask=ask)

@@ -1,11 +1,11 @@
-"""The microphone: list input devices, pick one by name or index, stream utterances from it.
+"""The microphone: list input devices, pick one by name or index, stream audio from it.
 
 PortAudio is reached through sounddevice, whose import itself fails when the library is missing;
 that and "no input device" become ``AudioUnavailable`` with what to install or which device to
 pick, and the caller carries on with typed input. The audio callback only copies each block into
-a queue (it runs on PortAudio's thread and must never block or log); the endpointer runs in the
-thread that iterates the ``Listening``. A device that cannot record at 16 kHz is opened at its
-own rate and resampled.
+a queue (it runs on PortAudio's thread and must never block or log); the thread that iterates
+the ``Listening`` gets the blocks, which the speech pipeline endpoints (``pipeline.py``). A
+device that cannot record at 16 kHz is opened at its own rate and resampled.
 
 Any object with sounddevice's ``InputStream`` interface can stand in for the sound card (the
 ``stream_factory`` argument), which is how the tests drive this very path from a file
@@ -25,14 +25,14 @@ from typing import Any
 import numpy as np
 
 from assistant.errors import AudioUnavailable
-from assistant.speech.endpoint import Endpointer, EndpointerConfig
+from assistant.speech.pipeline import PRESS, RELEASE
 from assistant.speech.sources import CaptureClock, to_int16
-from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock, Draft, Utterance
+from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock
 
 _LOGGER = logging.getLogger(__name__)
 
 BLOCK_MS = 30
-_PRESS, _RELEASE, _STOP = "press", "release", "stop"
+_STOP = "stop"
 
 
 @dataclass(frozen=True, slots=True)
@@ -124,16 +124,15 @@ def resolve_device(device: str | int | None, devices: list[InputDevice]) -> Inpu
 
 
 class Listening:
-    """Utterances from an open input stream; iterate it, and in push mode call press/release.
+    """Blocks from an open input stream; iterate it, and in push-to-talk call press/release.
 
     ``press``/``release`` may be called from any thread (a key handler); they are queued with
-    the audio so the endpointer sees them in order.
+    the audio, as the ``PRESS``/``RELEASE`` markers, so the endpointer sees them in order.
     """
 
-    def __init__(self, stream: Any, rate_hz: int, endpointer: Endpointer, q: queue.Queue):
+    def __init__(self, stream: Any, rate_hz: int, q: queue.Queue):
         self._stream = stream
         self._rate = rate_hz
-        self._endpointer = endpointer
         self._queue = q
         self._t = 0.0
         self._t_in = 0.0
@@ -149,11 +148,11 @@ class Listening:
 
     def press(self) -> None:
         """Push-to-talk: start an utterance."""
-        self._queue.put((_PRESS, None))
+        self._queue.put((PRESS, None))
 
     def release(self) -> None:
         """Push-to-talk: end the utterance (it is yielded by the iterator)."""
-        self._queue.put((_RELEASE, None))
+        self._queue.put((RELEASE, None))
 
     def stop(self) -> None:
         """End the iteration (from any thread)."""
@@ -170,7 +169,7 @@ class Listening:
                 continue
             if kind == _STOP:
                 return
-            if kind in (_PRESS, _RELEASE):
+            if kind in (PRESS, RELEASE):
                 yield kind
                 continue
             if data is None:  # the stream ended
@@ -189,46 +188,29 @@ class Listening:
             self._t += block.duration_s
             yield block
 
-    def __iter__(self) -> Iterator[Utterance]:
-        for item in self.blocks():
-            if item == _PRESS:
-                self._endpointer.press()
-            elif item == _RELEASE:
-                yield from self._endpointer.release()
-            else:
-                yield from self._endpointer.feed(item)  # type: ignore[arg-type]
-        yield from self._endpointer.flush()
+    def __iter__(self) -> Iterator[AudioBlock | str]:
+        return self.blocks()
 
 
 @contextmanager
 def open_microphone(
     device: str | int | None = None,
     *,
-    mode: str = "continuous",
-    config: EndpointerConfig | None = None,
     stream_factory: Callable[..., Any] | None = None,
     devices: list[InputDevice] | None = None,
-    on_draft: Draft | None = None,
 ) -> Iterator[Listening]:
-    """Open an input device and yield a ``Listening`` (an iterable of ``Utterance``).
+    """Open an input device and yield a ``Listening`` (an iterable of blocks and markers).
 
     Args:
         device: index, (partial) name, or None for the system default input.
-        mode: ``continuous`` (the voice detector opens and closes utterances) or ``push``
-            (``Listening.press``/``release`` do).
-        config: endpointer parameters (``mode`` overrides its ``mode``).
         stream_factory: builds the input stream (default ``sounddevice.InputStream``); takes
             sounddevice's keyword arguments.
         devices: the device list to choose from (default: PortAudio's).
-        on_draft: the endpointer's ``on_draft`` (``early.EarlyRecognizer.draft``), or None.
 
     Raises:
         AudioUnavailable: PortAudio missing ("install libportaudio2"), no input device, no or
             several matching devices ("pick one of: ..."), or a device that will not open.
     """
-    import dataclasses
-
-    cfg = dataclasses.replace(config or EndpointerConfig(), mode=mode)
     if stream_factory is None:
         sd = _sounddevice()
         chosen = resolve_device(device, list_input_devices() if devices is None else devices)
@@ -271,10 +253,9 @@ def open_microphone(
         stream.close()
         raise AudioUnavailable(f"cannot start input device {name!r}: {e}") from e
     rate = int(getattr(stream, "samplerate", rate))
-    _LOGGER.info("listening on %s at %d Hz (%s)", name, rate, mode)
-    endpointer = Endpointer(cfg, source="microphone", on_draft=on_draft)
+    _LOGGER.info("listening on %s at %d Hz", name, rate)
     try:
-        yield Listening(stream, rate, endpointer, q)
+        yield Listening(stream, rate, q)
     finally:
         stream.stop()
         stream.close()

@@ -1,19 +1,17 @@
-"""The phrases a recognizer is constrained to, and their JSGF form.
+"""The phrases a recognizer is constrained to, and their finite-state grammar (FSG) form.
 
 The list comes from the command grammar (``grammar/``) plus the phrases a user taught, so the
 recognizer can only ever hear something the parser accepts, or one of the few phrases the parser
 refuses with a reason (an amount beyond the caps, ``Grammar.refused_phrases``), which it must be
-able to hear so as not to hear a nearby command instead. JSGF is generated as a prefix tree
-("move (down (a little | a lot | ) | up ...)"), which PocketSphinx compiles into a far smaller
-finite-state grammar than a flat list of thousands of alternatives.
+able to hear so as not to hear a nearby command instead. For PocketSphinx the list becomes its
+minimal word automaton (``to_fsg``), far smaller than a flat list of thousands of alternatives.
 """
 
 from __future__ import annotations
 
-import functools
 import logging
 import re
-from collections.abc import Callable, Hashable, Iterable
+from collections.abc import Callable, Iterable
 
 _LOGGER = logging.getLogger(__name__)
 
@@ -46,6 +44,17 @@ def grammar_phrases(extra: Iterable[str] = ()) -> list[str]:
     grammar = load_grammar()
     phrases = grammar.phrases(extra=tuple(p for p in extra if p))
     return unique_phrases(phrases + grammar.refused_phrases())
+
+
+def stop_phrases() -> list[str]:
+    """The phrasings of "stop" in the grammar (``grammar/meta.toml``), canonical first.
+
+    Raises:
+        GrammarError: the grammar files are broken (from ``load_grammar``).
+    """
+    from assistant.language.grammar import load_grammar
+
+    return unique_phrases(load_grammar().meta_phrases("stop"))
 
 
 def user_phrases(user: str | None) -> list[str]:
@@ -95,19 +104,6 @@ def _trie(phrases: Iterable[str]) -> dict:
             node = node.setdefault(w, {})
         node[""] = {}
     return root
-
-
-def _expr(node: dict) -> str:
-    """The JSGF expression matching every word sequence below ``node`` (empty key = may end)."""
-    alts = []
-    optional = "" in node
-    for word, child in sorted((k, v) for k, v in node.items() if k):
-        rest = _expr(child)
-        alts.append(f"{word} {rest}".strip() if rest else word)
-    if not alts:
-        return ""
-    body = alts[0] if len(alts) == 1 else "( " + " | ".join(alts) + " )"
-    return f"[ {body} ]" if optional else body
 
 
 def minimal_automaton(phrases: Iterable[str]) -> tuple[int, list[tuple[int, int, str]], set[int]]:
@@ -175,35 +171,3 @@ def to_fsg(phrases: Iterable[str], *, name: str = "commands") -> str:
         lines.append(f"TRANSITION {f} {final} {1.0 / phrases_below(f):.6g}")
     lines.append("FSG_END")
     return "\n".join(lines) + "\n"
-
-
-def to_jsgf(phrases: Iterable[str], *, name: str = "commands") -> str:
-    """A JSGF grammar whose public rule ``<name>`` matches exactly ``phrases``.
-
-    >>> print(to_jsgf(["move down", "move down a little", "stop"]).splitlines()[-1])
-    public <commands> = ( move down [ a little ] | stop );
-    """
-    phrases = unique_phrases(phrases)
-    if not phrases:
-        raise ValueError("a grammar needs at least one phrase")
-    body = _expr(_trie(phrases))
-    return f"#JSGF V1.0;\ngrammar {name};\npublic <{name}> = {body};\n"
-
-
-def parser_meaning(phrase: str) -> Hashable:
-    """What a phrase means to the command parser (None: the parser rejects it)."""
-    r = _command_parser().parse(phrase)
-    if r.kind == "rejected":
-        return None
-    return (
-        r.kind,
-        tuple((c.primitive, c.magnitude.value) for c in r.commands),
-        r.meta.name if r.meta else None,
-    )
-
-
-@functools.cache
-def _command_parser():
-    from assistant.language.parser import CommandParser
-
-    return CommandParser()

@@ -14,9 +14,6 @@ phones model real speech poorly, so a person's short sentence ("four queen of cl
 better as the nearest command ("forward a little farther") than as phones; it now scores best
 as words, and a transcript of background words alone is ``out_of_grammar`` too. One decoder, one
 pass: rejection costs no second decode.
-
-Keyword spotting (``mode="kws"``) over the same phrases is available for comparison; the
-benchmark measures both (docs/speech.md says which wins and why).
 """
 
 from __future__ import annotations
@@ -33,13 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from assistant.errors import ModelMissing
-from assistant.speech.phrases import (
-    normalize,
-    parser_meaning,
-    split_pronounceable,
-    to_fsg,
-    unique_phrases,
-)
+from assistant.speech.phrases import normalize, split_pronounceable, to_fsg, unique_phrases
 from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock, Hypothesis, Transcript, Utterance
 
 _LOGGER = logging.getLogger(__name__)
@@ -152,9 +143,6 @@ an utterance after ``end_silence_ms`` (500 ms) of unvoiced audio, so a longer "p
 is voiced audio the phrase does not explain: "please read me a story" heard as "please
 <sil 0.85 s> do". Measured: no correctly recognized command has one over 0.28 s (natural
 voices; 0 on espeak-ng), so this rejects only what the phrase leaves unexplained."""
-FORCED_SEARCH = "forced"
-"""The same phrases without the garbage loop: the phrase the grammar would give any audio
-(``forced_phrase``), a second opinion for ``pocketsphinx+whisper``, never executed by itself."""
 WARM_SEARCH = "warm"
 WARM_FSG = (
     "FSG_BEGIN warm\nNUM_STATES 2\nSTART_STATE 0\nFINAL_STATE 1\nTRANSITION 0 1 1 a\nFSG_END\n"
@@ -326,29 +314,20 @@ class PocketSphinxRecognizer:
 
     Args:
         phrases: every phrase the grammar accepts (taught phrases included).
-        mode: ``fsg`` (the default, measured better; docs/speech.md) or ``kws``.
-        reject: include the garbage loop (off only for measurements).
+        meaning: a phrase's meaning, for the phrase priors (``meaning_weights``; the speech
+            pipeline passes its parser's); None for uniform phrases (``phrases.to_fsg``).
         garbage_phone_prob: the garbage loop's per-phone probability.
-        kws_threshold: keyphrase detection threshold in ``kws`` mode.
-        meaning: a phrase's meaning, for the phrase priors (``meaning_weights``); default the
-            command parser's parse; None for uniform phrases (``phrases.to_fsg``).
     """
+
+    name = "pocketsphinx"
 
     def __init__(
         self,
         phrases: Iterable[str],
         *,
-        mode: str = "fsg",
-        reject: bool = True,
+        meaning: Callable[[str], Hashable] | None = None,
         garbage_phone_prob: float = GARBAGE_PHONE_PROB,
-        kws_threshold: float = 1e-20,
-        meaning: Callable[[str], Hashable] | None = parser_meaning,
     ):
-        if mode not in ("fsg", "kws"):
-            raise ValueError(f"expected mode 'fsg' or 'kws', actually: {mode!r}")
-        self.name = "pocketsphinx" if mode == "fsg" else "pocketsphinx-kws"
-        self.mode = mode
-        self.reject = reject
         self._decoder = _decoder(lm=None)
         kept, missing = split_pronounceable(unique_phrases(phrases), self._decoder.lookup_word)
         if missing:
@@ -365,24 +344,12 @@ class PocketSphinxRecognizer:
                 self._decoder.add_fsg(name, self._decoder.read_fsg(str(path)))
 
             add_fsg(WARM_SEARCH, WARM_FSG)
-            if mode == "fsg":
-                text = (
-                    to_fsg(kept)
-                    if meaning is None
-                    else weighted_fsg(meaning_weights(kept, meaning))
-                )
-                if reject:
-                    add_fsg(FORCED_SEARCH, text)
-                    for p in PHONES:
-                        self._decoder.add_word(f"{GARBAGE_PREFIX}{p.lower()}", p, False)
-                    vocabulary = {w for phrase in kept for w in phrase.split()}
-                    words = background_words(vocabulary, self._decoder.lookup_word)
-                    text = garbage_fsg(text, loop=garbage_phone_prob, words=words)
-                add_fsg("commands", text)
-            else:
-                kws = Path(tmp) / "phrases.kws"
-                kws.write_text("".join(f"{p} /{kws_threshold:g}/\n" for p in kept))
-                self._decoder.add_kws("commands", str(kws))
+            text = to_fsg(kept) if meaning is None else weighted_fsg(meaning_weights(kept, meaning))
+            for p in PHONES:
+                self._decoder.add_word(f"{GARBAGE_PREFIX}{p.lower()}", p, False)
+            vocabulary = {w for phrase in kept for w in phrase.split()}
+            words = background_words(vocabulary, self._decoder.lookup_word)
+            add_fsg("commands", garbage_fsg(text, loop=garbage_phone_prob, words=words))
         self._decoder.activate_search("commands")
         self._cpu_s = 0.0
         self._audio_s = 0.0
@@ -458,30 +425,6 @@ class PocketSphinxRecognizer:
         self._audio_s += utterance.duration_s
         return self.result(end_of_speech_at=utterance.end_of_speech_at or None)
 
-    def forced_phrase(self, samples: np.ndarray) -> str | None:
-        """The phrase this audio decodes to with the garbage loop taken out (None: no phrase).
-
-        Every sound "is" some phrase to a grammar without its loop, so this is only a second
-        opinion: ``pocketsphinx+whisper`` accepts a phrase on it only when Whisper, hearing the
-        audio independently, also puts a phrase of the same meaning first (``whisper.py``). The
-        front end is warmed as in ``transcribe``; the next utterance starts afresh.
-        """
-        if self.mode != "fsg" or not self.reject or len(samples) == 0:
-            return None
-        if self._started:
-            self._decoder.end_utt()
-            self._started = False
-        audio = self._with_floor(np.asarray(samples, np.int16), np.random.default_rng(0))
-        self._warm_up(audio)
-        self._decoder.activate_search(FORCED_SEARCH)
-        self._decoder.start_utt()
-        self._decoder.process_raw(audio, False, True)
-        self._decoder.end_utt()
-        hyp = self._decoder.hyp()  # the active search's: read before switching back
-        self._decoder.activate_search("commands")
-        text = normalize(hyp.hypstr) if hyp is not None else ""
-        return text if text in self.phrases else None
-
     # ---- internals -------------------------------------------------------------------------
     def _warm_up(self, warm: bytes | None) -> None:
         """A fresh front end, which has heard ``warm`` first when given (``reset``)."""
@@ -508,15 +451,13 @@ class PocketSphinxRecognizer:
             _LOGGER.debug("garbage path won: %r", raw)
             return Transcript("", 0.0, (), self.name, 0.0, 0.0, "out_of_grammar")
         text = normalize(raw)
-        if self.mode == "kws" and text:
-            text = _last_phrase(text, self.phrases)  # every detection is reported; take the last
         if not text:
             return Transcript("", 0.0, (), self.name, 0.0, 0.0, "no_speech")
         if text not in self.phrases:  # only background words, or no final state reached
             return Transcript(
                 text, 0.0, (Hypothesis(text, 0.0),), self.name, 0.0, 0.0, "out_of_grammar"
             )
-        if self.mode == "fsg" and self.reject and self._longest_inner_pause_s() > MAX_INNER_PAUSE_S:
+        if self._longest_inner_pause_s() > MAX_INNER_PAUSE_S:
             _LOGGER.debug("%r leaves voiced audio between its words unexplained", text)
             return Transcript(
                 text, 0.0, (Hypothesis(text, 0.0),), self.name, 0.0, 0.0, "out_of_grammar"
@@ -530,12 +471,3 @@ class PocketSphinxRecognizer:
 def _is_filler(word: str) -> bool:
     """Silence, noise and null entries of a segmentation (``<sil>``, ``[NOISE]``, ``+BREATH+``)."""
     return word.startswith(("<", "[", "+", "(NULL)"))
-
-
-def _last_phrase(text: str, phrases: frozenset[str]) -> str:
-    words = text.split()
-    for n in range(len(words), 0, -1):
-        tail = " ".join(words[-n:])
-        if tail in phrases:
-            return tail
-    return text

@@ -1,7 +1,7 @@
-"""Replay audio files through the live path: endpointer, recognizer, n-best walk, parser.
+"""Replay audio files through the live path: the same ``SpeechPipeline`` the microphone feeds.
 
 Each file is read (any rate/channels), split into utterances by the same endpointer the
-microphone uses, recognized and parsed; ``replay_file`` yields one ``ReplayResult`` per utterance
+microphone uses, recognized and decided; ``replay_file`` yields one ``ReplayResult`` per utterance
 (or one saying ``no_speech`` when the file holds none), and a file that is not audio yields one
 result with its error instead of stopping the others.
 """
@@ -16,10 +16,9 @@ from typing import Any
 
 from assistant.errors import AudioFormatError
 from assistant.language.types import ParseResult
-from assistant.speech.endpoint import EndpointerConfig
-from assistant.speech.hear import Parser, hear
-from assistant.speech.sources import file_utterances, stdin_utterances
-from assistant.speech.types import Heard, Recognizer
+from assistant.speech.pipeline import SpeechPipeline
+from assistant.speech.sources import file_blocks, file_utterances, pcm_blocks
+from assistant.speech.types import Heard
 
 _LOGGER = logging.getLogger(__name__)
 
@@ -67,39 +66,44 @@ class ReplayResult:
             "snr_db": (
                 round(h.utterance.snr_db, 1) if h and h.utterance.snr_db is not None else None
             ),
+            "ask": bool(h and h.ask),
             "error": self.error,
         }
 
 
 def replay_file(
     path: Path | str,
-    recognizer: Recognizer,
-    parser: Parser,
+    pipeline: SpeechPipeline,
     *,
-    config: EndpointerConfig | None = None,
     whole: bool = False,
     pcm_rate_hz: int = 16_000,
     pcm_channels: int = 1,
 ) -> Iterator[ReplayResult]:
-    """Recognize every utterance of one file, or of raw s16le PCM on stdin when ``path`` is "-"."""
+    """Hear every utterance of one file, or of raw s16le PCM on stdin when ``path`` is "-"."""
     name = str(path)
+    engine = pipeline.name
     try:
         if name == "-":
-            utterances = stdin_utterances(rate_hz=pcm_rate_hz, channels=pcm_channels, config=config)
+            import sys
+
+            blocks = pcm_blocks(sys.stdin.buffer, rate_hz=pcm_rate_hz, channels=pcm_channels)
+            heard = pipeline.heard(blocks, source="stdin")
+        elif whole:
+            heard = (pipeline.hear(u) for u in file_utterances(path, whole=True))
         else:
-            utterances = file_utterances(path, config=config, whole=whole)  # reads (fails) now
+            heard = pipeline.heard(file_blocks(path), source="file", path=name)  # reads now
     except AudioFormatError as e:
         _LOGGER.debug("replay: %s", e)
-        yield ReplayResult(name, recognizer.name, 0, None, error=str(e))
+        yield ReplayResult(name, engine, 0, None, error=str(e))
         return
     count = 0
     # Each utterance is recognized as soon as the endpointer closes it, as from a microphone,
     # so its latency runs from that moment.
-    for i, utt in enumerate(utterances):
+    for i, h in enumerate(heard):
         count += 1
-        yield ReplayResult(name, recognizer.name, i, hear(utt, recognizer, parser))
+        yield ReplayResult(name, engine, i, h)
     if count == 0:
-        yield ReplayResult(name, recognizer.name, 0, None)
+        yield ReplayResult(name, engine, 0, None)
 
 
 def describe(result: ReplayResult) -> str:
@@ -117,6 +121,8 @@ def describe(result: ReplayResult) -> str:
         what = f"meta {d['meta']}"
     else:
         what = f"rejected ({d['reason']})"
+    if d["ask"]:
+        what += ", would ask first"
     snr = "" if d["snr_db"] is None else f", {d['snr_db']:.0f} dB over the background"
     return (
         f"{head}: heard {d['heard']!r} conf {d['confidence']:.2f} -> {what}  "

@@ -9,7 +9,6 @@ is wrong; nothing else is affected.
 from __future__ import annotations
 
 import logging
-import sys
 import time
 from collections import deque
 from collections.abc import Iterator
@@ -19,13 +18,13 @@ from typing import BinaryIO
 import numpy as np
 
 from assistant.errors import AudioFormatError
-from assistant.speech.endpoint import Endpointer, EndpointerConfig
-from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock, Draft, Source, Utterance
+from assistant.speech.endpoint import EndpointerConfig, utterances
+from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock, Utterance
 
 _LOGGER = logging.getLogger(__name__)
 
 BLOCK_MS = 30
-"""Milliseconds per block handed to the endpointer (one webrtcvad frame)."""
+"""Milliseconds per block from a file or a pipe, as the microphone delivers them."""
 
 MAX_FILE_S = 600.0
 """Seconds: longer files are refused rather than read whole into memory."""
@@ -124,33 +123,15 @@ def file_blocks(path: Path | str, *, block_ms: int = BLOCK_MS) -> Iterator[Audio
     return blocks_of(read_audio(path), block_ms=block_ms)
 
 
-def endpoint_blocks(
-    blocks: Iterator[AudioBlock] | list[AudioBlock],
-    *,
-    source: Source,
-    path: str | None = None,
-    config: EndpointerConfig | None = None,
-    on_draft: Draft | None = None,
-) -> Iterator[Utterance]:
-    """Run the endpointer over ``blocks`` and yield each utterance as it closes."""
-    endpointer = Endpointer(
-        config or EndpointerConfig(), source=source, path=path, on_draft=on_draft
-    )
-    for block in blocks:
-        yield from endpointer.feed(block)
-    yield from endpointer.flush()
-
-
 def file_utterances(
     path: Path | str, *, config: EndpointerConfig | None = None, whole: bool = False
 ) -> Iterator[Utterance]:
-    """The utterances of an audio file, split by the endpointer.
+    """The utterances of an audio file, split by the endpointer (no recognizer involved).
 
     Args:
         path: any file soundfile reads, at any rate and channel count.
         config: endpointer parameters (defaults: ``EndpointerConfig()``).
-        whole: yield the whole file as one utterance instead (a push-to-talk recording),
-            denoised first unless ``config.denoise`` is off.
+        whole: yield the whole file as one utterance instead (a push-to-talk recording).
 
     Raises:
         AudioFormatError: the file is missing, empty, corrupt or not audio (raised at the call,
@@ -158,26 +139,9 @@ def file_utterances(
     """
     samples = read_audio(path)
     if whole:
-        import time
-
-        raw = samples
-        if (config or EndpointerConfig()).denoise:
-            from assistant.speech.denoise import open_denoiser
-
-            denoiser = open_denoiser()
-            samples = denoiser.whole(raw) if denoiser is not None else raw
-
-        utt = Utterance(
-            samples=samples,
-            raw=raw if raw is not samples else None,
-            start_s=0.0,
-            end_s=len(samples) / SAMPLE_RATE_HZ,
-            source="file",
-            path=str(path),
-            end_of_speech_at=time.monotonic(),
-        )
-        return iter([utt])
-    return endpoint_blocks(blocks_of(samples), source="file", path=str(path), config=config)
+        end = len(samples) / SAMPLE_RATE_HZ
+        return iter([Utterance(samples, 0.0, end, "file", str(path), time.monotonic())])
+    return utterances(blocks_of(samples), config=config, source="file", path=str(path))
 
 
 def pcm_blocks(
@@ -226,24 +190,6 @@ def pcm_blocks(
         tail = to_int16(resampler.resample_chunk(np.zeros(0, np.float32), last=True))
         if len(tail):
             yield AudioBlock(tail, SAMPLE_RATE_HZ, t)
-
-
-def stdin_utterances(
-    stream: BinaryIO | None = None,
-    *,
-    rate_hz: int = SAMPLE_RATE_HZ,
-    channels: int = 1,
-    config: EndpointerConfig | None = None,
-    on_draft: Draft | None = None,
-) -> Iterator[Utterance]:
-    """Utterances from raw s16le PCM on stdin (or ``stream``), endpointed as it reads."""
-    stream = stream if stream is not None else sys.stdin.buffer
-    return endpoint_blocks(
-        pcm_blocks(stream, rate_hz=rate_hz, channels=channels),
-        source="stdin",
-        config=config,
-        on_draft=on_draft,
-    )
 
 
 def save_utterance(utterance: Utterance, folder: Path | str, stem: str) -> Path:

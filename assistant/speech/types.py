@@ -8,7 +8,6 @@ dialogue consumes and the session log records.
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, Literal, Protocol, runtime_checkable
 
@@ -63,9 +62,6 @@ class Utterance:
     """How far the speech stood above the background, in dB: the loudest tenth of the
     utterance's 30 ms frames over the noise floor of the *input* (before noise suppression).
     None when there was no background to measure (digital silence, or too little audio)."""
-    raw: np.ndarray | None = None
-    """The same stretch of the input before noise suppression (int16), when the endpointer
-    denoised it; None when ``samples`` are the input. Whisper hears this (``whisper.py``)."""
 
     @property
     def duration_s(self) -> float:
@@ -123,6 +119,8 @@ class Heard:
     """Milliseconds from the end of speech to the parsed command (recognition plus parsing)."""
     audio: str | None = None
     """Path of the saved audio when recording is on (or the replayed file), else None."""
+    ask: bool = False
+    """The parse is likely but not sure: the dialogue asks "did you say ...?" before acting."""
 
     def to_dict(self) -> dict[str, Any]:
         """The session log's ``utterance`` event fields (assistant/sessions/events.py)."""
@@ -136,11 +134,8 @@ class Heard:
             "latency_ms": round(self.latency_ms, 2),
             "snr_db": None if self.utterance.snr_db is None else round(self.utterance.snr_db, 1),
             "parse": self.parse.to_dict(),
+            "ask": self.ask,
         }
-
-
-Draft = Callable[[Utterance], None]
-"""``Endpointer``'s ``on_draft``: told of an utterance before it closes (``early``)."""
 
 
 @runtime_checkable

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from assistant.speech.engines import ENGINES, WHISPER_MODEL_HELP
+from assistant.speech.engines import ENGINE_HELP, ENGINES, WHISPER_MODEL_HELP
 
 OBJECTS = ("comb", "spoon", "tweezers", "key", "clip")
 
@@ -32,8 +32,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--engine",
         choices=ENGINES,
         default="auto",
-        help="speech recogniser (auto: an installed English Vosk model, else PocketSphinx; "
-        "pocketsphinx+whisper: Whisper re-hears what PocketSphinx rejects, for noisy rooms)",
+        help=ENGINE_HELP,
     )
     p.add_argument("--vosk-model", type=Path, default=None, help="a Vosk model folder")
     p.add_argument(
@@ -48,7 +47,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--no-denoise",
         action="store_true",
-        help="do not run RNNoise noise suppression on the audio before recognition",
+        help="PocketSphinx: do not clean the audio with RNNoise before recognition",
     )
     p.add_argument("--object", default="spoon", choices=OBJECTS, help="what to grasp")
     p.add_argument("--user", default="guest", help="your name: taught phrases and logs are yours")
@@ -93,43 +92,38 @@ def _run_speech(args: argparse.Namespace, assistant, console) -> int:
     """Speak to the arm; without a usable microphone, say why and carry on typing."""
     import contextlib
 
+    from assistant.app import build_speech_pipeline
     from assistant.errors import AudioUnavailable
-    from assistant.speech.early import EarlyRecognizer
-    from assistant.speech.engines import make_recognizer
     from assistant.tui.prompt import typed_prompt
-    from assistant.tui.speech import open_utterances, speech_conversation
+    from assistant.tui.speech import open_audio, speech_conversation
 
     taught = list(assistant.phrasebook.phrases()) if assistant.phrasebook is not None else []
-    recognizer = EarlyRecognizer(
-        make_recognizer(
-            args.engine,
-            extra_phrases=taught,
-            vosk_model=args.vosk_model,
-            whisper_model=args.whisper_model,
-        )
+    pipeline = build_speech_pipeline(
+        args.engine,
+        parser=assistant.parser,
+        extra_phrases=taught,
+        vosk_model=args.vosk_model,
+        whisper_model=args.whisper_model,
+        push_to_talk=args.push_to_talk,
+        denoise=not args.no_denoise,
     )
     with contextlib.ExitStack() as stack:
-        stack.callback(recognizer.close)
+        stack.callback(pipeline.close)
         try:
-            utterances = open_utterances(
-                stack,
-                args.speech,
-                device=args.device,
-                push_to_talk=args.push_to_talk,
-                denoise=not args.no_denoise,
+            stream, source = open_audio(
+                stack, args.speech, device=args.device, push_to_talk=args.push_to_talk,
                 console=console,
-                on_draft=recognizer.draft,
-            )
+            )  # fmt: skip
         except AudioUnavailable as e:
             console.print(f"No speech input: {e}", style="yellow")
             console.print("Carrying on with typed commands instead.", style="yellow")
             return typed_prompt(assistant, console=console).run()
-        console.print(f"Listening ({recognizer.name}). Say 'stop' at any time.", style="bold")
+        console.print(f"Listening ({pipeline.name}). Say 'stop' at any time.", style="bold")
         audio_dir = None
         if args.record_audio and assistant.writer is not None:
             audio_dir = assistant.writer.path.with_suffix("")
         return speech_conversation(
-            assistant, utterances, recognizer, console=console, audio_dir=audio_dir
+            assistant, stream, pipeline, source=source, console=console, audio_dir=audio_dir
         ).run()
 
 

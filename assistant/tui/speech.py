@@ -1,9 +1,11 @@
-"""Speech front end of ``grasp-assistant run --speech``: utterances in, the same dialogue out.
+"""Speech front end of ``grasp-assistant run --speech``: audio in, the same dialogue out.
 
-A spoken command goes through exactly what a typed one does once recognised: the recogniser's
-n-best is parsed (``assistant.speech.hear``), and the ``Assistant`` acts on the parse. What is not
-a command ("I didn't catch that") is never executed. Recognition runs on the conversation's
-reader thread, so "stop" is heard and honoured while the arm is moving.
+The audio source (microphone, a file played in real time, raw PCM on stdin) feeds the one
+``SpeechPipeline``; what it hears goes through exactly what a typed line does once decided, and
+what is not a command ("I didn't catch that") is never executed. The pipeline runs on the
+conversation's reader thread, so speech is heard while the arm is moving, and the moment
+someone starts speaking during a move the arm halts (``SpeechStarted``): any utterance may be a
+stop, and a halt is always safe. What the utterance was is then decided as usual.
 """
 
 from __future__ import annotations
@@ -15,15 +17,16 @@ import sys
 import threading
 from collections.abc import Iterable, Iterator
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from rich.console import Console
 
-from assistant.dialogue.assistant import Assistant
-from assistant.tui.prompt import Conversation, heard_is_stop
-
-if TYPE_CHECKING:
-    from assistant.speech.types import Draft
+from assistant.dialogue.assistant import Assistant, Reply
+from assistant.speech.endpoint import SpeechStarted
+from assistant.speech.hear import is_stop
+from assistant.speech.pipeline import SpeechPipeline
+from assistant.speech.types import Heard
+from assistant.tui.prompt import Conversation
 
 _LOGGER = logging.getLogger(__name__)
 
@@ -31,57 +34,43 @@ MIC = "mic"
 STDIN = "-"
 
 
-def open_utterances(
+def open_audio(
     stack: contextlib.ExitStack,
     source: str,
     *,
     device: str | int | None = None,
     push_to_talk: bool = False,
-    denoise: bool = True,
     console: Console | None = None,
-    on_draft: Draft | None = None,
-) -> Iterable[Any]:
+) -> tuple[Iterable[Any], str]:
     """Open the audio source now (so a missing device fails before the session starts).
 
     ``source`` is ``mic`` (the microphone), ``-`` (raw 16 kHz s16le PCM on stdin) or a file
-    path, which is played through the microphone path, paced in real time. ``denoise`` runs
-    RNNoise on the stream before the endpointer (``EndpointerConfig.denoise``). ``on_draft``
-    is told of each utterance before it closes (``EarlyRecognizer.draft``), in continuous mode.
+    path, which is played through the microphone path, paced in real time.
+
+    Returns:
+        The stream of blocks (and push-to-talk markers), and the ``Utterance.source`` name.
 
     Raises:
         AudioUnavailable: no PortAudio, no input device, or no such device.
         AudioFormatError: the file is missing, empty, corrupt or not audio.
     """
-    from assistant.speech.endpoint import EndpointerConfig
     from assistant.speech.microphone import open_microphone
 
-    config = EndpointerConfig(denoise=denoise)
     if source == STDIN:
-        from assistant.speech.sources import stdin_utterances
+        from assistant.speech.sources import pcm_blocks
 
-        return stdin_utterances(config=config, on_draft=on_draft)
-    mode = "push" if push_to_talk else "continuous"
+        return pcm_blocks(sys.stdin.buffer), "stdin"
     if source == MIC:
-        listening = stack.enter_context(
-            open_microphone(device, mode=mode, config=config, on_draft=on_draft)
-        )
+        listening = stack.enter_context(open_microphone(device))
         if push_to_talk:
             _keys_drive(listening, console or Console())
-        return listening
+        return listening, "microphone"
     from assistant.speech.filestream import file_stream_factory
     from assistant.speech.sources import read_audio
 
     read_audio(source)  # a bad file is refused here, with its name, before anything starts
     factory = file_stream_factory(source, realtime=True)
-    return stack.enter_context(
-        open_microphone(
-            str(source),
-            mode="continuous",
-            config=config,
-            stream_factory=factory,
-            on_draft=on_draft,
-        )
-    )
+    return stack.enter_context(open_microphone(str(source), stream_factory=factory)), "microphone"
 
 
 def _keys_drive(listening: Any, console: Console) -> None:
@@ -101,31 +90,42 @@ def _keys_drive(listening: Any, console: Console) -> None:
     threading.Thread(target=loop, name="push-to-talk", daemon=True).start()
 
 
+def halts(item: Any) -> bool:
+    """Whether a speech event halts a moving arm: speech starting, or a stop heard."""
+    return isinstance(item, SpeechStarted) or (isinstance(item, Heard) and is_stop(item.parse))
+
+
 def speech_conversation(
     assistant: Assistant,
-    utterances: Iterable[Any],
-    recognizer: Any,
+    stream: Iterable[Any],
+    pipeline: SpeechPipeline,
     *,
+    source: str,
     console: Console,
     audio_dir: Path | None = None,
 ) -> Conversation[Any]:
-    """A conversation whose inputs are recognised utterances.
+    """A conversation whose inputs are the pipeline's events.
 
     Args:
         assistant: the session.
-        utterances: endpointed ``Utterance``s (from ``open_utterances``).
-        recognizer: any ``Recognizer`` (``make_recognizer``).
+        stream: audio blocks from ``open_audio``.
+        pipeline: the speech pipeline (``app.build_speech_pipeline``).
+        source: the utterances' source name (``open_audio``).
         console: where to print what was heard.
         audio_dir: when set, each utterance is saved there as a WAV and logged with its path.
     """
     from assistant.dialogue.prompts import noise_hint
-    from assistant.speech.hear import hear
 
-    def heard_stream() -> Iterator[Any]:
-        for number, utterance in enumerate(utterances):
-            heard = hear(utterance, recognizer, assistant.parser)
+    def events() -> Iterator[Any]:
+        number = 0
+        for event in pipeline.events(stream, source=source):  # type: ignore[arg-type]
+            if isinstance(event, SpeechStarted):
+                yield event
+                continue
+            heard = event
             if audio_dir is not None:
-                heard = dataclasses.replace(heard, audio=str(_save(audio_dir, number, utterance)))
+                heard = dataclasses.replace(heard, audio=str(_save(audio_dir, number, heard)))
+            number += 1
             shown = heard.transcript.text or "(nothing)"
             console.print(
                 f'heard: "{shown}" ({heard.transcript.confidence:.2f}, {heard.latency_ms:.0f} ms)',
@@ -136,19 +136,16 @@ def speech_conversation(
                 console.print(hint, style="yellow")
             yield heard
 
-    return Conversation(
-        assistant,
-        inputs=heard_stream(),
-        handle=assistant.handle_heard,
-        is_stop=heard_is_stop,
-        console=console,
-    )
+    def handle(item: Any) -> Reply:
+        if isinstance(item, SpeechStarted):
+            return Reply(parse=None, results=(), messages=(), grasped=assistant.grasped,
+                         done=assistant.done)  # fmt: skip
+        return assistant.handle_heard(item)
+
+    return Conversation(assistant, inputs=events(), handle=handle, is_stop=halts, console=console)
 
 
-def _save(folder: Path, number: int, utterance: Any) -> Path:
-    import soundfile as sf
+def _save(folder: Path, number: int, heard: Heard) -> Path:
+    from assistant.speech.sources import save_utterance
 
-    folder.mkdir(parents=True, exist_ok=True)
-    path = folder / f"utt-{number:03d}.wav"
-    sf.write(path, utterance.samples, 16_000, subtype="PCM_16")
-    return path
+    return save_utterance(heard.utterance, folder, f"utt-{number:03d}")

@@ -1,4 +1,4 @@
-"""Shared speech-test fixtures: the committed fixture WAVs, their manifest, one recognizer."""
+"""Shared speech-test fixtures: the committed recordings, their manifest, the recognizers."""
 
 from __future__ import annotations
 
@@ -45,8 +45,17 @@ def sphinx(phrases):
 
 
 @pytest.fixture(scope="session")
-def replayed(sphinx, parser):
-    """Every fixture through the whole path (denoiser, endpointer, PocketSphinx, parser), once."""
-    from assistant.speech.evaluate import load_manifest, replay_manifest
+def whisper(phrases):
+    from assistant.speech.phrases import stop_phrases
+    from assistant.speech.whisper import WhisperRecognizer
 
-    return replay_manifest(sphinx, parser, load_manifest())
+    return WhisperRecognizer(phrases, stop_phrases=stop_phrases())
+
+
+@pytest.fixture(scope="session")
+def pipeline(whisper, parser):
+    """The default speech pipeline (Whisper), shared by the tests that only listen through it."""
+    from assistant.speech.pipeline import SpeechPipeline
+
+    with SpeechPipeline(whisper, parser) as p:
+        yield p

@@ -11,8 +11,7 @@ from assistant.errors import AudioUnavailable
 from assistant.paths import FIXTURES_DIR
 from assistant.speech import denoise as denoise_module
 from assistant.speech.denoise import Denoiser, denoise
-from assistant.speech.endpoint import Endpointer, EndpointerConfig
-from assistant.speech.sources import blocks_of, file_utterances, read_audio
+from assistant.speech.sources import file_utterances, read_audio
 
 
 def _db(x: np.ndarray) -> float:
@@ -76,7 +75,9 @@ def test_residual_is_validated():
         Denoiser(residual=1.5)
 
 
-def test_without_rnnoise_the_endpointer_warns_and_carries_on(monkeypatch, caplog):
+def test_without_rnnoise_the_pipeline_warns_and_carries_on(monkeypatch, caplog, sphinx, parser):
+    from assistant.speech.pipeline import SpeechPipeline
+
     denoise_module.load_rnnoise.cache_clear()
     real = importlib.util.find_spec
     monkeypatch.setattr(
@@ -86,24 +87,17 @@ def test_without_rnnoise_the_endpointer_warns_and_carries_on(monkeypatch, caplog
         with pytest.raises(AudioUnavailable, match="pyrnnoise"):
             Denoiser()
         assert "pyrnnoise" in (denoise_module.available() or "")
-        ep = Endpointer(EndpointerConfig(), source="file")
-        assert not ep.denoising
-        assert "no noise suppression" in caplog.text
-        x = read_audio(FIXTURES_DIR / "cmd-000-tune-clean.flac")
-        out = [u for b in blocks_of(x) for u in ep.feed(b)] + ep.flush()
-        assert len(out) == 1
+        with SpeechPipeline(sphinx, parser, denoise=True) as pipeline:
+            assert not pipeline.denoising
+            assert "no noise suppression" in caplog.text
+            assert len(pipeline.hear_file(FIXTURES_DIR / "cmd-000-tune-clean.flac")) == 1
     finally:
         denoise_module.load_rnnoise.cache_clear()
 
 
-def test_the_endpointer_denoises_by_default_and_can_be_told_not_to():
-    path = FIXTURES_DIR / "nat-001-1-white-10db.flac"
-    assert Endpointer(EndpointerConfig(), source="file").denoising
-    assert not Endpointer(EndpointerConfig(denoise=False), source="file").denoising
-    on = list(file_utterances(path))
-    off = list(file_utterances(path, config=EndpointerConfig(denoise=False)))
-    assert on and off
-    # The noise between words is what RNNoise takes away: the first 200 ms of each utterance
-    # (the pre-roll, before the speech starts) is much quieter when denoised.
+def test_a_whole_utterance_is_denoised_before_pocketsphinx_hears_it():
+    (utt,) = file_utterances(FIXTURES_DIR / "nat-001-1-white-10db.flac")
+    cleaned = Denoiser().whole(utt.samples)
+    # The noise before the words (the pre-roll) is what RNNoise takes away.
     head = 3200
-    assert _db(on[0].samples[:head]) < _db(off[0].samples[:head]) - 6.0
+    assert _db(cleaned[:head]) < _db(utt.samples[:head]) - 6.0

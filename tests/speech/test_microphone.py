@@ -80,9 +80,11 @@ def test_the_real_portaudio_answers_with_devices_or_a_clear_error():
 @pytest.mark.parametrize("rate", [16_000, 44_100])
 def test_file_driven_stream_gives_the_same_utterances_as_the_file(rate):
     """Callback thread -> queue -> (resampler) -> endpointer, exactly the live path."""
+    from assistant.speech.endpoint import utterances
+
     path = fixture_path("vad-pause")
     with open_microphone(stream_factory=file_stream_factory(path, samplerate=rate)) as listening:
-        live = list(listening)
+        live = list(utterances(listening, source="microphone"))
     offline = list(file_utterances(path))
     assert len(live) == len(offline) == 2
     assert all(u.source == "microphone" for u in live)
@@ -91,20 +93,22 @@ def test_file_driven_stream_gives_the_same_utterances_as_the_file(rate):
         assert abs(a.end_s - b.end_s) < 0.1
 
 
-def test_live_stream_is_recognized_end_to_end(sphinx, parser):
-    from assistant.speech.hear import hear
-
+def test_live_stream_is_heard_end_to_end(pipeline):
     path = fixture_path("vad-pause")
     with open_microphone(stream_factory=file_stream_factory(path)) as listening:
-        heard = [hear(u, sphinx, parser) for u in listening]
+        heard = list(pipeline.heard(listening, source="microphone"))
     assert [h.parse.kind for h in heard] == ["command", "command"]
     assert [c.primitive for h in heard for c in h.parse.commands] == ["L", "O"]
     assert all(h.latency_ms >= 0 for h in heard)
 
 
 def test_push_to_talk_from_another_thread():
-    """A key handler on another thread presses and releases; the utterance spans the press."""
+    """A key handler on another thread presses and releases; the markers reach the endpointer
+    in order with the audio, and the utterance spans the press."""
     import time
+
+    from assistant.speech.endpoint import Closed, Endpointer, EndpointerConfig
+    from assistant.speech.pipeline import PRESS, RELEASE
 
     path = fixture_path("vad-long-silence")  # 5 s silence, a command, 5 s silence
     factory = file_stream_factory(path, realtime=True, speed=10.0)  # 10x real time: ~1.1 s
@@ -115,13 +119,18 @@ def test_push_to_talk_from_another_thread():
         time.sleep(0.25)  # ~6.7 s
         listening.release()
 
-    with open_microphone(mode="push", stream_factory=factory) as listening:
+    ep = Endpointer(EndpointerConfig(mode="push"))
+    got = []
+    with open_microphone(stream_factory=factory) as listening:
         presser = threading.Thread(target=keys, args=(listening,))
         presser.start()
-        got = list(listening)
+        for item in listening:
+            if item == PRESS:
+                ep.press()
+            else:
+                got += [e.utterance for e in (ep.release() if item == RELEASE else ep.feed(item))
+                        if isinstance(e, Closed)]  # fmt: skip
         presser.join()
     assert len(got) == 1
-    utt = got[0]
-    assert utt.source == "microphone"
     # Loose bounds: thread scheduling on a busy machine moves the press by tens of ms.
-    assert 3.0 < utt.start_s < 5.0 and 5.5 < utt.end_s < 8.5
+    assert 3.0 < got[0].start_s < 5.0 and 5.5 < got[0].end_s < 8.5

@@ -15,7 +15,6 @@ from assistant.speech.sources import (
     file_utterances,
     pcm_blocks,
     read_audio,
-    stdin_utterances,
 )
 from assistant.speech.types import SAMPLE_RATE_HZ
 
@@ -45,10 +44,8 @@ def test_any_rate_and_channel_count_becomes_16k_mono(tmp_path, rate, channels, f
     assert 0.25 < np.abs(out).max() / 32768 < 0.35
 
 
-def test_resampled_speech_gives_the_same_command(tmp_path, sphinx, parser):
+def test_resampled_speech_gives_the_same_command(tmp_path, pipeline):
     """A fixture played back at 44.1 kHz stereo is recognized as the 16 kHz original."""
-    from assistant.speech.hear import hear
-
     src = fixture_path("cmd-011-tune-clean")
     x, _ = sf.read(src, dtype="float32")
     import soxr
@@ -56,8 +53,8 @@ def test_resampled_speech_gives_the_same_command(tmp_path, sphinx, parser):
     up = soxr.resample(x, SAMPLE_RATE_HZ, 44_100)
     path = tmp_path / "up.wav"
     sf.write(path, np.stack([up, up], axis=1), 44_100, subtype="PCM_16")
-    (orig,) = [hear(u, sphinx, parser) for u in file_utterances(src)]
-    (resampled,) = [hear(u, sphinx, parser) for u in file_utterances(path)]
+    (orig,) = pipeline.hear_file(src)
+    (resampled,) = pipeline.hear_file(path)
     assert resampled.parse.kind == orig.parse.kind
     assert resampled.parse.commands == orig.parse.commands
 
@@ -105,7 +102,10 @@ def test_truncated_flac_is_corrupt_not_a_crash(tmp_path):
 
 def test_raw_pcm_on_stdin_is_endpointed_like_a_file():
     samples = read_audio(fixture_path("vad-pause"))
-    from_stdin = list(stdin_utterances(io.BytesIO(samples.astype("<i2").tobytes())))
+    from assistant.speech.endpoint import utterances
+
+    blocks = pcm_blocks(io.BytesIO(samples.astype("<i2").tobytes()))
+    from_stdin = list(utterances(blocks, source="stdin"))
     from_file = list(file_utterances(fixture_path("vad-pause")))
     assert len(from_stdin) == len(from_file) == 2
     assert all(u.source == "stdin" for u in from_stdin)

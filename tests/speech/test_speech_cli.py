@@ -25,14 +25,15 @@ def test_replay_json_one_object_per_utterance(capsys):
 
 
 def test_replay_bad_file_is_one_clear_line_and_others_go_on(tmp_path, capsys):
+    """The others are heard; the exit code says one file could not be (issue 16)."""
     bad = tmp_path / "notes.wav"
     bad.write_text("not audio at all")
-    good = FIXTURES_DIR / "vad-clipped-start.flac"
-    assert main(["replay", "--engine", "pocketsphinx", str(bad), str(good)]) == 0
+    good = FIXTURES_DIR / "real/speech-commands/left/nesl_0d393936_nohash_0.wav"
+    assert main(["replay", str(bad), str(good)]) == 1
     out = capsys.readouterr().out.splitlines()
     assert "not a readable audio file" in out[0] and "notes.wav" in out[0]
     assert "Traceback" not in "\n".join(out)
-    assert "L/very_small" in out[1]
+    assert "L/default" in out[1]
 
 
 def test_replay_only_bad_files_exits_1(tmp_path, capsys):

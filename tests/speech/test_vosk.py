@@ -124,9 +124,9 @@ def test_engine_choice(ko_model_path, tmp_path):
         make_recognizer("julius", phrases=["stop"])
 
 
-def test_auto_prefers_an_english_vosk_model_else_pocketsphinx(tmp_path, ko_model_path):
-    assert make_recognizer("auto", phrases=["stop"], vosk_dir=tmp_path).name == "pocketsphinx"
+def test_auto_prefers_an_english_vosk_model_else_whisper(tmp_path, ko_model_path):
+    assert make_recognizer("auto", phrases=["stop"], vosk_dir=tmp_path).name == "whisper:tiny.en"
     (tmp_path / "vosk-model-small-ko-0.22").symlink_to(ko_model_path)  # installed, not English
-    assert make_recognizer("auto", phrases=["stop"], vosk_dir=tmp_path).name == "pocketsphinx"
+    assert make_recognizer("auto", phrases=["stop"], vosk_dir=tmp_path).name == "whisper:tiny.en"
     with pytest.raises(ModelMissing, match="models fetch"):
         make_recognizer("vosk", phrases=["stop"], vosk_dir=tmp_path / "none")

@@ -6,7 +6,6 @@ import math
 
 import pytest
 
-from assistant.speech.phrases import parser_meaning
 from assistant.speech.pocketsphinx import meaning_weights, weighted_fsg
 
 
@@ -54,11 +53,12 @@ def test_a_phrase_of_unknown_meaning_weighs_like_a_typical_one():
     phrases = ["go left", "move left", "shift left", "go right", "stop", "scoot over"]
     w = meaning_weights(phrases, lambda p: None if p == "scoot over" else p.split()[-1])
     assert w["scoot over"] == pytest.approx(1.0)  # median of the counts 3, 1, 1 is 1
-    assert parser_meaning("zorble flax wibble") is None
 
 
-def test_grammar_automaton_is_complete_and_small(phrases):
-    fsg = weighted_fsg(meaning_weights(phrases, parser_meaning))
+def test_grammar_automaton_is_complete_and_small(phrases, parser):
+    from assistant.speech.hear import meaning
+
+    fsg = weighted_fsg(meaning_weights(phrases, lambda p: meaning(parser.parse(p))))
     assert int(fsg.split("\n")[1].split()[1]) < 1000  # states, for 8,452 phrases
     got = _paths(fsg)
     assert set(got) == set(phrases)

@@ -1,0 +1,100 @@
+"""The one speech pipeline, end to end on real recordings: what is heard, when, and what is not."""
+
+from __future__ import annotations
+
+import subprocess
+
+import numpy as np
+import pytest
+from people import person
+
+from assistant.errors import AudioFormatError
+from assistant.paths import FIXTURES_DIR
+from assistant.speech.endpoint import EndpointerConfig, SpeechStarted
+from assistant.speech.hear import is_stop
+from assistant.speech.pipeline import PRESS, RELEASE, SpeechPipeline
+from assistant.speech.sources import blocks_of, read_audio
+from assistant.speech.types import Heard
+
+
+def _padded(path, lead_s: float = 0.3, tail_s: float = 1.0) -> np.ndarray:
+    return np.concatenate([np.zeros(int(lead_s * 16_000), np.int16), read_audio(path),
+                           np.zeros(int(tail_s * 16_000), np.int16)])  # fmt: skip
+
+
+@pytest.mark.parametrize(("word", "primitive"), [("left", "L"), ("down", "D")])
+def test_a_person_saying_a_command_word_is_heard_and_would_execute(pipeline, word, primitive):
+    (heard,) = pipeline.hear_file(person(word))
+    assert heard.parse.kind == "command" and not heard.ask
+    assert [c.primitive for c in heard.parse.commands] == [primitive]
+
+
+@pytest.mark.parametrize("word", ["go", "on"])
+def test_a_person_saying_a_non_command_is_refused(pipeline, word):
+    """Issue 15: "go" was heard as "go up" and moved the arm."""
+    for n in range(2):
+        heard = pipeline.hear_file(person(word, n))
+        assert all(h.parse.kind == "rejected" for h in heard), (word, n)
+
+
+def test_a_person_reading_a_sentence_is_refused(pipeline):
+    heard = pipeline.hear_file(FIXTURES_DIR / "real/pocketsphinx-testdata/real-003-clean.flac")
+    assert heard and all(h.parse.kind == "rejected" for h in heard)
+
+
+def test_speech_started_comes_before_what_was_heard(pipeline):
+    events = list(pipeline.events(blocks_of(_padded(person("yes"))), source="microphone"))
+    assert [type(e) for e in events] == [SpeechStarted, Heard]
+    assert events[1].parse.meta.name == "yes"
+
+
+def test_the_recognizer_starts_on_the_draft(whisper, parser):
+    with SpeechPipeline(whisper, parser) as p:
+        (heard,) = p.heard(blocks_of(_padded(person("right"))), source="microphone")
+        assert p.drafts == 1
+    assert heard.parse.commands[0].primitive == "R"
+
+
+@pytest.mark.parametrize("lead_s", [0.0, 0.8])
+def test_a_real_stop_after_any_silence_is_a_stop(pipeline, lead_s):
+    for n in range(2):
+        audio = _padded(person("stop", n), lead_s=lead_s)
+        heard = list(pipeline.heard(blocks_of(audio), source="microphone"))
+        assert any(is_stop(h.parse) for h in heard), (n, lead_s)
+        assert not any(h.parse.kind == "command" for h in heard)
+
+
+@pytest.mark.parametrize("text", ["stop now", "stop it"])
+def test_a_synthetic_stop_after_no_silence_is_never_a_motion(pipeline, tmp_path, text):
+    """Issue 15: espeak-ng saying "stop now" after 0-0.8 s of silence was executed as "open"."""
+    wav = tmp_path / "stop.wav"
+    subprocess.run(["espeak-ng", "-v", "en-us", "-w", str(wav), text], check=True)
+    for lead_s in (0.0, 0.8):
+        heard = list(pipeline.heard(blocks_of(_padded(wav, lead_s=lead_s)), source="file"))
+        assert any(is_stop(h.parse) for h in heard), (text, lead_s)
+        assert not any(h.parse.kind == "command" for h in heard)
+
+
+def test_push_to_talk_hears_the_press_and_a_silent_press_is_no_speech(whisper, parser):
+    config = EndpointerConfig(mode="push")
+    with SpeechPipeline(whisper, parser, config=config) as p:
+        speech = list(blocks_of(_padded(person("up", 1))))
+        silence = list(blocks_of(np.zeros(16_000, np.int16)))
+        stream = [PRESS, *speech, RELEASE, PRESS, *silence, RELEASE]
+        first, second = p.heard(stream, source="microphone")
+    assert first.parse.commands[0].primitive == "U"
+    assert second.parse.kind == "rejected" and second.parse.reason == "no_speech"
+
+
+def test_pocketsphinx_hears_through_the_same_pipeline_denoised(sphinx, parser):
+    with SpeechPipeline(sphinx, parser, denoise=True) as p:
+        assert p.denoising
+        (heard,) = p.hear_file(FIXTURES_DIR / "nat-000-0-clean.flac")
+    assert heard.parse.kind in ("command", "meta")
+
+
+def test_a_bad_file_is_refused_before_anything_is_heard(pipeline, tmp_path):
+    bad = tmp_path / "bad.wav"
+    bad.write_bytes(b"RIFF0000WAVEjunk")
+    with pytest.raises(AudioFormatError, match=r"bad\.wav"):
+        pipeline.hear_file(bad)
