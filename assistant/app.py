@@ -79,6 +79,7 @@ def build_assistant(
     simulated: bool = False,
     users_dir: Path | None = None,
     extra_start: dict[str, Any] | None = None,
+    motion: str = "toward",
 ) -> Assistant:
     """Build a ready ``Assistant``: the arm reset with ``object_name`` as the target.
 
@@ -92,10 +93,15 @@ def build_assistant(
             (cleared for each session).
         simulated: a simulated user; the log's clock is then the simulation clock, so a seeded
             run reproduces its log byte for byte.
+        motion: how a translation's size is read, ``toward`` or ``paper``
+            (``assistant.robot.motion``); recorded in the log's ``session_start``.
     """
     from assistant.language.parser import CommandParser
     from assistant.language.phrasebook import PhraseBook
+    from assistant.robot.motion import MOTION_MODES
 
+    if motion not in MOTION_MODES:
+        raise ValueError(f"expected motion in {MOTION_MODES}, actually: {motion!r}")
     if learner not in LEARNER_MODES:
         raise ValueError(f"expected learner in {LEARNER_MODES}, actually: {learner!r}")
     if robot is None:
@@ -135,6 +141,7 @@ def build_assistant(
         "group": group,
         "object": object_name,
         "learner_mode": learner,
+        "motion": motion,
         "simulated": simulated,
         "seed": seed,
         "started_at": None if simulated else time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
@@ -145,7 +152,9 @@ def build_assistant(
     return Assistant(
         robot=robot,
         parser=parser,
-        config=DialogueConfig(object_name=object_name, confirm_autonomous=confirm_autonomous),
+        config=DialogueConfig(
+            object_name=object_name, confirm_autonomous=confirm_autonomous, motion=motion
+        ),
         writer=writer,
         intent=intent,
         phrasebook=phrasebook,

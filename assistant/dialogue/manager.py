@@ -79,7 +79,7 @@ def _on_heard(config: DialogueConfig, state: DialogueState, event: UtteranceHear
         last_commands=parse.commands,
         in_flight=state.in_flight + 1,
     )
-    effects.append(_execute(first, event.robot, event.object_xyz, event.stage, parse.text))
+    effects.append(_execute(config, first, event.robot, event.object_xyz, event.stage, parse.text))
     return state, tuple(effects)
 
 
@@ -88,9 +88,14 @@ def _say_rejected(parse: ParseResult) -> Say:
 
 
 def _execute(
-    command: Command, robot: RobotState, object_xyz: Vec3, stage: str | None, phrase: str | None
+    config: DialogueConfig,
+    command: Command,
+    robot: RobotState,
+    object_xyz: Vec3,
+    stage: str | None,
+    phrase: str | None,
 ) -> Execute:
-    action = plan(command, robot, object_xyz)
+    action = plan(command, robot, object_xyz, motion=config.motion)
     return Execute(action, command=command, stage=stage, phrase=phrase)
 
 
@@ -197,7 +202,12 @@ def _on_completed(
             state = replace(state, queued=tuple(rest), in_flight=state.in_flight + 1)
             effects.append(
                 _execute(
-                    nxt, result.after, event.object_xyz, state.queued_stage, state.queued_phrase
+                    config,
+                    nxt,
+                    result.after,
+                    event.object_xyz,
+                    state.queued_stage,
+                    state.queued_phrase,
                 )
             )
         else:

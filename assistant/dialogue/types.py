@@ -49,6 +49,8 @@ class DialogueConfig:
     trigger_margin_m: float = 0.015
     """An autonomous move is only worth making when the tool is this much farther away."""
     max_undo: int = 50
+    motion: str = "toward"
+    """How a translation's size is read: ``toward`` or ``paper`` (``robot.motion.MOTION_MODES``)."""
 
 
 @dataclass(frozen=True, slots=True)

@@ -67,6 +67,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "this session only; off: no learner",
     )
     p.add_argument(
+        "--motion",
+        choices=("toward", "paper"),
+        default="toward",
+        help="how far a move goes: toward (default) moves a fraction of the object's offset "
+        "along the direction when the object lies that way, else of its distance; paper: always "
+        "a fraction of the straight-line distance (the paper's eq. 1 read literally)",
+    )
+    p.add_argument(
         "--confirm", action="store_true", help="ask before an autonomous move instead of announcing"
     )
     p.add_argument("--gui", action="store_true", help="show the PyBullet window (needs a display)")
@@ -152,6 +160,7 @@ def _run(args: argparse.Namespace) -> int:
         learner=args.learner,
         confirm_autonomous=args.confirm,
         users_dir=args.users_dir,
+        motion=args.motion,
     )
     try:
         how = "Say" if args.speech is not None and not args.typed else "Type"

@@ -40,10 +40,16 @@ def arm():
         yield a
 
 
-def test_typing_grasps_the_spoon_and_logs_every_event(arm, tmp_path):
+@pytest.mark.parametrize("motion", ["toward", "paper"])
+def test_typing_grasps_the_spoon_and_logs_every_event(arm, tmp_path, motion):
     path = tmp_path / "s.jsonl"
     assistant = build_assistant(
-        object_name="spoon", user="ana", robot=arm, session_path=path, users_dir=tmp_path / "users"
+        object_name="spoon",
+        user="ana",
+        robot=arm,
+        session_path=path,
+        users_dir=tmp_path / "users",
+        motion=motion,
     )
     replies = [assistant.handle_text(line) for line in SPOON_BY_TYPING]
     assert all(r.parse.kind == "command" for r in replies)
@@ -113,7 +119,7 @@ def test_stop_from_another_thread_halts_a_move_midway(tmp_path):
     (result,) = reply.results
     assert not result.ok and result.reason == "stopped"
     moved = abs(result.after.tool_xyz[1] - start[1])
-    planned = 0.9 * 0.236
+    planned = 0.9 * 0.17  # "a lot" of the spoon's 17 cm to the left
     assert 0.0 < moved < planned / 2
     assert elapsed < 1.0  # a move of ~1.4 s real time was cut short
     assert any("Stopped" in line for line in reply.lines)

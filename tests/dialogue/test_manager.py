@@ -67,14 +67,16 @@ def test_a_rejection_never_yields_a_motion(reason):
     assert state == DialogueState()
 
 
-def test_a_command_is_planned_by_eq1_and_executed():
-    state, effects = transition(CONFIG, DialogueState(), heard(command(Command("D"))))
+@pytest.mark.parametrize("motion", ["toward", "paper"])
+def test_a_command_is_planned_by_eq1_and_executed(motion):
+    config = replace(CONFIG, motion=motion)
+    state, effects = transition(config, DialogueState(), heard(command(Command("D"))))
     (execute,) = effects
     assert isinstance(execute, Execute)
     assert execute.action.kind == "translate"
     dz = execute.action.delta_xyz[2]
-    # eq. 1: 0.3 × distance from the tool to the object.
-    distance = ((0.30 - 0.35) ** 2 + 0.245**2) ** 0.5
+    # toward: 0.3 × the object's 24.5 cm below; paper: 0.3 × the distance to the object.
+    distance = 0.245 if motion == "toward" else ((0.30 - 0.35) ** 2 + 0.245**2) ** 0.5
     assert dz == pytest.approx(-0.3 * distance)
     assert state.in_flight == 1
 

@@ -19,7 +19,7 @@ D = math.dist(STATE.tool_xyz, OBJECT)
 @pytest.mark.parametrize("magnitude", list(MAGNITUDE_FACTORS))
 def test_translation_is_f_times_d_along_the_users_axis(code: str, magnitude: Magnitude) -> None:
     f = MAGNITUDE_FACTORS[magnitude]
-    action = plan(Command(code, magnitude, f), STATE, OBJECT)
+    action = plan(Command(code, magnitude, f), STATE, OBJECT, motion="paper")
     assert action.kind == "translate"
     expected = tuple(u * f * D for u in AXES[code])
     assert all(abs(a - b) < 1e-8 for a, b in zip(action.delta_xyz, expected, strict=True))
@@ -67,3 +67,23 @@ def test_explicit_angle_and_gripper() -> None:
     assert plan(cmd, STATE, OBJECT).delta_deg == -45.0
     assert plan(Command("O"), STATE, OBJECT).kind == "open"
     assert plan(Command("C"), STATE, OBJECT).kind == "close"
+
+
+@pytest.mark.parametrize("code", sorted(AXES))
+def test_toward_the_object_moves_f_times_its_offset_along_the_axis(code: str) -> None:
+    """Issue 16, 1: "a lot" toward the object goes most of the way there, never past it."""
+    f = MAGNITUDE_FACTORS[Magnitude.A_LOT]
+    action = plan(Command(code, Magnitude.A_LOT, f), STATE, OBJECT)
+    offset = [o - t for o, t in zip(OBJECT, STATE.tool_xyz, strict=True)]
+    along = sum(u * d for u, d in zip(AXES[code], offset, strict=True))
+    size = math.sqrt(sum(d * d for d in action.delta_xyz))
+    if along > 0:  # the object lies this way: f x its offset along the axis
+        assert size == pytest.approx(f * along, abs=1e-8)
+        assert size < along
+    else:  # away from it: eq. 1 as written
+        assert size == pytest.approx(f * D, abs=1e-8)
+
+
+def test_an_unknown_motion_mode_is_refused() -> None:
+    with pytest.raises(ValueError, match="motion"):
+        plan(Command("L"), STATE, OBJECT, motion="literal")

@@ -23,6 +23,9 @@ from assistant.study.users.voice import Utterance
 
 _LOGGER = logging.getLogger(__name__)
 
+CORPUS_MOTION = "paper"
+"""The simulated users judge their moves by eq. 1 read literally (``policy.py``), as the paper's
+wizard moved the arm, so their sessions use the ``paper`` reading, not the interactive default."""
 COMMAND_CAP = 45
 """A simulated user gives up after this many commands on one object (recorded as gave_up)."""
 
@@ -155,7 +158,7 @@ class DirectDriver:
         self._writer = (
             None if path is None else SessionWriter(path, clock=lambda: arm.state().sim_time_s)
         )
-        self._write("session_start", **start)
+        self._write("session_start", **{"motion": CORPUS_MOTION, **start})
 
     def _write(self, event_type: str, **fields: Any) -> None:
         if self._writer is not None:
@@ -176,7 +179,9 @@ class DirectDriver:
         )
         command = parse.commands[0]
         state = self._arm.state()
-        action = self._plan(command, state, self._arm.object_position(self._object))
+        action = self._plan(
+            command, state, self._arm.object_position(self._object), motion=CORPUS_MOTION
+        )
         result: ActionResult = self._arm.execute(action)
         self._write(
             "command",
@@ -249,6 +254,7 @@ class AssistantDriver:
             simulated=True,
             seed=seed,
             extra_start=extra_start,
+            motion=CORPUS_MOTION,
         )
 
     def say(self, utterance: Utterance) -> StepOutcome:
