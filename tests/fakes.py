@@ -49,6 +49,10 @@ class FakeRobot:
     def close(self) -> None:
         pass
 
+    def check(self, action: RobotAction) -> ActionResult:
+        reason = self.refuse.get(action.kind)
+        return ActionResult(ok=reason is None, before=self._state, after=self._state, reason=reason)
+
     def execute(self, action: RobotAction) -> ActionResult:
         self.actions.append(action)
         before = self._state
@@ -63,6 +67,8 @@ class FakeRobot:
             )
         elif action.kind == "move_to" and action.target_xyz is not None:
             s = replace(s, tool_xyz=action.target_xyz)
+            if action.pitch_deg is not None:
+                s = replace(s, pitch_deg=action.pitch_deg)
         elif action.kind == "rotate":
             if action.joint == "roll":
                 s = replace(s, roll_deg=s.roll_deg + action.delta_deg)

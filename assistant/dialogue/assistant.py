@@ -17,7 +17,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any, Protocol
 
 from assistant.dialogue import prompts
-from assistant.dialogue.manager import transition
+from assistant.dialogue.manager import approach_action, transition
 from assistant.dialogue.types import (
     ActionCompleted,
     DialogueConfig,
@@ -35,8 +35,9 @@ from assistant.dialogue.types import (
     Teach,
     UtteranceHeard,
 )
-from assistant.language.types import ParseResult
-from assistant.robot.types import ActionResult, Robot
+from assistant.language.types import PRIMITIVES, Command, ParseResult
+from assistant.robot.motion import plan
+from assistant.robot.types import ActionResult, Robot, RobotAction, RobotState, Vec3
 from assistant.sessions.store import SessionWriter
 
 _LOGGER = logging.getLogger(__name__)
@@ -255,11 +256,16 @@ class Assistant:
         elif isinstance(effect, ObserveIntent):
             if self.intent is None:
                 return None
-            raw = self.intent.observe(effect.primitive)
+            intent = _as_intent(self.intent.observe(effect.primitive))
+            robot, object_xyz = self.robot.state(), self.robot.object_position()
             return IntentInferred(
-                intent=_as_intent(raw),
-                robot=self.robot.state(),
-                object_xyz=self.robot.object_position(),
+                intent=intent,
+                robot=robot,
+                object_xyz=object_xyz,
+                prediction_refusal=self._refusal_of_prediction(intent, robot, object_xyz),
+                approach_refusal=self._refusal_of(approach_action(self.config, object_xyz))
+                if intent.approach
+                else None,
             )
         elif isinstance(effect, Teach):
             self._teach(effect, messages)
@@ -267,6 +273,22 @@ class Assistant:
             self.end_reason = effect.reason
             self.finish(effect.reason)
         return None
+
+    def _refusal_of(self, action: RobotAction) -> str | None:
+        """Why the arm would refuse ``action`` from where it is now (checked whole), or None."""
+        check = getattr(self.robot, "check", None)
+        if check is None:
+            return None
+        result = check(action)
+        return None if result.ok else result.reason or "invalid"
+
+    def _refusal_of_prediction(
+        self, intent: Intent, robot: RobotState, object_xyz: Vec3
+    ) -> str | None:
+        if intent.next_command is None or intent.next_command not in PRIMITIVES:
+            return None
+        action = plan(Command(intent.next_command), robot, object_xyz, motion=self.config.motion)
+        return self._refusal_of(action)
 
     def _say(self, key: str, params: dict[str, Any], messages: list[Message]) -> None:
         message = Message(key=key, text=prompts.render(key, params), params=params)
@@ -287,7 +309,10 @@ class Assistant:
         if outcome.accepted:
             self._say("taught", params, messages)
         else:
-            self._say("teach_refused", {**params, "reason": outcome.reason}, messages)
+            params = {**params, "reason": outcome.reason}
+            if outcome.reason == "teach_builtin":
+                params["words"] = self.parser.command_words(effect.phrase)  # type: ignore[attr-defined]
+            self._say("teach_refused", params, messages)
 
 
 def _as_intent(raw: Any) -> Intent:
@@ -297,6 +322,7 @@ def _as_intent(raw: Any) -> Intent:
     return Intent(
         next_command=getattr(raw, "next_command", None),
         next_probability=float(getattr(raw, "next_probability", 0.0) or 0.0),
+        next_seen=int(getattr(raw, "next_seen", 0) or 0),
         stage=getattr(raw, "stage", None),
         stage_probability=float(getattr(raw, "stage_probability", 0.0) or 0.0),
         approach=bool(getattr(raw, "approach", False)),

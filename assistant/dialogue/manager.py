@@ -26,6 +26,7 @@ from assistant.dialogue.types import (
     Say,
     StopMotion,
     Teach,
+    UndoStep,
     UtteranceHeard,
 )
 from assistant.language.types import Command, ParseResult
@@ -69,7 +70,7 @@ def _on_heard(config: DialogueConfig, state: DialogueState, event: UtteranceHear
     effects: list[Effect] = []
     if state.pending is not None:
         effects.append(_record_autonomous(state.pending, accepted=False))
-        state = replace(state, pending=None)
+        state = _declined(state)
     first, *rest = parse.commands
     state = replace(
         state,
@@ -115,9 +116,10 @@ def _on_meta(config: DialogueConfig, state: DialogueState, event: UtteranceHeard
     if meta.name == "undo":
         if not state.undo_stack:
             return state, (Say("nothing_to_undo"),)
-        *rest, inverse = state.undo_stack
+        *rest, step = state.undo_stack
         state = replace(state, undo_stack=tuple(rest), in_flight=state.in_flight + 1)
-        return state, (record, Say("undoing"), Execute(inverse))
+        said = Say("undoing", {"primitive": step.primitive, "autonomous": step.primitive is None})
+        return state, (record, said, Execute(step.action))
     if meta.name == "repeat":
         if not state.last_commands:
             return state, (Say("nothing_to_repeat"),)
@@ -136,9 +138,10 @@ def _on_meta(config: DialogueConfig, state: DialogueState, event: UtteranceHeard
         if state.pending is None:
             return state, (Say("nothing_to_confirm"),)
         pending = state.pending
-        state = replace(state, pending=None)
         if meta.name == "no":
+            state = _declined(state)
             return state, (_record_autonomous(pending, accepted=False), Say("declined"))
+        state = replace(state, pending=None)
         state = replace(state, in_flight=state.in_flight + 1)
         return state, (
             Say("announce_autonomous", _target_params(pending.action)),
@@ -177,10 +180,11 @@ def _on_completed(
             )
         )
         state = replace(state, autonomous_moves=state.autonomous_moves + 1)
-    if result.ok and event.command is not None:
+    if result.ok and (event.command is not None or event.autonomous):
         inverse = _inverse(event.action, result)
         if inverse is not None:
-            stack = (*state.undo_stack, inverse)[-config.max_undo :]
+            primitive = None if event.command is None else event.command.primitive
+            stack = (*state.undo_stack, UndoStep(inverse, primitive))[-config.max_undo :]
             state = replace(state, undo_stack=stack)
     effects.append(_say_result(event))
 
@@ -260,7 +264,8 @@ def _inverse(action: RobotAction, result: ActionResult) -> RobotAction | None:
     """The action that undoes ``action`` as it was actually executed."""
     before, after = result.before, result.after
     if action.kind in ("translate", "move_to"):
-        return RobotAction(kind="move_to", target_xyz=before.tool_xyz)
+        pitch = None if action.pitch_deg is None else before.pitch_deg
+        return RobotAction(kind="move_to", target_xyz=before.tool_xyz, pitch_deg=pitch)
     if action.kind == "rotate":
         if action.joint == "roll":
             return RobotAction(
@@ -281,11 +286,29 @@ def _inverse(action: RobotAction, result: ActionResult) -> RobotAction | None:
 
 def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferred) -> Transition:
     intent = event.intent
-    effects: list[Effect] = []
-    if intent.next_command is not None:
+    shown = intent.next_command is not None and event.prediction_refusal is None
+    effects: list[Effect] = [
+        Record(
+            "intent",
+            {
+                "index": state.commands_executed - 1,
+                "stage": intent.stage,
+                "stage_probability": round(intent.stage_probability, 4),
+                "approach": intent.approach,
+                "next_command": intent.next_command,
+                "next_probability": round(intent.next_probability, 4),
+                "next_seen": intent.next_seen,
+                "shown": shown,
+                "withheld": None if shown else event.prediction_refusal,
+            },
+        )
+    ]
+    if shown:
+        # Never shown when the arm would refuse it from here ("tilt down" when pointing down).
         prediction = {
             "command": intent.next_command,
             "probability": round(intent.next_probability, 4),
+            **({"seen": intent.next_seen} if intent.next_seen else {}),
         }
         state = replace(state, last_prediction=prediction)
         effects.append(Say("prediction", dict(prediction)))
@@ -298,7 +321,9 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
         or event.robot.holding is not None
     ):
         return state, tuple(effects)
-    target = endpoint(event.object_xyz, config.endpoint_offset_m)
+    action = approach_action(config, event.object_xyz)
+    target = action.target_xyz
+    assert target is not None
     to_object = _dist(event.robot.tool_xyz, event.object_xyz)
     if (
         _dist(event.robot.tool_xyz, target) <= config.trigger_margin_m
@@ -306,15 +331,62 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
     ):
         # Activated too late: the gripper is already at or past the endpoint (paper, IV-C).
         return state, tuple(effects)
-    action = RobotAction(kind="move_to", target_xyz=target)
+    if event.approach_refusal is not None:
+        # Checked whole before anything is said: a move the arm would refuse is not offered.
+        effects.append(
+            Record(
+                "autonomous_move",
+                {
+                    "reason": "approach_stage",
+                    "target_xyz": _list(target),
+                    "announced": False,
+                    "accepted": False,
+                    "ok": False,
+                    "stopped": False,
+                    "refusal": event.approach_refusal,
+                },
+            )
+        )
+        return state, tuple(effects)
     params = {**_target_params(action), "stage_probability": round(intent.stage_probability, 3)}
     if config.confirm_autonomous:
-        state = replace(state, pending=PendingMove(action=action, reason="approach_stage"))
+        if _backing_off(config, state, intent.stage):
+            return state, tuple(effects)
+        state = replace(
+            state, pending=PendingMove(action=action, reason="approach_stage", stage=intent.stage)
+        )
         effects.append(Say("offer_autonomous", params))
         return state, tuple(effects)
     state = replace(state, in_flight=state.in_flight + 1)
     effects += [Say("announce_autonomous", params), Execute(action, autonomous=True)]
     return state, tuple(effects)
+
+
+def approach_action(config: DialogueConfig, object_xyz: Vec3) -> RobotAction:
+    """The autonomous approach: to the endpoint above the object, pointing down (by default).
+
+    The runner checks it whole on the arm before the manager may announce it.
+
+    >>> approach_action(DialogueConfig("spoon"), (0.4, 0.0, 0.01)).pitch_deg
+    -90.0
+    """
+    target = endpoint(object_xyz, config.endpoint_offset_m)
+    return RobotAction(kind="move_to", target_xyz=target, pitch_deg=config.approach_pitch_deg)
+
+
+def _declined(state: DialogueState) -> DialogueState:
+    """The user said no (or carried on) to an offered move: remember when, to back off."""
+    stage = state.pending.stage if state.pending is not None else None
+    return replace(state, pending=None, declined=(state.commands_executed, stage))
+
+
+def _backing_off(config: DialogueConfig, state: DialogueState, stage: str | None) -> bool:
+    """True while a declined offer should not be repeated: same stage, few commands since."""
+    if state.declined is None:
+        return False
+    at, declined_stage = state.declined
+    recent = state.commands_executed - at < config.offer_backoff_commands
+    return recent and stage == declined_stage
 
 
 def endpoint(object_xyz: Vec3, offset_m: float = 0.023) -> Vec3:

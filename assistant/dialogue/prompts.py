@@ -97,6 +97,20 @@ HELP = (
 )
 
 
+COMMAND_WORD_EXAMPLES: dict[str, str] = {
+    "go": "go forward",
+    "move": "move left",
+    "lower": "go lower",
+    "up": "move up",
+    "down": "move down",
+    "more": "move left more",
+    "little": "move left a little",
+    "grab": "grab it",
+    "turn": "turn left",
+}
+"""A built-in command that shows a word in use, for the refusal to teach that word."""
+
+
 def _fmt_xyz(xyz: Any) -> str:
     if not xyz:
         return "?"
@@ -127,13 +141,27 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
         return "Stopped. The arm holds where it is."
     if key == "moved":
         if p.get("autonomous"):
-            return "I moved above the object. Carry on when you're ready."
+            return (
+                "I moved above the object, pointing down. Line the fingers up, then "
+                "'move down' and 'close the gripper'."
+            )
         if p.get("primitive"):
             return f"Done: {PRIMITIVE_NAMES.get(p['primitive'], p['primitive'])}."
         return "Done."
     if key == "prediction":
         name = PRIMITIVE_NAMES.get(str(p.get("command")), str(p.get("command")))
-        return f"I think you'll say '{name}' next ({float(p.get('probability', 0)) * 100:.0f}%)."
+        seen = int(p.get("seen") or 0)
+        times = f", seen {seen} time{'s' if seen != 1 else ''}" if seen else ""
+        return (
+            f"I think you'll say '{name}' next "
+            f"({float(p.get('probability', 0)) * 100:.0f}%{times})."
+        )
+    if key == "undoing":
+        if p.get("autonomous"):
+            return "Undoing my move above the object: back to where you had the gripper."
+        if p.get("primitive"):
+            return f"Undoing '{PRIMITIVE_NAMES.get(p['primitive'], p['primitive'])}'."
+        return "Undoing the last move."
     if key == "announce_autonomous":
         where = _fmt_xyz(p.get("target_xyz"))
         return f"Heads up: I'm moving on my own to just above the object {where}. Say 'stop'."
@@ -144,6 +172,16 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
         )
     if key == "taught":
         return f"Got it: '{p.get('phrase')}' means '{p.get('meaning')}'."
+    if key == "teach_refused" and p.get("reason") == "teach_builtin":
+        found = [w for w in p.get("words") or [] if w]
+        word = f"'{found[0]}'" if found else "a word of it"
+        example = COMMAND_WORD_EXAMPLES.get(found[0]) if found else None
+        used = f" (as in '{example}')" if example else ""
+        return (
+            f"I can't learn '{p.get('phrase')}': {word} is already one of my command words"
+            f"{used}, and teaching it would change what those commands mean. "
+            "Pick a word I don't know yet, like 'scoot'."
+        )
     if key == "teach_refused":
         return TEACH_REFUSALS.get(
             str(p.get("reason")),
@@ -160,7 +198,6 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
         "nothing_to_undo": "There is nothing to undo.",
         "nothing_to_repeat": "There is nothing to repeat yet.",
         "nothing_to_confirm": "There is nothing to say yes or no to.",
-        "undoing": "Undoing the last move.",
         "repeating": "Repeating.",
         "declined": "All right, I'll stay here.",
         "rest_cancelled": "I didn't carry out the rest of that command.",

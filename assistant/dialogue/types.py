@@ -22,6 +22,8 @@ class Intent:
     next_command: str | None = None
     """The predicted next primitive, when its probability reaches the threshold."""
     next_probability: float = 0.0
+    next_seen: int = 0
+    """How many times the pattern behind the prediction was seen (0 when not known)."""
     stage: str | None = None
     """R, T, G or M, when a window is long enough to classify."""
     stage_probability: float = 0.0
@@ -35,6 +37,17 @@ class PendingMove:
 
     action: RobotAction
     reason: str
+    stage: str | None = None
+    """The stage the learner saw when it offered the move."""
+
+
+@dataclass(frozen=True, slots=True)
+class UndoStep:
+    """One executed move that "undo" can take back: the inverse action and what it undoes."""
+
+    action: RobotAction
+    primitive: str | None = None
+    """The user's command it undoes; None for an autonomous move."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -49,6 +62,12 @@ class DialogueConfig:
     trigger_margin_m: float = 0.015
     """An autonomous move is only worth making when the tool is this much farther away."""
     max_undo: int = 50
+    approach_pitch_deg: float | None = -90.0
+    """The pitch an autonomous approach ends with: pointing down, from which "move down" and
+    "close" finish the grasp (None keeps the user's pitch, as the paper's move did)."""
+    offer_backoff_commands: int = 3
+    """After a "no" to an offered move, offer again only once the stage changes or this many
+    commands have passed."""
     motion: str = "toward"
     """How a translation's size is read: ``toward`` or ``paper`` (``robot.motion.MOTION_MODES``)."""
 
@@ -59,8 +78,8 @@ class DialogueState:
 
     last_commands: tuple[Command, ...] = ()
     """The last executed command group, for "repeat"."""
-    undo_stack: tuple[RobotAction, ...] = ()
-    """Executed actions, newest last, for "undo"."""
+    undo_stack: tuple[UndoStep, ...] = ()
+    """Executed moves, newest last, for "undo"."""
     pending: PendingMove | None = None
     queued: tuple[Command, ...] = ()
     """The rest of a compound command ("down and left"), planned one at a time."""
@@ -73,6 +92,8 @@ class DialogueState:
     """What the learner last showed ({"command", "probability"}), logged with the next command."""
     commands_executed: int = 0
     autonomous_moves: int = 0
+    declined: tuple[int, str | None] | None = None
+    """When the user last said no to an offered move: (commands executed then, the stage)."""
     finished: bool = False
 
 
@@ -112,6 +133,10 @@ class IntentInferred:
     intent: Intent
     robot: RobotState
     object_xyz: Vec3
+    prediction_refusal: str | None = None
+    """Why the arm would refuse the predicted command now (a reason code), if it would."""
+    approach_refusal: str | None = None
+    """Why the arm would refuse the autonomous approach now, if it would (checked whole)."""
 
 
 Event = UtteranceHeard | ActionCompleted | IntentInferred

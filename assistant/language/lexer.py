@@ -94,6 +94,12 @@ class Lexer:
         self._vocab = sorted(w for w, k in kinds.items() if "num" not in k)
         self._cache: dict[str, tuple[tuple[str, ...], float]] = {}
 
+    def is_command_word(self, word: str) -> bool:
+        """True for a word the grammar gives a meaning: a direction, verb, magnitude, unit,
+        gripper or meta word ("go", "lower", "more"), exactly as written; fillers and the words
+        of longer entries only ("toward") are not."""
+        return word in self._content or word in self._meta_only
+
     def _kind(self, word: str) -> str | None:
         """The kind of what ``word`` means alone, None if it only occurs inside longer entries."""
         meaning = self._meaning.get(word)

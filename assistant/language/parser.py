@@ -132,6 +132,9 @@ class CommandParser:
         self._taught_lexer = self._base
         self._taught_version: object = None
         self._taught: dict[str, str] = {}
+        self._whole_taught: dict[str, str] = {}
+        """Taught phrases holding built-in words (taught before they were refused): they are
+        matched only as a whole utterance, so built-in phrases keep their meaning."""
         self._teach_res = [_pattern_re(p) for p in self.grammar.teach_patterns]
         choices = []
         for code in PRIMITIVES:
@@ -161,6 +164,19 @@ class CommandParser:
             _LOGGER.exception("parser failed on %r", shown[:80])
             return ParseResult(text=shown, kind="rejected", reason="internal_error")
 
+    def command_words(self, phrase: str) -> list[str]:
+        """The words of ``phrase`` that already mean something in the built-in grammar.
+
+        A taught phrase holding one would change what built-in commands mean ("go" taught as
+        "move left" turned "go forward" into two moves), so the phrase book refuses it.
+
+        >>> CommandParser().command_words("go")
+        ['go']
+        >>> CommandParser().command_words("scoot over")
+        []
+        """
+        return [w for w in words(phrase) if self._base.is_command_word(w)]
+
     # --- the steps -------------------------------------------------------------------------
 
     def _parse(self, shown: str, *, use_phrasebook: bool, allow_teach: bool) -> ParseResult:
@@ -175,6 +191,11 @@ class CommandParser:
             if taught is not None:
                 return taught
         lexer = self._lexer(use_phrasebook)
+        whole = self._whole_taught.get(" ".join(said)) if use_phrasebook else None
+        if whole is not None:
+            meant = self._parse(whole, use_phrasebook=False, allow_teach=False)
+            if meant.accepted:
+                return replace(meant, text=shown)
         items = _expand_taught(lexer.lex(tokens))
         for item in items:
             if item.kind == "meta" and item.value == "stop" and item.similarity == 1.0:
@@ -211,8 +232,13 @@ class CommandParser:
         version = self.phrasebook.version
         if version != self._taught_version:
             self._taught = dict(self.phrasebook.phrases())
+            self._whole_taught = {
+                " ".join(words(k)): v for k, v in self._taught.items() if self.command_words(k)
+            }
             entries: dict[tuple[str, ...], Lexeme] = {}
             for phrase, meaning in self._taught.items():
+                if self.command_words(phrase):
+                    continue
                 meant = tuple(
                     i
                     for i in self._base.lex(tokenize(meaning))

@@ -34,6 +34,7 @@ TEACH_REFUSALS: dict[str, str] = {
     "teach_not_words": "the phrase holds digits or symbols, which cannot be said",
     "teach_reserved": "the phrase is or contains a stop word; stop always means stop",
     "teach_known": "the phrase already means something in the grammar",
+    "teach_builtin": "the phrase holds a word of the built-in grammar, which it would hijack",
     "teach_meaning_unknown": "the meaning is not a command or meta command",
 }
 """Reason codes of a refused ``teach``, with a gloss for logs (words live in the dialogue)."""
@@ -44,6 +45,8 @@ _WORD_RE = re.compile(r"^[a-z']+$")
 
 class _Parser(Protocol):
     def parse(self, text: str | bytes, *, use_phrasebook: bool = True) -> ParseResult: ...
+
+    def command_words(self, phrase: str) -> list[str]: ...
 
 
 def user_slug(user: str) -> str:
@@ -160,6 +163,8 @@ class PhraseBook:
             return "teach_reserved"
         if known.accepted:
             return "teach_known"
+        if parser.command_words(" ".join(said)):
+            return "teach_builtin"
         return None
 
     def _save(self) -> None:

@@ -276,34 +276,65 @@ class PyBulletArm:
             _LOGGER.debug("%s -> %s %s", action.kind, reason or "ok", detail)
             return result
 
-    def _translate(self, action: RobotAction, before: RobotState) -> tuple[str | None, str]:
+    def check(self, action: RobotAction) -> ActionResult:
+        """Plan ``action`` whole, as ``execute`` would, and say whether it could be made.
+
+        Nothing moves: ``ok`` with ``after`` equal to ``before``, or the refusal ``execute``
+        would give. The dialogue asks this before it announces an autonomous move and before it
+        shows a prediction, so neither offers what the arm would refuse.
+        """
+        with self._sim():
+            before = self._read_state()
+            if action.kind in ("translate", "move_to"):
+                path = self._plan_translation(action, before)
+            elif action.kind == "rotate":
+                path = self._plan_rotation(action)
+            elif action.kind in ("open", "close"):
+                path = None
+            else:
+                path = traj.Refusal("invalid", f"unknown action kind {action.kind!r}")
+            refusal = path if isinstance(path, traj.Refusal) else None
+            return ActionResult(
+                ok=refusal is None,
+                before=before,
+                after=before,
+                reason=None if refusal is None else refusal.reason,
+                detail="" if refusal is None else refusal.detail,
+            )
+
+    def _plan_translation(
+        self, action: RobotAction, before: RobotState
+    ) -> traj.JointPath | traj.Refusal:
         if action.kind == "move_to":
             if action.target_xyz is None:
-                return ("invalid", "move_to without a target")
+                return traj.Refusal("invalid", "move_to without a target")
             delta = tuple(t - c for t, c in zip(action.target_xyz, before.tool_xyz, strict=True))
         else:
             delta = tuple(action.delta_xyz)
         if not all(math.isfinite(d) for d in delta):
-            return ("invalid", f"non-finite displacement {delta!r}")
-        if math.sqrt(sum(d * d for d in delta)) < 1e-5:
-            return ("invalid", "zero displacement")
-        path = traj.plan_line(
+            return traj.Refusal("invalid", f"non-finite displacement {delta!r}")
+        turn = 0.0 if action.pitch_deg is None else abs(action.pitch_deg - before.pitch_deg)
+        if math.sqrt(sum(d * d for d in delta)) < 1e-5 and turn < 1e-3:
+            return traj.Refusal("invalid", "zero displacement")
+        return traj.plan_line(
             self._q_cmd,
             delta,  # type: ignore[arg-type]
             before.opening_m,
             linear_speed_m_s=self._linear_speed,
             joint_speeds_deg_s=self._joint_speeds,
+            end_pitch_deg=action.pitch_deg if action.kind == "move_to" else None,
         )
-        return self._follow(path)
 
-    def _rotate(self, action: RobotAction) -> tuple[str | None, str]:
+    def _plan_rotation(self, action: RobotAction) -> traj.JointPath | traj.Refusal:
         if action.joint not in ("roll", "pitch"):
-            return ("invalid", f"rotate needs joint 'roll' or 'pitch', actually: {action.joint!r}")
+            return traj.Refusal(
+                "invalid", f"rotate needs joint 'roll' or 'pitch', actually: {action.joint!r}"
+            )
         if not math.isfinite(action.delta_deg) or abs(action.delta_deg) < 1e-6:
-            return ("invalid", f"rotation of {action.delta_deg!r}°")
+            return traj.Refusal("invalid", f"rotation of {action.delta_deg!r}°")
         index = 3 if action.joint == "pitch" else 4
         delta = kin.snap_to_limit(self._q_cmd[index], action.delta_deg, kin.JOINT_LIMITS_DEG[index])
-        path = traj.plan_joint(
+        return traj.plan_joint(
             self._q_cmd,
             index,
             delta,
@@ -311,7 +342,12 @@ class PyBulletArm:
             linear_speed_m_s=self._linear_speed,
             joint_speeds_deg_s=self._joint_speeds,
         )
-        return self._follow(path)
+
+    def _translate(self, action: RobotAction, before: RobotState) -> tuple[str | None, str]:
+        return self._follow(self._plan_translation(action, before))
+
+    def _rotate(self, action: RobotAction) -> tuple[str | None, str]:
+        return self._follow(self._plan_rotation(action))
 
     def _follow(self, path: traj.JointPath | traj.Refusal) -> tuple[str | None, str]:
         if isinstance(path, traj.Refusal):

@@ -154,17 +154,24 @@ def _timed(
 
 
 def _solve(
-    start_joints: tuple[float, ...], start_xyz: Vec3, delta_xyz: Vec3, u: float, compensation: float
+    start_joints: tuple[float, ...],
+    start_xyz: Vec3,
+    delta_xyz: Vec3,
+    u: float,
+    end_pitch_deg: float,
 ) -> kin.IKSolution:
-    """IK of the point a fraction ``u`` along the line, pitch held, roll compensated."""
+    """IK of the point a fraction ``u`` along the line, the pitch turned a fraction ``u`` of the
+    way to ``end_pitch_deg``, the roll compensated so the jaw keeps its direction."""
     target = (
         start_xyz[0] + u * delta_xyz[0],
         start_xyz[1] + u * delta_xyz[1],
         start_xyz[2] + u * delta_xyz[2],
     )
+    pitch = start_joints[3] + u * (end_pitch_deg - start_joints[3])
+    compensation = max(0.0, -math.sin(math.radians(pitch)))
     j1 = math.degrees(math.atan2(target[1], target[0]))
     roll = start_joints[4] - kin.wrap_deg(j1 - start_joints[0]) * compensation
-    return kin.inverse(target, start_joints[3], roll)
+    return kin.inverse(target, pitch, roll)
 
 
 def plan_line(
@@ -174,26 +181,32 @@ def plan_line(
     *,
     linear_speed_m_s: float,
     joint_speeds_deg_s: tuple[float, ...],
+    end_pitch_deg: float | None = None,
 ) -> JointPath | Refusal:
-    """A straight tool-space line from the current pose, pitch held, jaw direction kept.
+    """A straight tool-space line from the current pose, jaw direction kept.
 
-    The pitch (absolute J4) is held. Turning the base (J1) would turn the jaw with it; when the
-    gripper points down that is undone by J5 (ΔJ5 = −ΔJ1 · max(0, −sin pitch)), so a user who has
-    lined the fingers up with an object keeps them lined up while translating.
+    The pitch (absolute J4) is held, or turned evenly along the line to ``end_pitch_deg`` (the
+    autonomous approach ends pointing down). Turning the base (J1) would turn the jaw with it;
+    when the gripper points down that is undone by J5 (ΔJ5 = −ΔJ1 · max(0, −sin pitch)), so a
+    user who has lined the fingers up with an object keeps them lined up while translating.
     """
     start = kin.forward(start_joints)
+    pitch_end = start_joints[3] if end_pitch_deg is None else float(end_pitch_deg)
     length = math.sqrt(sum(d * d for d in delta_xyz))
-    n = max(1, math.ceil(length / LINE_STEP_M))
-    compensation = max(0.0, -math.sin(math.radians(start_joints[3])))
+    n = max(
+        1,
+        math.ceil(length / LINE_STEP_M),
+        math.ceil(abs(pitch_end - start_joints[3]) / ANGLE_STEP_DEG),
+    )
     # The end first: a target beyond reach is refused as such, not as the first limit on the way.
-    end = _solve(start_joints, start.xyz, delta_xyz, 1.0, compensation)
+    end = _solve(start_joints, start.xyz, delta_xyz, 1.0, pitch_end)
     if not end.ok:
         return Refusal(end.reason or "invalid", f"{end.detail} (at the target)")
     waypoints: list[tuple[float, ...]] = [tuple(start_joints)]
     tcp: list[Vec3] = [start.xyz]
     for k in range(1, n + 1):
         u = k / n
-        sol = _solve(start_joints, start.xyz, delta_xyz, u, compensation)
+        sol = _solve(start_joints, start.xyz, delta_xyz, u, pitch_end)
         target = tuple(start.xyz[i] + u * delta_xyz[i] for i in range(3))
         if not sol.ok:
             where = f"at {u * length * 1000:.0f} of {length * 1000:.0f} mm"

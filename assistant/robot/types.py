@@ -92,9 +92,11 @@ class RobotAction:
     """For ``rotate``: the change of that joint, degrees (positive = roll left / tilt up)."""
     target_xyz: Vec3 | None = None
     """For ``move_to``: the tool target, metres, world frame (orientation kept)."""
+    pitch_deg: float | None = None
+    """For ``move_to``: the pitch to end with, turned evenly along the line; None keeps it."""
 
     def to_dict(self) -> dict[str, Any]:
-        return {
+        out: dict[str, Any] = {
             "kind": self.kind,
             "delta_xyz": [round(v, 5) for v in self.delta_xyz],
             "joint": self.joint,
@@ -103,6 +105,9 @@ class RobotAction:
             if self.target_xyz is None
             else [round(v, 5) for v in self.target_xyz],
         }
+        if self.pitch_deg is not None:
+            out["pitch_deg"] = round(self.pitch_deg, 4)
+        return out
 
 
 @dataclass(frozen=True, slots=True)
@@ -172,6 +177,10 @@ class Robot(Protocol):
 
     def execute(self, action: RobotAction) -> ActionResult:
         """Make the move, or refuse it with a reason and move nothing."""
+        ...
+
+    def check(self, action: RobotAction) -> ActionResult:
+        """Plan the move whole and say whether ``execute`` would make it; nothing moves."""
         ...
 
     def stop(self) -> None:

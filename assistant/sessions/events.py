@@ -13,6 +13,11 @@ Event types (DESIGN.md, "Sessions"):
   ``pose_after``, ``stage`` (R/T/G/M or null), ``prediction`` (what the learner showed, or null).
 - ``autonomous_move``: ``reason``, ``target_xyz``, ``announced`` (bool), ``accepted`` (bool),
   ``ok``, ``stopped`` (bool).
+- ``intent``: what the live learner made of command ``index``: ``stage`` (R/T/G/M or null) and
+  ``stage_probability``, ``approach`` (bool), ``next_command``, ``next_probability``,
+  ``next_seen``, ``shown`` (bool: the prediction was shown) and ``withheld`` (why the arm would
+  refuse the prediction, when it was not shown). ``learn fit --sessions`` takes its stage labels
+  from here when a command has none.
 - ``meta``: ``name`` and ``argument`` (stop, undo, teach...).
 - ``grasp``: ``success``, ``object``, ``both_fingers``, ``lifted_m``.
 - ``session_end``: ``reason`` (grasped | quit | gave_up | error), ``commands``, ``grasped``.
@@ -29,7 +34,16 @@ SCHEMA_VERSION = 1
 """Bumped when an event's fields change meaning; loaders accept this version and older."""
 
 EVENT_TYPES: frozenset[str] = frozenset(
-    {"session_start", "utterance", "command", "autonomous_move", "meta", "grasp", "session_end"}
+    {
+        "session_start",
+        "utterance",
+        "command",
+        "intent",
+        "autonomous_move",
+        "meta",
+        "grasp",
+        "session_end",
+    }
 )
 
 STAGES: tuple[str, ...] = ("R", "T", "G", "M")

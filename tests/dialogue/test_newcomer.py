@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pytest
 
 from assistant.app import build_assistant
+from assistant.dialogue.types import Intent
 from assistant.robot.pybullet_arm import PyBulletArm
 from assistant.sessions import load_session
+from tests.fakes import ScriptedIntent
 
 
 @pytest.fixture(scope="module")
@@ -54,3 +58,91 @@ def test_paper_motion_is_eq1_read_literally_and_logged(arm, tmp_path):
     assert arm.state().tool_xyz[1] > arm.object_position()[1]  # past the spoon
     assistant.finish()
     assert load_session(tmp_path / "s.jsonl").start["motion"] == "paper"
+
+
+# --- 2. the autonomous approach -------------------------------------------------------------------
+
+
+def _approach(next_command: str | None = "D") -> Intent:
+    return Intent(next_command, 0.9, 0, "T", 0.9, True)
+
+
+def test_the_autonomous_approach_ends_pointing_down_and_the_grasp_can_go_on(arm, tmp_path):
+    assistant = _session(arm, tmp_path, "spoon")
+    assistant.intent = ScriptedIntent(
+        [_approach(), Intent(next_command="TD", next_probability=0.9)]
+    )
+    reply = assistant.handle_text("move left a lot")
+    autonomous = reply.results[-1]
+    assert len(reply.results) == 2 and autonomous.ok
+    assert autonomous.after.pitch_deg == pytest.approx(-90.0, abs=0.5)
+    target = arm.object_position()
+    assert autonomous.after.tool_xyz == pytest.approx(
+        (target[0], target[1], target[2] + 0.023), abs=0.003
+    )
+    # From there the grasp can be finished: down is possible, and "tilt down" is never offered.
+    reply = assistant.handle_text("move down")
+    assert reply.results[0].ok
+    assert not any(m.key == "prediction" for m in reply.messages)
+    assistant.finish()
+    events = load_session(tmp_path / "s.jsonl").events
+    intents = [e for e in events if e["type"] == "intent"]
+    assert [e["index"] for e in intents] == [0, 1]
+    assert intents[1]["next_command"] == "TD" and not intents[1]["shown"]
+    assert intents[1]["withheld"] == "joint_limit"
+
+
+def test_an_approach_the_arm_would_refuse_is_never_announced(arm, tmp_path):
+    """Checked whole first: with the approach's pitch out of the wrist's range nothing is said."""
+    assistant = _session(arm, tmp_path, "spoon")
+    assistant.config = replace(assistant.config, approach_pitch_deg=-120.0)
+    assistant.intent = ScriptedIntent([_approach()])
+    reply = assistant.handle_text("move left a lot")
+    assert len(reply.results) == 1
+    assert not any(m.key.endswith("_autonomous") for m in reply.messages)
+    assistant.finish()
+    (skipped,) = [
+        e for e in load_session(tmp_path / "s.jsonl").events if e["type"] == "autonomous_move"
+    ]
+    assert skipped["announced"] is False and skipped["refusal"] == "joint_limit"
+
+
+def test_undo_after_an_autonomous_move_says_what_it_undoes(arm, tmp_path):
+    assistant = _session(arm, tmp_path, "spoon", record=False)
+    assistant.intent = ScriptedIntent([_approach()])
+    before = assistant.handle_text("move left a lot").results[0].after
+    reply = assistant.handle_text("undo")
+    assert "my move above the object" in " ".join(reply.lines)
+    assert reply.results[0].ok
+    assert arm.state().tool_xyz == pytest.approx(before.tool_xyz, abs=0.002)
+    assert arm.state().pitch_deg == pytest.approx(before.pitch_deg, abs=0.5)
+    reply = assistant.handle_text("undo")
+    assert "Undoing 'move left'" in " ".join(reply.lines)
+
+
+# --- 3. taught words never hijack built-in commands ---------------------------------------------
+
+
+def test_a_built_in_word_cannot_be_taught_and_built_in_phrases_keep_their_meaning(arm, tmp_path):
+    assistant = _session(arm, tmp_path, "spoon", record=False)
+    reply = assistant.handle_text("when I say go, I mean move left")
+    text = " ".join(reply.lines)
+    assert "can't learn 'go'" in text and "go forward" in text
+    assert assistant.phrasebook.phrases() == {}
+    for said, primitives in (("go forward", ["F"]), ("go lower", ["D"])):
+        parse = assistant.parser.parse(said)
+        assert [c.primitive for c in parse.commands] == primitives
+    assert "Got it" in " ".join(assistant.handle_text("when I say scoot, I mean move left").lines)
+    assert [c.primitive for c in assistant.parser.parse("scoot").commands] == ["L"]
+
+
+def test_an_old_taught_built_in_word_only_matches_the_whole_utterance(tmp_path):
+    """A book written before the refusal existed: 'go' still means move left alone, no more."""
+    from assistant.language.parser import CommandParser
+    from assistant.language.phrasebook import PhraseBook
+
+    book = PhraseBook("ana", tmp_path / "ana" / "phrases.json", {"go": "move left"})
+    parser = CommandParser(phrasebook=book)
+    assert [c.primitive for c in parser.parse("go").commands] == ["L"]
+    assert [c.primitive for c in parser.parse("go forward").commands] == ["F"]
+    assert [c.primitive for c in parser.parse("go lower").commands] == ["D"]

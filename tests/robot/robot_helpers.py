@@ -28,4 +28,5 @@ def command(token: str) -> Command:
 
 def say(arm: PyBulletArm, token: str) -> ActionResult:
     """Execute one scripted command the way the dialogue does: eq. 1 from the arm's state."""
-    return arm.execute(plan(command(token), arm.state(), arm.object_position()))
+    # The scripts were written for eq. 1 read literally (``--motion paper``).
+    return arm.execute(plan(command(token), arm.state(), arm.object_position(), motion="paper"))

@@ -32,7 +32,9 @@ def _pointing_down_above_comb(arm: PyBulletArm) -> None:
 def test_translation(arm: PyBulletArm, code: str, mag: str) -> None:
     _pointing_down_above_comb(arm)
     before = arm.state()
-    want = translation_distance(command(f"{code}:{mag}"), before.tool_xyz, arm.object_position())
+    want = translation_distance(
+        command(f"{code}:{mag}"), before.tool_xyz, arm.object_position(), motion="paper"
+    )
     result = say(arm, f"{code}:{mag}")
     assert result.ok, (result.reason, result.detail)
     moved = [a - b for a, b in zip(result.after.tool_xyz, before.tool_xyz, strict=True)]
