@@ -252,6 +252,8 @@ def _say_result(event: ActionCompleted) -> Say:
         "reason": result.reason,
         "detail": result.detail,
         "autonomous": event.autonomous,
+        "cause": result.extra.get("cause"),
+        "possible": result.extra.get("possible"),
     }
     if result.ok:
         return Say("moved", params)

@@ -25,8 +25,8 @@ PRIMITIVE_NAMES: dict[str, str] = {
 
 REFUSALS: dict[str, str] = {
     "out_of_reach": "I can't reach that: it is beyond the arm's reach.",
-    "joint_limit": "I can't do that: a joint would go past its limit.",
-    "singular": "I can't do that: the arm would be at a singular pose.",
+    "joint_limit": "I can't do that: the arm can't bend that far.",
+    "singular": "I can't do that: the arm can't hold that pose.",
     "table_collision": "I can't do that: the gripper would hit the table.",
     "blocked": "Something blocked the arm before it got there.",
     "no_object": "There is no such object on the table.",
@@ -43,7 +43,8 @@ REJECTIONS: dict[str, str] = {
     "out_of_grammar": "I didn't catch that.",
     "no_speech": "I didn't catch that.",
     "bad_audio": "I couldn't read that audio.",
-    "out_of_range": "That distance or angle is more than I will move in one go.",
+    "out_of_range": "That is farther than I will move in one command (at most 50 cm or 180°).",
+    "zero_amount": "Zero is no move at all. Say how far, like 'two centimetres'.",
     "ambiguous": "I'm not sure which command you meant.",
     "no_direction": "Which way? Say a direction, like 'move down' or 'rotate left'.",
     "negated": "I won't guess what you don't want. Tell me what to do instead.",
@@ -65,6 +66,66 @@ TEACH_REFUSALS: dict[str, str] = {
     "teach_known": "I already know that phrase; it means something else.",
     "teach_meaning_unknown": "I can't learn that: the meaning is not a command I know.",
 }
+
+CAUSES: dict[str, str] = {
+    "table": "I can't do that: the gripper would hit the table.",
+    "base": "I can't do that: the gripper would hit the robot's own base.",
+    "reach": "I can't reach that: it is beyond the arm's reach.",
+    "turn": "I can't do that: the arm can't turn any further that way.",
+    "shoulder": "I can't do that: the arm can't stretch or bend that far.",
+    "tilt": "I can't do that: the wrist can't tilt that far.",
+    "roll": "I can't do that: the wrist can't roll that far.",
+}
+"""A refusal by what really stops it (``ActionResult.extra["cause"]``, robot/trajectory.py)."""
+
+BEFORE: dict[str, str] = {
+    "table": "the table",
+    "base": "the robot's base",
+    "reach": "the end of my reach",
+    "turn": "the base can't turn further",
+    "shoulder": "the arm can't stretch further",
+}
+"""What a translation meets, for "I can go down at most 2.1 cm before the table"."""
+
+DIRECTIONS: dict[str, str] = {
+    "L": "left",
+    "R": "right",
+    "F": "forward",
+    "B": "back",
+    "U": "up",
+    "D": "down",
+    "RL": "left",
+    "RR": "right",
+    "TU": "up",
+    "TD": "down",
+}
+
+ROOM_MIN_M = 0.002
+"""Less room than this is reported as none."""
+
+
+def room(primitive: str | None, cause: str | None, possible: float | None) -> str | None:
+    """What is still possible in a refused command's direction, or None when not known.
+
+    >>> room("D", "table", 0.021)
+    'I can go down at most 2.1 cm before the table.'
+    >>> room("TD", "tilt", 0.0)
+    "The wrist can't tilt down any further."
+    """
+    if primitive not in DIRECTIONS or possible is None:
+        return None
+    way = DIRECTIONS[primitive]
+    if primitive in ("RL", "RR", "TU", "TD"):
+        verb = "roll" if primitive in ("RL", "RR") else "tilt"
+        if possible < 0.5:
+            return f"The wrist can't {verb} {way} any further."
+        return f"I can {verb} {way} at most {possible:.0f}° more."
+    if possible < ROOM_MIN_M:
+        return f"I can't go any further {way} from here."
+    before = BEFORE.get(str(cause))
+    tail = f" before {before}" if before else ""
+    return f"I can go {way} at most {possible * 100:.1f} cm{tail}."
+
 
 NOISY_SNR_DB = 15.0
 """Below this speech-over-background figure (``Utterance.snr_db``) a speech rejection says the
@@ -133,10 +194,13 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
             text += " Did you mean: " + ", ".join(f"'{s}'" for s in suggestions[:3]) + "?"
         return text
     if key == "refused":
-        text = REFUSALS.get(str(p.get("reason")), "I can't do that.")
+        text = CAUSES.get(str(p.get("cause"))) or REFUSALS.get(
+            str(p.get("reason")), "I can't do that."
+        )
         if p.get("autonomous"):
-            text = "I won't move on my own after all: " + text[0].lower() + text[1:]
-        return text
+            return "I won't move on my own after all: " + text[0].lower() + text[1:]
+        more = room(p.get("primitive"), p.get("cause"), p.get("possible"))
+        return text if more is None else f"{text} {more}"
     if key == "halted":
         return "Stopped. The arm holds where it is."
     if key == "moved":

@@ -184,12 +184,16 @@ def _command(clause: Clause, group_verb: str | None, grammar: Grammar) -> Comman
         raise Rejected("unit_mismatch")
     if kind == "length":
         size = round(size, 9)  # 2.5 × 0.01 is 0.025, not 0.025000000000000001
-        if not 0 < size <= grammar.max_distance_m:
+        if size <= 0:
+            raise Rejected("zero_amount")
+        if size > grammar.max_distance_m:
             raise Rejected("out_of_range")
         return Command(code, Magnitude.EXPLICIT, None, distance_m=size)
     assert code in ROTATIONS
     size = round(size, 9)
-    if not 0 < size <= grammar.max_angle_deg:
+    if size <= 0:
+        raise Rejected("zero_amount")
+    if size > grammar.max_angle_deg:
         raise Rejected("out_of_range")
     return Command(code, Magnitude.EXPLICIT, None, angle_deg=size)
 

@@ -96,7 +96,8 @@ REJECTION_REASONS: dict[str, str] = {
     "bad_combination": 'a verb and direction that make no primitive ("rotate forward")',
     "no_unit": 'a number without a unit ("move down two")',
     "unit_mismatch": "a distance on a rotation or an angle on a translation",
-    "out_of_range": "an explicit amount of zero or beyond the cap",
+    "out_of_range": "an explicit amount beyond the cap",
+    "zero_amount": "an explicit amount of zero (no move at all)",
     "too_many": f"more than {MAX_COMMANDS} commands at once",
     "teach_meaning_unknown": "a taught phrase whose meaning is not a command",
     "bad_teach": "a teaching sentence the grammar's patterns do not fit",
@@ -105,6 +106,8 @@ REJECTION_REASONS: dict[str, str] = {
 """Every ``ParseResult.reason`` this module returns, with a gloss for logs (not user words)."""
 
 _PASSIVE_METAS = frozenset({"yes", "no", "repeat"})
+_AMOUNT_REASONS = frozenset({"out_of_range", "zero_amount"})
+"""Refusals of a well-understood command whose amount is wrong."""
 _TEACH_WORDS = frozenset({"say", "mean", "means"})
 
 
@@ -331,7 +334,10 @@ class CommandParser:
         confidence: float = 0.0,
     ) -> ParseResult:
         query = " ".join(said)[:200]
-        found = process.extract(query, self._choices, scorer=fuzz.WRatio, limit=6)
+        if reason in _AMOUNT_REASONS and first:
+            found = []  # the words were understood: offer what fits them, not "yes"
+        else:
+            found = process.extract(query, self._choices, scorer=fuzz.WRatio, limit=6)
         suggestions = list(dict.fromkeys([*first, *(c for c, _, _ in found)]))[:3]
         return ParseResult(
             text=shown,

@@ -105,6 +105,8 @@ class PyBulletArm:
 
         self._bullet_error: type[Exception] = pybullet.error
         self._closed = False
+        self._extra: dict[str, object] = {}
+        """What the last ``execute`` adds to its result (a refusal's cause and room)."""
         self._target = self._scene.objects[0].name
         home = kin.inverse(
             self._scene.home_tool_xyz, self._scene.home_pitch_deg, self._scene.home_roll_deg
@@ -251,6 +253,7 @@ class PyBulletArm:
         """Make the move, or refuse it with a reason and move nothing (see ``REASONS``)."""
         with self._sim():
             self._stop.clear()
+            self._extra = {}
             before = self._read_state()
             t0 = self._sim_time
             self._pace_origin = (time.perf_counter(), t0)
@@ -272,6 +275,7 @@ class PyBulletArm:
                 reason=reason,
                 detail=detail,
                 duration_s=self._sim_time - t0,
+                extra=self._extra,
             )
             _LOGGER.debug("%s -> %s %s", action.kind, reason or "ok", detail)
             return result
@@ -300,6 +304,7 @@ class PyBulletArm:
                 after=before,
                 reason=None if refusal is None else refusal.reason,
                 detail="" if refusal is None else refusal.detail,
+                extra={} if refusal is None else refusal.extra(),
             )
 
     def _plan_translation(
@@ -351,6 +356,7 @@ class PyBulletArm:
 
     def _follow(self, path: traj.JointPath | traj.Refusal) -> tuple[str | None, str]:
         if isinstance(path, traj.Refusal):
+            self._extra = path.extra()
             return (path.reason, path.detail)
         total = path.duration_s
         n = max(1, math.ceil(total / SIM_DT_S))

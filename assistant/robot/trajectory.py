@@ -75,6 +75,58 @@ class Refusal:
 
     reason: str
     detail: str = ""
+    cause: str | None = None
+    """What stops the motion, in terms a person knows (``CAUSES``), for the dialogue's words."""
+    possible: float | None = None
+    """How much of the motion could be made before ``cause``: metres along a line, degrees of a
+    joint turn (0 when none at all)."""
+
+    def extra(self) -> dict[str, object]:
+        """The fields ``ActionResult.extra`` carries to the dialogue."""
+        return {"cause": self.cause, "possible": self.possible}
+
+
+CAUSES: dict[str, str] = {
+    "table": "the gripper would touch the table",
+    "base": "the gripper would come too close to the robot's own base",
+    "reach": "the arm would be stretched beyond its reach",
+    "turn": "the base cannot turn further (J1)",
+    "shoulder": "the arm cannot bend further that way (J2, J3)",
+    "tilt": "the wrist cannot tilt further (J4)",
+    "roll": "the wrist cannot roll further (J5)",
+}
+"""Cause codes of a refusal, with a gloss for logs (the user's words live in the dialogue)."""
+
+_JOINT_CAUSES = ("turn", "shoulder", "shoulder", "tilt", "roll")
+
+
+def cause_of(reason: str, detail: str, joints_deg: tuple[float, ...] | None = None) -> str | None:
+    """The person-level cause of a refusal reason (the singular pose near the base axis is the
+    base, a fully stretched arm is reach, a joint limit is which joint).
+
+    >>> cause_of("singular", "wrist 40 mm from the base axis")
+    'base'
+    >>> cause_of("joint_limit", "", (0.0, 50.0, -110.0, -45.0, 0.0))
+    'shoulder'
+    """
+    if reason == "table_collision":
+        return "table"
+    if reason == "self_collision":
+        return "base"
+    if reason == "out_of_reach":
+        return "reach"
+    if reason == "singular":
+        return "reach" if "stretched" in detail else "base"
+    if reason == "joint_limit":
+        if "behind the base" in detail:
+            return "base"
+        if joints_deg is not None:
+            for i, (value, (lo, hi)) in enumerate(
+                zip(joints_deg, kin.JOINT_LIMITS_DEG, strict=True)
+            ):
+                if value < lo - kin.LIMIT_TOLERANCE_DEG or value > hi + kin.LIMIT_TOLERANCE_DEG:
+                    return _JOINT_CAUSES[i]
+    return None
 
 
 def gripper_points(
@@ -198,25 +250,31 @@ def plan_line(
         math.ceil(length / LINE_STEP_M),
         math.ceil(abs(pitch_end - start_joints[3]) / ANGLE_STEP_DEG),
     )
-    # The end first: a target beyond reach is refused as such, not as the first limit on the way.
-    end = _solve(start_joints, start.xyz, delta_xyz, 1.0, pitch_end)
-    if not end.ok:
-        return Refusal(end.reason or "invalid", f"{end.detail} (at the target)")
+    # From the start outwards: the first point that fails is the true cause ("move down 20 cm"
+    # meets the table long before any joint limit), and the points before it are how far the
+    # arm could go.
     waypoints: list[tuple[float, ...]] = [tuple(start_joints)]
     tcp: list[Vec3] = [start.xyz]
     for k in range(1, n + 1):
         u = k / n
         sol = _solve(start_joints, start.xyz, delta_xyz, u, pitch_end)
         target = tuple(start.xyz[i] + u * delta_xyz[i] for i in range(3))
-        if not sol.ok:
-            where = f"at {u * length * 1000:.0f} of {length * 1000:.0f} mm"
-            return Refusal(sol.reason or "invalid", f"{sol.detail} ({where})")
-        assert sol.joints_deg is not None
-        refusal = check_pose(sol.joints_deg, opening_m)
+        where = f"at {u * length * 1000:.0f} of {length * 1000:.0f} mm"
+        if sol.ok:
+            assert sol.joints_deg is not None
+            refusal = check_pose(sol.joints_deg, opening_m)
+            joints = sol.joints_deg
+        else:
+            refusal = Refusal(sol.reason or "invalid", sol.detail)
+            joints = sol.joints_deg
         if refusal is not None:
-            where = f"at {u * length * 1000:.0f} of {length * 1000:.0f} mm"
-            return Refusal(refusal.reason, f"{refusal.detail} ({where})")
-        waypoints.append(sol.joints_deg)
+            return Refusal(
+                refusal.reason,
+                f"{refusal.detail} ({where})",
+                cause=cause_of(refusal.reason, refusal.detail, joints),
+                possible=round((k - 1) / n * length, 4),
+            )
+        waypoints.append(sol.joints_deg)  # type: ignore[arg-type]
         tcp.append(target)  # type: ignore[arg-type]
     return _timed(waypoints, tcp, linear_speed_m_s, joint_speeds_deg_s)
 
@@ -235,7 +293,15 @@ def plan_joint(
     end[joint_index] += delta_deg
     problem = kin.check_limits(tuple(end))
     if problem is not None:
-        return Refusal("joint_limit", problem)
+        lo, hi = kin.JOINT_LIMITS_DEG[joint_index]
+        edge = hi if delta_deg > 0 else lo
+        room = max(0.0, (edge - start_joints[joint_index]) * (1.0 if delta_deg > 0 else -1.0))
+        return Refusal(
+            "joint_limit",
+            problem,
+            cause=_JOINT_CAUSES[joint_index],
+            possible=round(min(room, abs(delta_deg)), 2),
+        )
     n = max(1, math.ceil(abs(delta_deg) / ANGLE_STEP_DEG))
     waypoints: list[tuple[float, ...]] = []
     tcp: list[Vec3] = []
@@ -246,7 +312,12 @@ def plan_joint(
         if k > 0:
             refusal = check_pose(qt, opening_m)
             if refusal is not None:
-                return Refusal(refusal.reason, f"{refusal.detail} (after {delta_deg * k / n:.0f}°)")
+                return Refusal(
+                    refusal.reason,
+                    f"{refusal.detail} (after {delta_deg * k / n:.0f}°)",
+                    cause=cause_of(refusal.reason, refusal.detail, qt),
+                    possible=round(abs(delta_deg) * (k - 1) / n, 2),
+                )
         waypoints.append(qt)
         tcp.append(kin.forward(qt).xyz)
     return _timed(waypoints, tcp, linear_speed_m_s, joint_speeds_deg_s)

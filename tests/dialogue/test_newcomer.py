@@ -146,3 +146,47 @@ def test_an_old_taught_built_in_word_only_matches_the_whole_utterance(tmp_path):
     assert [c.primitive for c in parser.parse("go").commands] == ["L"]
     assert [c.primitive for c in parser.parse("go forward").commands] == ["F"]
     assert [c.primitive for c in parser.parse("go lower").commands] == ["D"]
+
+
+# --- 4. refusals say the true cause and what is possible -----------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("said", "words", "room"),
+    [
+        ("move down 20 cm", "hit the table", "I can go down at most 15.2 cm before the table"),
+        ("move back 25 cm", "robot's own base", "I can go back at most 12.3 cm"),
+        ("tilt down a lot", "tilt that far", "I can tilt down at most 45° more"),
+    ],
+)
+def test_a_refusal_names_the_true_cause_and_what_is_possible(arm, tmp_path, said, words, room):
+    assistant = _session(arm, tmp_path, "spoon")
+    reply = assistant.handle_text(said)
+    assert not reply.results[0].ok
+    text = " ".join(reply.lines)
+    assert words in text and room in text
+    for jargon in ("joint", "singular", "limit"):
+        assert jargon not in text
+    # What it says is possible is: the arm goes there.
+    if said.startswith("move down"):
+        assert assistant.handle_text("move down 15 cm").results[0].ok
+    assistant.finish()
+    command = load_session(tmp_path / "s.jsonl").commands[0]
+    assert command["ok"] is False and command["reason"] in {
+        "table_collision",
+        "self_collision",
+        "joint_limit",
+    }
+
+
+@pytest.mark.parametrize(
+    ("said", "words"),
+    [("move down 0 cm", "Zero is no move at all"), ("go forward ten metres", "farther than")],
+)
+def test_a_wrong_amount_says_why_and_offers_only_fitting_commands(arm, tmp_path, said, words):
+    assistant = _session(arm, tmp_path, "spoon", record=False)
+    reply = assistant.handle_text(said)
+    assert reply.results == ()
+    text = " ".join(reply.lines)
+    assert words in text and "more than I will move" not in text
+    assert "'yes'" not in text

@@ -247,7 +247,7 @@ TABLE: list[tuple[str, str]] = [
     ("move down 60 cm", "x:out_of_range"),
     ("move down 1 m", "x:out_of_range"),
     ("rotate left 200 degrees", "x:out_of_range"),
-    ("move down 0 cm", "x:out_of_range"),
+    ("move down 0 cm", "x:zero_amount"),
     ("left right left right left right", "x:too_many"),
     ("move left " * 120, "x:too_long"),
     ("when i say scoot i mean make me a sandwich", "x:teach_meaning_unknown"),
