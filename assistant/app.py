@@ -12,8 +12,10 @@ from pathlib import Path
 from typing import Any
 
 from assistant import paths
-from assistant.dialogue.assistant import Assistant
+from assistant.dialogue import prompts
+from assistant.dialogue.assistant import Assistant, Message
 from assistant.dialogue.types import DialogueConfig
+from assistant.language.phrasebook import user_slug
 from assistant.robot.types import Robot
 from assistant.sessions.store import SessionWriter, new_session_id, user_sessions_dir
 
@@ -22,11 +24,35 @@ _LOGGER = logging.getLogger(__name__)
 LEARNER_MODES = ("off", "offline", "online")
 
 
-def user_models_dir(user: str, users_dir: Path | None = None) -> Path:
-    """Where a user's own (extended) pattern table lives: ``recordings/users/<user>/``."""
-    from assistant.sessions.store import user_sessions_dir
+DAMAGED_SUFFIX = ".damaged"
+"""A damaged per-user file is kept beside itself under this suffix (plus a number if taken)."""
 
-    return user_sessions_dir(users_dir or paths.USERS_DIR, user)
+
+def users_root(users_dir: Path | None = None) -> Path:
+    """Where per-user data is kept: ``users_dir``, else ``$XDG_DATA_HOME/grasp-assistant/users``."""
+    return paths.default_users_dir() if users_dir is None else Path(users_dir)
+
+
+def sessions_root(sessions_dir: Path | None = None) -> Path:
+    """Where people's session logs go: ``sessions_dir``, else the user's data folder."""
+    return paths.default_sessions_dir() if sessions_dir is None else Path(sessions_dir)
+
+
+def user_models_dir(user: str, users_dir: Path | None = None) -> Path:
+    """Where a user's own (extended) pattern table lives: ``<users root>/<user>/``."""
+    return user_sessions_dir(users_root(users_dir), user)
+
+
+def legacy_users_dir(users_dir: Path | None = None) -> Path | None:
+    """The old place of per-user data (``recordings/users``), still read when no folder is
+    given and the user has nothing in the new place yet; None when ``users_dir`` is given."""
+    return None if users_dir is not None else paths.USERS_DIR
+
+
+def _has_tables(folder: Path) -> bool:
+    from assistant.learning.intent import PATTERNS_FILE, STAGES_FILE
+
+    return (folder / PATTERNS_FILE).exists() and (folder / STAGES_FILE).exists()
 
 
 def learner_models_dir(
@@ -39,17 +65,86 @@ def learner_models_dir(
     """The tables a session starts from: the user's own once they have one, else the seed's.
 
     An explicit ``models_dir`` always wins; simulated users never read or write personal tables.
+    The user's own tables are looked for in the new place, then in the old one.
     """
     if models_dir is not None:
         return models_dir
-    own = user_models_dir(user, users_dir)
-    if not simulated and (own / "patterns.json").exists() and (own / "stages.json").exists():
-        return own
+    if not simulated:
+        own = user_models_dir(user, users_dir)
+        if _has_tables(own):
+            return own
+        legacy = legacy_users_dir(users_dir)
+        if legacy is not None and _has_tables(user_sessions_dir(legacy, user)):
+            return user_sessions_dir(legacy, user)
     return paths.MODELS_DIR
 
 
+def keep_damaged(path: Path) -> Path:
+    """Move a damaged file aside, beside itself (``patterns.json.damaged``, ``.damaged-2``...),
+    so nothing of it is lost and the next save does not overwrite it."""
+    backup = path.with_name(path.name + DAMAGED_SUFFIX)
+    n = 2
+    while backup.exists():
+        backup = path.with_name(f"{path.name}{DAMAGED_SUFFIX}-{n}")
+        n += 1
+    path.replace(backup)
+    return backup
+
+
+def _load_learner(folder: Path, mode: str, notices: list[Message]) -> Any:
+    """The intent engine from ``folder``; damaged personal tables are kept aside, noticed, and
+    the session starts from the shared tables instead."""
+    from assistant.errors import ModelMissing
+    from assistant.learning.intent import PATTERNS_FILE, STAGES_FILE, IntentEngine
+    from assistant.learning.patterns import PatternTable
+    from assistant.learning.stages import StageClassifier
+
+    try:
+        return IntentEngine.load(folder, mode=mode)
+    except ModelMissing:
+        if folder == paths.MODELS_DIR:
+            raise
+    for name, kind in ((PATTERNS_FILE, PatternTable), (STAGES_FILE, StageClassifier)):
+        path = folder / name
+        try:
+            kind.load(path)
+        except ModelMissing as e:
+            backup = keep_damaged(path)
+            _LOGGER.warning("damaged learner table %s (%s); kept as %s", path, e, backup)
+            params = {"path": str(path), "backup": str(backup), "what": "learned habits"}
+            notices.append(Message("data_damaged", prompts.render("data_damaged", params), params))
+    return IntentEngine.load(paths.MODELS_DIR, mode=mode)
+
+
+def _load_phrasebook(user: str, users_dir: Path | None, notices: list[Message]) -> Any:
+    """The user's phrase book, from the new place or else the old one (saved to the new place);
+    a damaged one is kept aside and noticed, and the session starts with no taught phrases."""
+    from assistant.errors import ConfigError
+    from assistant.language.phrasebook import PhraseBook
+
+    root = users_root(users_dir)
+    legacy = legacy_users_dir(users_dir)
+    try:
+        book = PhraseBook.load(user, root)
+        if not book.path.exists() and legacy is not None:
+            old = PhraseBook.load(user, legacy)
+            book = PhraseBook(user, book.path, old.phrases())
+    except ConfigError as e:
+        path = Path(e.key) if getattr(e, "key", None) else root / user_slug(user) / "phrases.json"
+        backup = keep_damaged(path)
+        _LOGGER.warning("damaged phrase book %s (%s); kept as %s", path, e, backup)
+        params = {"path": str(path), "backup": str(backup), "what": "taught phrases"}
+        notices.append(Message("data_damaged", prompts.render("data_damaged", params), params))
+        book = PhraseBook(user, root / user_slug(user) / "phrases.json")
+    return book
+
+
 def save_learned(assistant: Assistant, user: str, users_dir: Path | None = None) -> Path | None:
-    """After an offline-learner session, keep what it learned of this user (JSON, not pickle)."""
+    """Keep what an offline-learner session learned of this user (JSON, not pickle), atomically.
+
+    Called after every command (``Assistant.after_command``), so a crash loses at most the
+    command in flight, and once more at the end.
+    """
     intent = assistant.intent
     if intent is None or getattr(intent, "mode", None) != "offline":
         return None
@@ -87,7 +182,10 @@ def build_assistant(
         robot: an arm to use; default a new ``PyBulletArm`` (DIRECT, or GUI with ``gui``);
             ``realtime`` paces it to the wall clock so a person can stop a move midway.
         sessions_dir: where the log goes (``<dir>/<user>/<session-id>.jsonl``); default
-            ``recordings/sessions``. ``session_path`` names the file exactly instead.
+            the user's data folder (``paths.default_sessions_dir``). ``session_path`` names the
+            file exactly instead.
+        users_dir: where taught phrases and learned habits are kept; default the user's data
+            folder (``paths.default_users_dir``), reading the old ``recordings/users`` too.
         record: False writes no log (``replay`` without ``--record``).
         learner: ``off``, ``offline`` (the saved tables, kept and extended) or ``online``
             (cleared for each session).
@@ -97,7 +195,6 @@ def build_assistant(
             (``assistant.robot.motion``); recorded in the log's ``session_start``.
     """
     from assistant.language.parser import CommandParser
-    from assistant.language.phrasebook import PhraseBook
     from assistant.robot.motion import MOTION_MODES
 
     if motion not in MOTION_MODES:
@@ -110,23 +207,21 @@ def build_assistant(
         robot = PyBulletArm(gui=gui, seed=seed, realtime=realtime)
     robot.reset(seed=seed, object_name=object_name)
 
-    phrasebook = None if simulated else PhraseBook.load(user, users_dir or paths.USERS_DIR)
+    notices: list[Message] = []
+    phrasebook = None if simulated else _load_phrasebook(user, users_dir, notices)
     parser = CommandParser(phrasebook=phrasebook)
 
     intent = None
     if learner != "off":
-        from assistant.learning.intent import IntentEngine
-
-        intent = IntentEngine.load(
-            learner_models_dir(user, users_dir, models_dir, simulated=simulated), mode=learner
-        )
+        folder = learner_models_dir(user, users_dir, models_dir, simulated=simulated)
+        intent = _load_learner(folder, learner, notices)
 
     writer = None
     session_id = None
     if record:
         if session_path is None:
             session_id = new_session_id(user, object_name)
-            session_path = user_sessions_dir(sessions_dir or paths.SESSIONS_DIR, user) / (
+            session_path = user_sessions_dir(sessions_root(sessions_dir), user) / (
                 f"{session_id}.jsonl"
             )
         else:
@@ -149,7 +244,7 @@ def build_assistant(
         "start_pose": robot.state().to_dict(),
         **(extra_start or {}),
     }
-    return Assistant(
+    assistant = Assistant(
         robot=robot,
         parser=parser,
         config=DialogueConfig(
@@ -159,4 +254,8 @@ def build_assistant(
         intent=intent,
         phrasebook=phrasebook,
         session_info=info,
+        notices=tuple(notices),
     )
+    if intent is not None and learner == "offline" and not simulated:
+        assistant.after_command = lambda: save_learned(assistant, user, users_dir)
+    return assistant

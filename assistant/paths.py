@@ -7,6 +7,8 @@ pass explicit paths from the command line instead (STYLE.md, convention 21).
 
 from __future__ import annotations
 
+import os
+from collections.abc import Mapping
 from pathlib import Path
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
@@ -19,5 +21,28 @@ RECORDINGS_DIR = REPO_ROOT / "recordings"
 CORPUS_DIR = RECORDINGS_DIR / "corpus"
 FIXTURES_DIR = RECORDINGS_DIR / "fixtures"
 SESSIONS_DIR = RECORDINGS_DIR / "sessions"
+"""Where session logs went before they moved to the user's data folder (still read)."""
 USERS_DIR = RECORDINGS_DIR / "users"
-"""Per-user data that must persist across restarts (taught phrases)."""
+"""Where per-user data went before it moved to the user's data folder (still read)."""
+APP_NAME = "grasp-assistant"
+
+
+def user_data_dir(environ: Mapping[str, str] | None = None) -> Path:
+    """The user's data folder: ``$XDG_DATA_HOME/grasp-assistant``, by default
+    ``~/.local/share/grasp-assistant`` (the XDG base directory rule: data a person makes lives in
+    their home, not in the source tree).
+    """
+    env = os.environ if environ is None else environ
+    base = env.get("XDG_DATA_HOME") or ""
+    root = Path(base) if base and Path(base).is_absolute() else Path.home() / ".local" / "share"
+    return root / APP_NAME
+
+
+def default_users_dir() -> Path:
+    """Per-user data that must persist across restarts: taught phrases, learned habits."""
+    return user_data_dir() / "users"
+
+
+def default_sessions_dir() -> Path:
+    """Session logs of people's sessions."""
+    return user_data_dir() / "sessions"

@@ -1,7 +1,16 @@
-"""Shared pytest configuration: every test runs headless and offline."""
+"""Shared pytest configuration: every test runs headless and offline, and keeps the user's data
+folder untouched."""
 
 from __future__ import annotations
 
 import os
 
+import pytest
+
 os.environ.setdefault("MPLBACKEND", "Agg")
+
+
+@pytest.fixture(autouse=True)
+def _user_data_in_tmp(tmp_path_factory, monkeypatch):
+    """No test writes the real user's data folder (``$XDG_DATA_HOME/grasp-assistant``)."""
+    monkeypatch.setenv("XDG_DATA_HOME", str(tmp_path_factory.mktemp("xdg-data")))

@@ -90,6 +90,7 @@ class Assistant:
         intent: the learner; None runs without predictions or autonomous moves.
         phrasebook: where taught phrases go; None refuses teaching.
         session_info: the ``session_start`` fields (user, group, object, learner_mode...).
+        notices: what the front end should show before the first command (a damaged file...).
     """
 
     def __init__(
@@ -102,6 +103,7 @@ class Assistant:
         intent: IntentSource | None = None,
         phrasebook: Any | None = None,
         session_info: dict[str, Any] | None = None,
+        notices: tuple[Message, ...] = (),
     ):
         self.robot = robot
         self.parser = parser
@@ -116,6 +118,9 @@ class Assistant:
         self.end_reason: str | None = None
         self.on_message: Callable[[Message], None] | None = None
         """Called with each message as soon as it is produced (e.g. announce before a move)."""
+        self.notices = notices
+        self.after_command: Callable[[], object] | None = None
+        """Called after the learner has seen each command (``app`` saves what it learned)."""
         if intent is not None:
             intent.reset()
         if writer is not None:
@@ -257,6 +262,8 @@ class Assistant:
             if self.intent is None:
                 return None
             intent = _as_intent(self.intent.observe(effect.primitive))
+            if self.after_command is not None:
+                self.after_command()
             robot, object_xyz = self.robot.state(), self.robot.object_position()
             return IntentInferred(
                 intent=intent,

@@ -224,6 +224,14 @@ def _command_fields(state: DialogueState, event: ActionCompleted) -> dict[str, o
     command = event.command
     assert command is not None
     result = event.result
+    refused = (
+        {}
+        if result.ok or not result.extra
+        else {
+            "cause": result.extra.get("cause"),
+            "possible": result.extra.get("possible"),
+        }
+    )
     return {
         "index": state.commands_executed,
         "primitive": command.primitive,
@@ -235,6 +243,7 @@ def _command_fields(state: DialogueState, event: ActionCompleted) -> dict[str, o
         "ok": result.ok,
         "reason": result.reason,
         "detail": result.detail,
+        **refused,
         "duration_s": round(result.duration_s, 4),
         "pose_before": result.before.to_dict(),
         "pose_after": result.after.to_dict(),

@@ -251,6 +251,12 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
             str(p.get("reason")),
             f"I can't learn that: '{p.get('meaning')}' is not a command I know.",
         )
+    if key == "data_damaged":
+        return (
+            f"Your {p.get('what', 'saved data')} file {p.get('path')} could not be read, so I "
+            f"kept it as {p.get('backup')} and start from the shared tables this time. "
+            "Nothing else is lost."
+        )
     if key == "grasped":
         return f"Grasped the {p.get('object', 'object')}! Well done."
     fixed = {

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import os
+import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -10,11 +12,24 @@ from assistant.errors import ModelMissing
 
 
 def write_model(path: Path | str, data: dict[str, Any], *, compact: bool = False) -> Path:
-    """Write ``data`` as one JSON document (``compact`` drops the spaces); returns the path."""
+    """Write ``data`` as one JSON document (``compact`` drops the spaces); returns the path.
+
+    Atomic: a temporary file beside it, flushed to disk, then ``os.replace``, so a crash (the
+    learner saves after every command) leaves the old file or the new one, never half of one.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     text = json.dumps(data, separators=(",", ":")) if compact else json.dumps(data)
-    path.write_text(text + "\n", "utf-8")
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}-", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text + "\n")
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
     return path
 
 

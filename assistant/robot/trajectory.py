@@ -250,9 +250,18 @@ def plan_line(
         math.ceil(length / LINE_STEP_M),
         math.ceil(abs(pitch_end - start_joints[3]) / ANGLE_STEP_DEG),
     )
-    # From the start outwards: the first point that fails is the true cause ("move down 20 cm"
-    # meets the table long before any joint limit), and the points before it are how far the
-    # arm could go.
+    # The target itself first: one the arm cannot take at all is refused for that (beyond its
+    # reach, behind its base); one inside the table is the table's doing, whatever joint the
+    # solver trips on down there. Otherwise the first point on the way that fails is the cause
+    # ("move back 25 cm" meets the robot's base, not a singular pose). Either way the points
+    # that pass are how far the arm could go.
+    end = _solve(start_joints, start.xyz, delta_xyz, 1.0, pitch_end)
+    end_z = start.xyz[2] + delta_xyz[2]
+    blame: tuple[str, str] | None = None
+    if end_z < 0.0:
+        blame = ("table_collision", f"the target is {-end_z * 1000:.0f} mm inside the table")
+    elif not end.ok:
+        blame = (end.reason or "invalid", f"{end.detail} (at the target)")
     waypoints: list[tuple[float, ...]] = [tuple(start_joints)]
     tcp: list[Vec3] = [start.xyz]
     for k in range(1, n + 1):
@@ -268,10 +277,11 @@ def plan_line(
             refusal = Refusal(sol.reason or "invalid", sol.detail)
             joints = sol.joints_deg
         if refusal is not None:
+            reason, detail = blame or (refusal.reason, f"{refusal.detail} ({where})")
             return Refusal(
-                refusal.reason,
-                f"{refusal.detail} ({where})",
-                cause=cause_of(refusal.reason, refusal.detail, joints),
+                reason,
+                detail,
+                cause=cause_of(reason, detail, end.joints_deg if blame else joints),
                 possible=round((k - 1) / n * length, 4),
             )
         waypoints.append(sol.joints_deg)  # type: ignore[arg-type]

@@ -85,13 +85,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--seed", type=int, default=0, help="simulation seed (default 0)")
     p.add_argument(
-        "--sessions-dir", type=Path, default=None, help="where logs go (recordings/sessions)"
+        "--sessions-dir",
+        type=Path,
+        default=None,
+        help="where logs go (default $XDG_DATA_HOME/grasp-assistant/sessions, i.e. "
+        "~/.local/share/grasp-assistant/sessions)",
     )
     p.add_argument(
         "--users-dir",
         type=Path,
         default=None,
-        help="where taught phrases and learned habits are kept (recordings/users)",
+        help="where taught phrases and learned habits are kept (default "
+        "$XDG_DATA_HOME/grasp-assistant/users; recordings/users, the old place, is still read)",
     )
     p.add_argument("--no-record", action="store_true", help="do not write a session log")
     p.set_defaults(func=_run)
@@ -168,6 +173,8 @@ def _run(args: argparse.Namespace) -> int:
             f"[bold]Grasp Assistant[/bold] — grasp the [bold]{args.object}[/bold]. "
             f"{how} a command ('move down a little'), 'help', or 'quit'.",
         )
+        for notice in assistant.notices:
+            console.print(notice.text, style="yellow")
         if assistant.writer is not None:
             console.print(f"Logging this session to {assistant.writer.path}", style="dim")
         if args.speech is not None and not args.typed:

@@ -6,6 +6,7 @@ from dataclasses import replace
 
 import pytest
 
+from assistant import paths
 from assistant.app import build_assistant
 from assistant.dialogue.types import Intent
 from assistant.robot.pybullet_arm import PyBulletArm
@@ -172,11 +173,9 @@ def test_a_refusal_names_the_true_cause_and_what_is_possible(arm, tmp_path, said
         assert assistant.handle_text("move down 15 cm").results[0].ok
     assistant.finish()
     command = load_session(tmp_path / "s.jsonl").commands[0]
-    assert command["ok"] is False and command["reason"] in {
-        "table_collision",
-        "self_collision",
-        "joint_limit",
-    }
+    assert command["ok"] is False
+    assert command["cause"] == {"move dow": "table", "move bac": "base"}.get(said[:8], "tilt")
+    assert command["possible"] > 0
 
 
 @pytest.mark.parametrize(
@@ -190,3 +189,77 @@ def test_a_wrong_amount_says_why_and_offers_only_fitting_commands(arm, tmp_path,
     text = " ".join(reply.lines)
     assert words in text and "more than I will move" not in text
     assert "'yes'" not in text
+
+
+# --- 6. learned data never locks a user out, nor is lost ------------------------------------------
+
+
+@pytest.mark.parametrize("damaged", ["patterns.json", "stages.json"])
+def test_a_damaged_personal_table_is_kept_aside_and_the_session_starts(arm, tmp_path, damaged):
+    from assistant.app import user_models_dir
+
+    own = user_models_dir("ana", tmp_path / "users")
+    own.mkdir(parents=True)
+    for name in ("patterns.json", "stages.json"):
+        (own / name).write_bytes((paths.MODELS_DIR / name).read_bytes())
+    (own / damaged).write_text('{"v": 1, "patterns": [[1, 2', "utf-8")  # cut short by a crash
+    assistant = _session(arm, tmp_path, "spoon", learner="offline", record=False)
+    (notice,) = assistant.notices
+    assert str(own / damaged) in notice.text and "shared tables" in notice.text
+    assert (own / f"{damaged}.damaged").read_text("utf-8").startswith('{"v": 1, "patterns"')
+    assert assistant.handle_text("move down").results[0].ok  # the session goes on
+
+
+def test_a_damaged_phrase_book_is_kept_aside(arm, tmp_path):
+    book = tmp_path / "users" / "ana" / "phrases.json"
+    book.parent.mkdir(parents=True)
+    book.write_text("{not json", "utf-8")
+    assistant = _session(arm, tmp_path, "spoon", record=False)
+    assert "taught phrases" in assistant.notices[0].text
+    assert (book.parent / "phrases.json.damaged").read_text("utf-8") == "{not json"
+    assert "Got it" in " ".join(assistant.handle_text("when I say scoot, I mean move left").lines)
+
+
+def test_what_the_learner_learns_is_saved_after_every_command(arm, tmp_path):
+    """No exit needed: a crash after a command loses nothing of it."""
+    from assistant.app import user_models_dir
+    from assistant.learning.patterns import PatternTable
+
+    assistant = _session(arm, tmp_path, "spoon", learner="offline", record=False)
+    saved = user_models_dir("ana", tmp_path / "users") / "patterns.json"
+    assert not saved.exists()
+    assistant.handle_text("tilt down")
+    after_one = saved.read_bytes()  # saved already, before any exit
+    PatternTable.load(saved)  # whole, readable JSON
+    assistant.handle_text("tilt down a little")
+    assert saved.read_bytes() != after_one  # the second command is in it too
+    assert not list(saved.parent.glob(".*.tmp"))  # atomic: no temporary file left behind
+
+
+def test_per_user_data_defaults_to_the_users_data_folder_and_reads_the_old_place(
+    arm, tmp_path, monkeypatch
+):
+    from assistant.app import learner_models_dir
+
+    monkeypatch.setenv("XDG_DATA_HOME", str(tmp_path / "xdg"))
+    legacy = tmp_path / "recordings" / "users"
+    monkeypatch.setattr(paths, "USERS_DIR", legacy)
+    (legacy / "ana").mkdir(parents=True)
+    (legacy / "ana" / "phrases.json").write_text(
+        '{"v": 1, "user": "ana", "phrases": {"scoot": "move left"}}', "utf-8"
+    )
+    for name in ("patterns.json", "stages.json"):
+        (legacy / "ana" / name).write_bytes((paths.MODELS_DIR / name).read_bytes())
+    assert learner_models_dir("ana") == legacy / "ana"
+    assistant = build_assistant(object_name="spoon", user="ana", robot=arm, learner="offline")
+    assert [c.primitive for c in assistant.parser.parse("scoot").commands] == ["L"]
+    assistant.handle_text("when I say zoom, I mean move forward")
+    assistant.handle_text("move down")
+    assistant.handle_text("move down")
+    assistant.finish()
+    home = tmp_path / "xdg" / "grasp-assistant"
+    phrases = (home / "users" / "ana" / "phrases.json").read_text("utf-8")
+    assert "scoot" in phrases and "zoom" in phrases  # the old book moved, with the new phrase
+    assert (home / "users" / "ana" / "patterns.json").exists()
+    assert list((home / "sessions" / "ana").glob("*.jsonl"))
+    assert learner_models_dir("ana") == home / "users" / "ana"
