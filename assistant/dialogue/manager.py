@@ -186,7 +186,7 @@ def _on_completed(
             primitive = None if event.command is None else event.command.primitive
             stack = (*state.undo_stack, UndoStep(inverse, primitive))[-config.max_undo :]
             state = replace(state, undo_stack=stack)
-    effects.append(_say_result(event))
+    effects.append(_say_result(config, event))
 
     holding = result.after.holding
     if holding is not None and holding == config.object_name:
@@ -224,14 +224,11 @@ def _command_fields(state: DialogueState, event: ActionCompleted) -> dict[str, o
     command = event.command
     assert command is not None
     result = event.result
-    refused = (
-        {}
-        if result.ok or not result.extra
-        else {
-            "cause": result.extra.get("cause"),
-            "possible": result.extra.get("possible"),
-        }
-    )
+    found: dict[str, object] = {}  # what the arm found out: a refusal's cause, a grasp check
+    if not result.ok and "cause" in result.extra:
+        found = {"cause": result.extra["cause"], "possible": result.extra.get("possible")}
+    if "grasp" in result.extra:
+        found = {"grasp": result.extra["grasp"]}
     return {
         "index": state.commands_executed,
         "primitive": command.primitive,
@@ -243,7 +240,7 @@ def _command_fields(state: DialogueState, event: ActionCompleted) -> dict[str, o
         "ok": result.ok,
         "reason": result.reason,
         "detail": result.detail,
-        **refused,
+        **found,
         "duration_s": round(result.duration_s, 4),
         "pose_before": result.before.to_dict(),
         "pose_after": result.after.to_dict(),
@@ -253,7 +250,7 @@ def _command_fields(state: DialogueState, event: ActionCompleted) -> dict[str, o
     }
 
 
-def _say_result(event: ActionCompleted) -> Say:
+def _say_result(config: DialogueConfig, event: ActionCompleted) -> Say:
     result = event.result
     params = {
         "action": event.action.kind,
@@ -263,6 +260,8 @@ def _say_result(event: ActionCompleted) -> Say:
         "autonomous": event.autonomous,
         "cause": result.extra.get("cause"),
         "possible": result.extra.get("possible"),
+        "grasp": result.extra.get("grasp"),
+        "object": config.object_name,
     }
     if result.ok:
         return Say("moved", params)

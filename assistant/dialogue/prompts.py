@@ -127,6 +127,45 @@ def room(primitive: str | None, cause: str | None, possible: float | None) -> st
     return f"I can go {way} at most {possible * 100:.1f} cm{tail}."
 
 
+WAY_WORDS: dict[str, str] = {
+    "L": "to the left",
+    "R": "to the right",
+    "F": "further forward",
+    "B": "further back",
+}
+"""Where a missed object lies from the fingers, in the user's axes."""
+
+
+def grasp_news(grasp: dict[str, Any], name: str) -> str:
+    """After a close: whether the object is held, and when not, why and what to try.
+
+    >>> grasp_news({"held": False, "miss": "above", "by": 0.012}, "spoon").split(". ")[0]
+    "I'm not holding the spoon: the fingers closed 1.2 cm above it"
+    """
+    if grasp.get("held"):
+        return f"The fingers have the {name}: say 'move up' to lift it."
+    miss, by = grasp.get("miss"), grasp.get("by")
+    head = f"I'm not holding the {name}: "
+    if miss == "above" and by is not None:
+        return (
+            f"{head}the fingers closed {float(by) * 100:.1f} cm above it. "
+            "Open the gripper, move down a little, and close again."
+        )
+    if miss == "along" and by is not None:
+        roll = PRIMITIVE_NAMES.get(str(grasp.get("toward")), "rotate")
+        return (
+            f"{head}the jaws closed along its length, not across it ({float(by):.0f}° off). "
+            f"Open the gripper and '{roll}' until the fingers cross it."
+        )
+    if miss == "beside" and by is not None:
+        way = WAY_WORDS.get(str(grasp.get("toward")), "away")
+        return (
+            f"{head}the fingers closed beside it; it is {float(by) * 100:.1f} cm {way}. "
+            "Open the gripper, line up over it, and close again."
+        )
+    return f"{head}it slipped out of the fingers. Open the gripper and try again."
+
+
 NOISY_SNR_DB = 15.0
 """Below this speech-over-background figure (``Utterance.snr_db``) a speech rejection says the
 room is the likely cause. Measured on the fixtures' utterances (docs/speech.md, "Noise hint"):
@@ -210,7 +249,11 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
                 "'move down' and 'close the gripper'."
             )
         if p.get("primitive"):
-            return f"Done: {PRIMITIVE_NAMES.get(p['primitive'], p['primitive'])}."
+            done = f"Done: {PRIMITIVE_NAMES.get(p['primitive'], p['primitive'])}."
+            grasp = p.get("grasp")
+            if isinstance(grasp, dict):
+                return f"{done} {grasp_news(grasp, str(p.get('object') or 'object'))}"
+            return done
         return "Done."
     if key == "prediction":
         name = PRIMITIVE_NAMES.get(str(p.get("command")), str(p.get("command")))

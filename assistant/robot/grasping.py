@@ -219,6 +219,11 @@ class ArmBodies:
             acc[2] += n[2] * f
         return max((math.sqrt(x * x + y * y + z * z) for x, y, z in net.values()), default=0.0)
 
+    def object_bounds(self, name: str) -> tuple[Vec3, Vec3]:
+        """An object's axis-aligned bounding box now: (lowest corner, highest corner), metres."""
+        low, high = self.p.getAABB(self._body(name))
+        return (tuple(low), tuple(high))  # type: ignore[return-value]
+
     def _body(self, name: str) -> int:
         try:
             return self.objects[name]
@@ -253,3 +258,61 @@ def jaw_yaw_deg(joints_deg: tuple[float, ...]) -> float:
     jaw = kin.forward(joints_deg).jaw
     yaw = math.degrees(math.atan2(jaw[1], jaw[0]))
     return (yaw + 90.0) % 180.0 - 90.0
+
+
+ALONG_AXIS_DEG = 45.0
+"""Jaws within this of an object's long axis close along it, not across it."""
+ABOVE_M = 0.003
+"""Fingertips this far above an object's top closed over it, not on it."""
+BESIDE_M = 0.008
+"""A tool centre this far outside an object's outline seen from above closed beside it."""
+
+
+def grasp_check(
+    *,
+    gripping: bool,
+    tips_z: float,
+    bounds: tuple[Vec3, Vec3],
+    tool_xyz: Vec3,
+    yaw_error_deg: float,
+) -> dict[str, object]:
+    """After a close: is the object between the pads, and if not, the likeliest reason.
+
+    Args:
+        gripping: both finger pads touch the object.
+        tips_z: the lowest fingertip corner, metres.
+        bounds: the object's bounding box now (lowest corner, highest corner).
+        tool_xyz: the tool centre point.
+        yaw_error_deg: how far to roll so the jaw crosses the object's long axis
+            (``PyBulletArm.grasp_yaw_error_deg``; positive = rotate left).
+
+    Returns ``{"held": bool, "miss": code | None, "by": number | None, "toward": primitive |
+    None}``: ``miss`` is ``beside`` (the tool centre was ``by`` metres off the object seen from
+    above; ``toward`` the way to it in the user's words), ``along`` (the jaws were ``by``
+    degrees off crossing its long axis; ``toward`` the roll that fixes it), ``above`` (the
+    fingertips closed ``by`` metres over its top) or ``slipped`` (it was there and got away).
+
+    >>> box = ((0.24, 0.16, 0.0), (0.26, 0.18, 0.008))
+    >>> grasp_check(gripping=False, tips_z=0.03, bounds=box, tool_xyz=(0.25, 0.17, 0.03),
+    ...             yaw_error_deg=0.0)["miss"]
+    'above'
+    >>> grasp_check(gripping=False, tips_z=0.005, bounds=box, tool_xyz=(0.25, 0.0, 0.005),
+    ...             yaw_error_deg=0.0)["toward"]
+    'L'
+    """
+    if gripping:
+        return {"held": True, "miss": None, "by": None, "toward": None}
+    (x0, y0, _), (x1, y1, top_z) = bounds
+    x, y = tool_xyz[0], tool_xyz[1]
+    ox = (x0 - x) if x < x0 else (x1 - x) if x > x1 else 0.0  # from the tool to the object
+    oy = (y0 - y) if y < y0 else (y1 - y) if y > y1 else 0.0
+    off = math.hypot(ox, oy)
+    if off > BESIDE_M:
+        toward = ("F" if ox > 0 else "B") if abs(ox) >= abs(oy) else ("L" if oy > 0 else "R")
+        return {"held": False, "miss": "beside", "by": round(off, 4), "toward": toward}
+    if abs(yaw_error_deg) > ALONG_AXIS_DEG:
+        roll = "RL" if yaw_error_deg > 0 else "RR"
+        return {"held": False, "miss": "along", "by": round(abs(yaw_error_deg), 1), "toward": roll}
+    if tips_z - top_z > ABOVE_M:
+        return {"held": False, "miss": "above", "by": round(tips_z - top_z, 4), "toward": "D"}
+    return {"held": False, "miss": "slipped", "by": None, "toward": None}

@@ -24,7 +24,13 @@ from assistant.errors import SimulationError
 from assistant.robot import kinematics as kin
 from assistant.robot import trajectory as traj
 from assistant.robot.bullet import connect
-from assistant.robot.grasping import ArmBodies, GripperConfig, grasp_status_of, jaw_yaw_deg
+from assistant.robot.grasping import (
+    ArmBodies,
+    GripperConfig,
+    grasp_check,
+    grasp_status_of,
+    jaw_yaw_deg,
+)
 from assistant.robot.scene import Scene, load_scene
 from assistant.robot.types import ActionResult, GraspStatus, RobotAction, RobotState, Vec3
 
@@ -266,6 +272,8 @@ class PyBulletArm:
             else:
                 outcome = ("invalid", f"unknown action kind {action.kind!r}")
             after = self._read_state()
+            if action.kind == "close" and outcome[0] is None:
+                self._extra = {"grasp": self._grasp_check(after)}
             self._snapshot = after
             reason, detail = outcome
             result = ActionResult(
@@ -426,6 +434,19 @@ class PyBulletArm:
             if k > cfg.min_steps and still >= cfg.still_steps:
                 break
         return (None, "")
+
+    def _grasp_check(self, after: RobotState) -> dict[str, object]:
+        """Whether the closed fingers hold the target, and if not why (``grasp_check``)."""
+        tips, _ = traj.gripper_points(after.joints_deg, after.opening_m)
+        yaw = self._bodies.object_pose(self._target)[1]
+        yaw_error = (yaw + 90.0 - jaw_yaw_deg(after.joints_deg) + 90.0) % 180.0 - 90.0
+        return grasp_check(
+            gripping=after.gripping == self._target,
+            tips_z=min(p[2] for p in tips),
+            bounds=self._bodies.object_bounds(self._target),
+            tool_xyz=after.tool_xyz,
+            yaw_error_deg=yaw_error,
+        )
 
     # -- internals ---------------------------------------------------------------------------
 

@@ -263,3 +263,44 @@ def test_per_user_data_defaults_to_the_users_data_folder_and_reads_the_old_place
     assert (home / "users" / "ana" / "patterns.json").exists()
     assert list((home / "sessions" / "ana").glob("*.jsonl"))
     assert learner_models_dir("ana") == home / "users" / "ana"
+
+
+# --- 5. a missed grasp says why -------------------------------------------------------------------
+
+TILTED = ["tilt down", "tilt down a little", "tilt down a little"]
+
+
+def test_a_close_beside_the_object_says_it_missed_and_where_the_object_is(arm, tmp_path):
+    assistant = _session(arm, tmp_path, "spoon")
+    for line in [*TILTED, "move down a lot", "move down a lot"]:
+        assert assistant.handle_text(line).results[0].ok
+    reply = assistant.handle_text("close the gripper")
+    text = " ".join(reply.lines)
+    assert "not holding the spoon" in text and "beside it" in text and "to the left" in text
+    assistant.finish()
+    close = load_session(tmp_path / "s.jsonl").commands[-1]
+    assert close["grasp"]["held"] is False and close["grasp"]["miss"] == "beside"
+
+
+def test_jaws_along_the_object_say_which_way_to_rotate():
+    """The reason itself (the arm rarely lets jaws close along a spoon: they press on it first)."""
+    from assistant.dialogue.prompts import grasp_news
+    from assistant.robot.grasping import grasp_check
+
+    box = ((0.24, 0.16, 0.0), (0.26, 0.18, 0.008))
+    check = grasp_check(
+        gripping=False, tips_z=0.004, bounds=box, tool_xyz=(0.25, 0.17, 0.004), yaw_error_deg=-60
+    )
+    assert check == {"held": False, "miss": "along", "by": 60.0, "toward": "RR"}
+    assert "along its length" in grasp_news(check, "spoon") and "'rotate right'" in grasp_news(
+        check, "spoon"
+    )
+
+
+def test_a_close_on_the_object_says_it_is_held(arm, tmp_path):
+    assistant = _session(arm, tmp_path, "spoon", record=False)
+    lines = [*TILTED, "rotate left more", "move left a lot", "move forward a lot"]
+    for line in [*lines, "move down a lot", "move down a lot", "move down"]:
+        assert assistant.handle_text(line).results[0].ok
+    text = " ".join(assistant.handle_text("close the gripper").lines)
+    assert "The fingers have the spoon" in text
