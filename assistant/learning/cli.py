@@ -43,9 +43,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     fit.add_argument(
         "--sessions",
         type=Path,
+        action="append",
         default=None,
         metavar="DIR",
-        help="session logs (default: the seed corpus, recordings/corpus/)",
+        help="session logs, searched recursively; repeat to fit several folders together (e.g. "
+        "the seed corpus and ~/.local/share/grasp-assistant/sessions/you); default: the seed "
+        "corpus, recordings/corpus/. A person's sessions are labelled with the stages the live "
+        "engine recognised, or (learner off) with stages inferred by models/stages.json",
     )
     fit.add_argument(
         "--out",
@@ -103,19 +107,21 @@ def _evaluate(args: argparse.Namespace) -> int:
     return 0
 
 
-def load_labelled_sessions(folder: Path | None):
-    """Sessions from ``folder`` (default the seed corpus); a clear error when there are none."""
+def load_labelled_sessions(folder: Path | list[Path] | None):
+    """Sessions from ``folder`` or folders (default the seed corpus); a clear error when there
+    are none."""
     from assistant.paths import CORPUS_DIR
     from assistant.sessions.store import load_session_folder
 
+    folders = [CORPUS_DIR] if folder is None else folder if isinstance(folder, list) else [folder]
     try:
-        return load_session_folder(CORPUS_DIR if folder is None else folder)
+        return [s for f in folders for s in load_session_folder(f)]
     except SessionFormatError as e:
         raise ConfigError(str(e), key="--sessions") from e
 
 
 def _fit(args: argparse.Namespace) -> int:
-    from assistant.learning.data import has_labels, labelled_of, sequences_of
+    from assistant.learning.data import has_labels, infer_stages, labelled_of, sequences_of
     from assistant.learning.intent import PATTERNS_FILE, STAGES_FILE
     from assistant.learning.patterns import PatternTable
     from assistant.learning.stages import StageClassifier
@@ -125,8 +131,23 @@ def _fit(args: argparse.Namespace) -> int:
     out = MODELS_DIR if args.out is None else args.out
     table = PatternTable().fit(sequences_of(sessions))
     labelled = labelled_of(sessions)
+    missing = sum(s is None for _, stages in labelled for s in stages)
+    inferred = 0
+    if missing:
+        # Sessions run with the learner off carry no stage: label them as the live engine would.
+        shared_path = MODELS_DIR / STAGES_FILE
+        try:
+            shared = StageClassifier.load(shared_path)
+        except ModelMissing:
+            shared = None
+        if shared is not None:
+            labelled = infer_stages(labelled, shared, shared.train_window)
+            inferred = missing - sum(s is None for _, stages in labelled for s in stages)
     if not has_labels(labelled):
-        raise ModelMissing("the sessions carry no stage labels; cannot fit the stage classifier")
+        raise ModelMissing(
+            "the sessions carry no stage labels and there is no fitted models/stages.json to "
+            "infer them; fit the seed corpus first ('grasp-assistant learn fit')"
+        )
     try:
         stages = StageClassifier(train_window=args.train_window).fit(labelled)
     except ValueError as e:
@@ -139,6 +160,7 @@ def _fit(args: argparse.Namespace) -> int:
         "patterns": table.n_patterns_,
         "patterns_by_length": table.length_histogram(),
         "stages": stages.classes_,
+        "inferred_labels": inferred,
         "patterns_file": str(patterns_path),
         "stages_file": str(stages_path),
     }
@@ -149,6 +171,8 @@ def _fit(args: argparse.Namespace) -> int:
             f"{summary['sessions']} sessions, {summary['commands']} commands -> "
             f"{summary['patterns']} recurring patterns (length 2..12)"
         )
+        if inferred:
+            print(f"{inferred} commands had no stage label; inferred them with {MODELS_DIR}")
         print(f"wrote {patterns_path}")
         print(
             f"wrote {stages_path} (stages {', '.join(stages.classes_)}, "

@@ -3,6 +3,12 @@
 Every ``command`` event counts, the refused ones (``ok: false``) included: the paper counts what
 the users *said* (its 1052 commands), and a refused command is still the user's habit. Meta
 commands (stop, undo, yes/no) are not primitives and are not part of the sequences.
+
+Stage labels: a simulated session logs the stage each command was given in (``command.stage``).
+A person's session has none; it logs instead the stage the live engine recognised after each
+command (the ``intent`` event of the same ``index``), which is used in its place. A session with
+neither (run with ``--learner off``) can have its stages inferred by a fitted classifier
+(``infer_stages``), the same windows the live engine would have classified.
 """
 
 from __future__ import annotations
@@ -24,9 +30,50 @@ def session_commands(session: SessionLike) -> list[str]:
 
 
 def session_labelled(session: SessionLike) -> tuple[list[str], list[str | None]]:
-    """The commands and the stage label of each (None where the log has none)."""
+    """The commands and the stage label of each: the logged one, else the stage the live engine
+    recognised after it, else None."""
     commands = session.commands
-    return [str(c["primitive"]) for c in commands], [c.get("stage") for c in commands]
+    engine = engine_stages(session)
+    return [str(c["primitive"]) for c in commands], [
+        c.get("stage") or engine.get(c.get("index")) for c in commands
+    ]
+
+
+def engine_stages(session: SessionLike) -> dict[int, str]:
+    """Command index → the stage the live engine recognised after it (``intent`` events)."""
+    of_type = getattr(session, "of_type", None)
+    if of_type is None:
+        return {}
+    return {
+        e["index"]: str(e["stage"])
+        for e in of_type("intent")
+        if isinstance(e.get("index"), int) and e.get("stage")
+    }
+
+
+class StageLabeller(Protocol):
+    def classify(self, window: Sequence[str]) -> tuple[str, float]: ...
+
+
+def infer_stages(
+    labelled: Sequence[tuple[list[str], list[str | None]]], classifier: StageLabeller, window: int
+) -> list[tuple[list[str], list[str | None]]]:
+    """Fill each missing label with the stage ``classifier`` gives the ``window`` commands ending
+    at that command (None for the first ``window - 1``, as the live engine)."""
+    out: list[tuple[list[str], list[str | None]]] = []
+    for commands, stages in labelled:
+        filled = [
+            stage
+            if stage is not None
+            else (
+                classifier.classify(commands[i + 1 - window : i + 1])[0]
+                if i + 1 >= window
+                else None
+            )
+            for i, stage in enumerate(stages)
+        ]
+        out.append((commands, filled))
+    return out
 
 
 def sequences_of(sessions: Iterable[SessionLike]) -> list[list[str]]:

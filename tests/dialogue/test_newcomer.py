@@ -304,3 +304,40 @@ def test_a_close_on_the_object_says_it_is_held(arm, tmp_path):
         assert assistant.handle_text(line).results[0].ok
     text = " ".join(assistant.handle_text("close the gripper").lines)
     assert "The fingers have the spoon" in text
+
+
+# --- 7. learn fit --sessions on a person's sessions ----------------------------------------------
+
+SPOON = [*TILTED, "rotate left more", "move left a lot", "move forward a lot", "move down a lot"]
+
+
+@pytest.mark.parametrize("learner", ["offline", "off"])
+def test_learn_fit_takes_a_persons_sessions(arm, tmp_path, capsys, learner):
+    """Labelled by the live engine's stages (offline), or inferred (learner off)."""
+    import json
+
+    from assistant.cli import main
+    from assistant.learning.intent import IntentEngine
+
+    folder = tmp_path / "sessions"
+    for n in range(2):
+        assistant = _session(
+            arm, tmp_path, "spoon", learner=learner, session_path=folder / f"s{n}.jsonl"
+        )
+        for line in SPOON:
+            assistant.handle_text(line)
+        assistant.finish()
+    if learner == "offline":
+        intents = [e for e in load_session(folder / "s0.jsonl").events if e["type"] == "intent"]
+        assert len(intents) >= len(SPOON) and intents[-1]["stage"] in {"R", "T", "G", "M"}
+    out = tmp_path / "models"
+    code = main(["learn", "fit", "--sessions", str(folder), "--out", str(out), "--json"])
+    assert code == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["sessions"] == 2 and summary["commands"] == 2 * len(SPOON)
+    assert (summary["inferred_labels"] > 0) == (learner == "off")
+    engine = IntentEngine.load(out, mode="offline")
+    # What this person did twice is now a pattern the learner predicts from.
+    for primitive in ["TD", "TD", "TD", "RL"]:
+        intent = engine.observe(primitive)
+    assert intent.next_command == "L"
