@@ -85,7 +85,10 @@ def _on_heard(config: DialogueConfig, state: DialogueState, event: UtteranceHear
 
 
 def _say_rejected(parse: ParseResult) -> Say:
-    return Say("rejected", {"suggestions": list(parse.suggestions), "reason": parse.reason})
+    params = {"suggestions": list(parse.suggestions), "reason": parse.reason}
+    if parse.subject is not None:
+        params["subject"] = parse.subject
+    return Say("rejected", params)
 
 
 def _execute(

@@ -226,6 +226,12 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
     "I didn't understand that. Did you mean: 'move left'?"
     """
     p = params or {}
+    if key == "rejected" and p.get("reason") == "unknown_object":
+        return (
+            f"There is no {p.get('subject') or 'such thing'} here: I can grasp the objects on the "
+            "table (comb, spoon, tweezers, key, clip). To close the gripper, say 'close the "
+            "gripper'."
+        )
     if key == "rejected":
         text = REJECTIONS.get(str(p.get("reason")), REJECTIONS["no_match"])
         suggestions = [s for s in p.get("suggestions") or [] if s]

@@ -98,6 +98,7 @@ REJECTION_REASONS: dict[str, str] = {
     "unit_mismatch": "a distance on a rotation or an angle on a translation",
     "out_of_range": "an explicit amount beyond the cap",
     "zero_amount": "an explicit amount of zero (no move at all)",
+    "unknown_object": "a grasp of a thing that is not one of the objects (``subject``)",
     "too_many": f"more than {MAX_COMMANDS} commands at once",
     "teach_meaning_unknown": "a taught phrase whose meaning is not a command",
     "bad_teach": "a teaching sentence the grammar's patterns do not fit",
@@ -207,6 +208,11 @@ class CommandParser:
             fuzzy = self._fuzzy_taught(shown, said)
             if fuzzy is not None:
                 return fuzzy
+        named = _unknown_object(items, tokens)
+        if named is not None:
+            # "grab the fork": a grasp of something that is not on the table is not a close.
+            rejected = self._reject(shown, said, "unknown_object", ("close the gripper",))
+            return replace(rejected, subject=named, suggestions=("close the gripper",))
         content = [i for i in items if i.kind not in {"filler", "unknown"}]
         try:
             outcome, clauses = self._interpret(content)
@@ -397,6 +403,24 @@ def _pattern_re(pattern: str) -> re.Pattern[str]:
     body = re.escape(" ".join(words(marked)))
     body = body.replace("qqphraseqq", r"(?P<phrase>.+?)").replace("qqmeaningqq", r"(?P<meaning>.+)")
     return re.compile(f"^{body}$")
+
+
+def _unknown_object(items: list[Item], tokens: Sequence[str]) -> str | None:
+    """The word a grasp names when it is no object the grammar knows ("grab the fork"), else
+    None: a close word, "the", then a word that is unknown or was only bent into a shorter
+    filler ("fork" into "for"; a misspelt object keeps its length: "spon" is the spoon)."""
+    for grip, article, thing in zip(items, items[1:], items[2:], strict=False):
+        if not (grip.kind == "grip" and grip.value == "C" and article.words == ("the",)):
+            continue
+        said = " ".join(tokens[thing.start : thing.end])
+        bent = (
+            thing.kind == "filler"
+            and thing.similarity < 1.0
+            and len(said) > len(" ".join(thing.words))
+        )
+        if thing.kind == "unknown" or bent:
+            return said
+    return None
 
 
 def _expand_taught(items: list[Item]) -> list[Item]:

@@ -134,12 +134,15 @@ class ParseResult:
     """For a rejection, the three closest canonical commands, best first."""
     reason: str | None = None
     """For a rejection, why: ``empty``, ``too_long``, ``no_match``, ``low_confidence``..."""
+    subject: str | None = None
+    """For ``unknown_object``, the thing named ("fork")."""
 
     @property
     def accepted(self) -> bool:
         return self.kind != "rejected"
 
     def to_dict(self) -> dict[str, Any]:
+        extra = {} if self.subject is None else {"subject": self.subject}
         return {
             "text": self.text,
             "kind": self.kind,
@@ -149,6 +152,7 @@ class ParseResult:
             "confidence": round(self.confidence, 4),
             "suggestions": list(self.suggestions),
             "reason": self.reason,
+            **extra,
         }
 
     @classmethod
@@ -164,4 +168,5 @@ class ParseResult:
             confidence=float(data.get("confidence", 0.0)),
             suggestions=tuple(data.get("suggestions", [])),
             reason=data.get("reason"),
+            subject=data.get("subject"),
         )

@@ -341,3 +341,24 @@ def test_learn_fit_takes_a_persons_sessions(arm, tmp_path, capsys, learner):
     for primitive in ["TD", "TD", "TD", "RL"]:
         intent = engine.observe(primitive)
     assert intent.next_command == "L"
+
+
+# --- 8. the smaller things ------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("said", "words"),
+    [
+        ("grab the fork", "There is no fork here"),
+        ("line up", "'rotate left', 'rotate right'"),
+    ],
+)
+def test_words_that_are_not_the_command_they_resemble_move_nothing(arm, tmp_path, said, words):
+    assistant = _session(arm, tmp_path, "spoon", record=False)
+    before = arm.state()
+    reply = assistant.handle_text(said)
+    assert reply.parse.kind == "rejected" and reply.results == ()
+    assert words in " ".join(reply.lines)
+    assert arm.state().opening_m == pytest.approx(before.opening_m, abs=1e-4)
+    assert arm.state().tool_xyz == pytest.approx(before.tool_xyz, abs=1e-4)
+    assert assistant.handle_text("grab the spoon").parse.commands[0].primitive == "C"
