@@ -20,7 +20,8 @@ Event types (DESIGN.md, "Sessions"):
   from here when a command has none.
 - ``meta``: ``name`` and ``argument`` (stop, undo, teach...).
 - ``grasp``: ``success``, ``object``, ``both_fingers``, ``lifted_m``.
-- ``session_end``: ``reason`` (grasped | quit | gave_up | error), ``commands``, ``grasped``.
+- ``session_end``: ``reason`` (grasped | quit | interrupted, by Ctrl-C twice | gave_up | error),
+  ``commands``, ``grasped``.
 
 Every event also has ``t``: seconds since the session started, from the injected clock (the
 simulation clock for simulated sessions, so a corpus regenerates byte for byte).

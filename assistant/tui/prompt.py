@@ -12,6 +12,7 @@ from __future__ import annotations
 import queue
 import sys
 import threading
+import time
 from collections import deque
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any, Generic, TextIO, TypeVar
@@ -38,6 +39,9 @@ T = TypeVar("T")
 
 _POLL_S = 0.02
 """How often the main thread looks for a finished move or a new line, seconds."""
+QUIT_WINDOW_S = 2.0
+"""A second Ctrl-C this soon after the first quits the session (exit 130); the first halts the
+arm only."""
 
 
 class _ReaderFailed:
@@ -57,6 +61,7 @@ class Conversation(Generic[T]):
         is_stop: tells whether an input means "stop", to halt a running move without waiting.
         console: where to print (a rich Console; plain text when not a terminal).
         interactive: show a "> " prompt between inputs.
+        clock: seconds, for telling a second Ctrl-C within ``QUIT_WINDOW_S`` from a first.
     """
 
     def __init__(
@@ -68,8 +73,11 @@ class Conversation(Generic[T]):
         is_stop: Callable[[T], bool],
         console: Console | None = None,
         interactive: bool = False,
+        clock: Callable[[], float] = time.monotonic,
     ):
         self.assistant = assistant
+        self._clock = clock
+        self._at_end = False
         self.console = console or Console(highlight=False)
         self._source = inputs
         self._handle_one = handle
@@ -98,56 +106,79 @@ class Conversation(Generic[T]):
             self.console.print("[bold]>[/bold] ", end="")
 
     def run(self) -> int:
-        """Loop until the object is grasped, the user quits, or the input ends. Returns 0."""
+        """Loop until the object is grasped, the user quits, or the input ends.
+
+        Returns 0; or 130 when the user pressed Ctrl-C twice within ``QUIT_WINDOW_S`` (the
+        first only halts the arm, as "stop" does, and the session goes on).
+        """
         reader = threading.Thread(target=self._read, args=(self._source,), daemon=True)
         self.show_status()
         self._prompt()
         reader.start()
         waiting: deque[T] = deque()
-        at_end = False
-        try:
-            while not self.assistant.done:
-                if self._worker is not None and not self._worker.is_alive():
-                    self._collect()
-                if self._worker is None and waiting:
-                    self._start(waiting.popleft())
-                    continue
-                if self._worker is None and at_end:
-                    break
-                try:
-                    line = self._lines.get(timeout=_POLL_S)
-                except queue.Empty:
-                    continue
-                if line is None:
-                    at_end = True
-                    continue
-                if isinstance(line, _ReaderFailed):
-                    raise line.error
+        last_interrupt: float | None = None
+        while True:
+            try:
+                self._loop(waiting)
+                break
+            except KeyboardInterrupt:
+                self.assistant.stop_now()
+                waiting.clear()
+                now = self._clock()
+                if last_interrupt is not None and now - last_interrupt <= QUIT_WINDOW_S:
+                    if self._worker is not None:
+                        self._worker.join()
+                    self.console.print(
+                        "Interrupted: the arm is stopped. Goodbye.", style="bold red"
+                    )
+                    self.assistant.finish("interrupted")
+                    return 130
+                last_interrupt = now
+                self.console.print(
+                    "Stopped: the arm holds where it is. Press Ctrl-C again within "
+                    f"{QUIT_WINDOW_S:.0f} s to quit.",
+                    style="bold red",
+                )
+            except BaseException:
+                # Whatever failed, the arm must not be left moving.
+                self.assistant.stop_now()
                 if self._worker is not None:
-                    if self._is_stop(line):
-                        self.assistant.stop_now()
-                        waiting.clear()
-                    else:
-                        waiting.append(line)
-                    continue
-                self._start(line)
-            if self._worker is not None:
-                self._worker.join()
-                self._collect()
-        except KeyboardInterrupt:
-            self.assistant.stop_now()
-            if self._worker is not None:
-                self._worker.join()
-            self.console.print("Interrupted: the arm is stopped.", style="bold red")
-        except BaseException:
-            # Whatever failed, the arm must not be left moving.
-            self.assistant.stop_now()
-            if self._worker is not None:
-                self._worker.join()
-            raise
+                    self._worker.join()
+                raise
         if not self.assistant.done:
             self.assistant.finish("quit")
         return 0
+
+    def _loop(self, waiting: deque[T]) -> None:
+        """Take inputs and handle them one at a time until the session or the input ends."""
+        while not self.assistant.done:
+            if self._worker is not None and not self._worker.is_alive():
+                self._collect()
+            if self._worker is None and waiting:
+                self._start(waiting.popleft())
+                continue
+            if self._worker is None and self._at_end:
+                return
+            try:
+                line = self._lines.get(timeout=_POLL_S)
+            except queue.Empty:
+                continue
+            if line is None:
+                self._at_end = True
+                continue
+            if isinstance(line, _ReaderFailed):
+                raise line.error
+            if self._worker is not None:
+                if self._is_stop(line):
+                    self.assistant.stop_now()
+                    waiting.clear()
+                else:
+                    waiting.append(line)
+                continue
+            self._start(line)
+        if self._worker is not None:
+            self._worker.join()
+            self._collect()
 
     def _read(self, source: Iterable[T]) -> None:
         try:

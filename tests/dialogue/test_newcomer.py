@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import io
+import threading
+import time
 from dataclasses import replace
 
 import pytest
@@ -362,3 +365,60 @@ def test_words_that_are_not_the_command_they_resemble_move_nothing(arm, tmp_path
     assert arm.state().opening_m == pytest.approx(before.opening_m, abs=1e-4)
     assert arm.state().tool_xyz == pytest.approx(before.tool_xyz, abs=1e-4)
     assert assistant.handle_text("grab the spoon").parse.commands[0].primitive == "C"
+
+
+def test_after_no_the_offer_waits_for_a_new_stage_or_a_few_commands(arm, tmp_path):
+    assistant = _session(arm, tmp_path, "spoon", confirm_autonomous=True)
+    assistant.intent = ScriptedIntent([_approach(None) for _ in range(8)])
+
+    def offered(text: str) -> bool:
+        return any(m.key == "offer_autonomous" for m in assistant.handle_text(text).messages)
+
+    assert offered("move left a little")
+    assert "stay here" in " ".join(assistant.handle_text("no").lines)
+    assert not offered("move left a little")  # the very next command: not asked again
+    assert not offered("move left a little")
+    assert offered("move left a little")  # three commands on, still approaching: ask again
+    assistant.finish()
+    moves = [e for e in load_session(tmp_path / "s.jsonl").events if e["type"] == "autonomous_move"]
+    assert [m["accepted"] for m in moves] == [False]
+
+
+def _interrupt_after(*delays_s: float) -> None:
+    """Press Ctrl-C (a KeyboardInterrupt in the main thread) after each delay, from a timer."""
+    import _thread
+
+    def press() -> None:
+        for delay in delays_s:
+            time.sleep(delay)
+            _thread.interrupt_main()
+
+    threading.Thread(target=press, daemon=True).start()
+
+
+def _held_open_input(lines: list[str], hold: threading.Event):
+    yield from lines
+    hold.wait(5.0)  # the user is thinking: no more input for now
+
+
+@pytest.mark.parametrize(("presses", "code"), [((0.3, 0.3), 130), ((0.3,), 0)])
+def test_ctrl_c_halts_first_and_quits_only_when_pressed_twice(arm, tmp_path, presses, code):
+    from rich.console import Console
+
+    from assistant.tui.prompt import typed_prompt
+
+    assistant = _session(arm, tmp_path, "spoon")
+    hold = threading.Event()
+    console = Console(file=io.StringIO(), highlight=False)
+    conversation = typed_prompt(
+        assistant, lines=_held_open_input(["move left a little"], hold), console=console
+    )
+    _interrupt_after(*presses)
+    if len(presses) == 1:
+        threading.Timer(1.2, hold.set).start()  # then the input ends: the session ends normally
+    assert conversation.run() == code
+    printed = console.file.getvalue()
+    assert "Press Ctrl-C again within 2 s to quit" in printed
+    end = load_session(tmp_path / "s.jsonl").events[-1]
+    assert end["type"] == "session_end"
+    assert end["reason"] == ("interrupted" if code == 130 else "quit")
