@@ -330,6 +330,7 @@ def _as_intent(raw: Any) -> Intent:
         next_command=getattr(raw, "next_command", None),
         next_probability=float(getattr(raw, "next_probability", 0.0) or 0.0),
         next_seen=int(getattr(raw, "next_seen", 0) or 0),
+        next_total=int(getattr(raw, "next_total", 0) or 0),
         stage=getattr(raw, "stage", None),
         stage_probability=float(getattr(raw, "stage_probability", 0.0) or 0.0),
         approach=bool(getattr(raw, "approach", False)),

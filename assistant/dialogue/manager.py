@@ -19,6 +19,7 @@ from assistant.dialogue.types import (
     Event,
     Execute,
     Finish,
+    Intent,
     IntentInferred,
     ObserveIntent,
     PendingMove,
@@ -311,6 +312,7 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
                 "next_command": intent.next_command,
                 "next_probability": round(intent.next_probability, 4),
                 "next_seen": intent.next_seen,
+                "next_total": intent.next_total,
                 "shown": shown,
                 "withheld": None if shown else event.prediction_refusal,
             },
@@ -320,8 +322,8 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
         # Never shown when the arm would refuse it from here ("tilt down" when pointing down).
         prediction = {
             "command": intent.next_command,
-            "probability": round(intent.next_probability, 4),
-            **({"seen": intent.next_seen} if intent.next_seen else {}),
+            "probability": round(shown_probability(intent), 4),
+            **({"seen": intent.next_seen} if intent.next_total else {}),
         }
         state = replace(state, last_prediction=prediction)
         effects.append(Say("prediction", dict(prediction)))
@@ -373,6 +375,19 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
     state = replace(state, in_flight=state.in_flight + 1)
     effects += [Say("announce_autonomous", params), Execute(action, autonomous=True)]
     return state, tuple(effects)
+
+
+def shown_probability(intent: Intent) -> float:
+    """The prediction's probability as shown: Laplace's rule of succession on the pattern's
+    counts, (seen + 1) / (total + 2), so one observation shows 67 %, not 100 %; the learner's
+    own estimate (seen / total, which decides whether to predict) when no counts are known.
+
+    >>> shown_probability(Intent("D", 1.0, next_seen=1, next_total=1))
+    0.6666666666666666
+    """
+    if intent.next_total <= 0:
+        return intent.next_probability
+    return (intent.next_seen + 1) / (intent.next_total + 2)
 
 
 def approach_action(config: DialogueConfig, object_xyz: Vec3) -> RobotAction:

@@ -264,7 +264,7 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
     if key == "prediction":
         name = PRIMITIVE_NAMES.get(str(p.get("command")), str(p.get("command")))
         seen = int(p.get("seen") or 0)
-        times = f", seen {seen} time{'s' if seen != 1 else ''}" if seen else ""
+        times = "" if not seen else ", seen once" if seen == 1 else f", seen {seen} times"
         return (
             f"I think you'll say '{name}' next "
             f"({float(p.get('probability', 0)) * 100:.0f}%{times})."

@@ -23,7 +23,9 @@ class Intent:
     """The predicted next primitive, when its probability reaches the threshold."""
     next_probability: float = 0.0
     next_seen: int = 0
-    """How many times the pattern behind the prediction was seen (0 when not known)."""
+    """How many times the pattern behind the prediction was followed by it (0: not known)."""
+    next_total: int = 0
+    """How many times that pattern was followed by any command (0: not known)."""
     stage: str | None = None
     """R, T, G or M, when a window is long enough to classify."""
     stage_probability: float = 0.0

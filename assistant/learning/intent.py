@@ -62,6 +62,10 @@ class Intent:
     """P(stage | the last test_window commands)."""
     approach: bool
     """True when the approach stage T is detected: the target endpoint may be offered."""
+    next_seen: int = 0
+    """How many times the pattern C was followed by ``next_command`` in the table."""
+    next_total: int = 0
+    """How many times C was followed by any command (``next_probability`` is seen / total)."""
 
 
 class IntentEngine:
@@ -149,12 +153,15 @@ class IntentEngine:
         if len(self._observed) >= self.test_window and (not self.filtered or was_predicted):
             stage, stage_probability = self.stages.classify(self._observed[-self.test_window :])
         pending = self._pending
+        counts = {} if pending is None else self._table.next_counts(self._predictor.pattern)
         intent = Intent(
             next_command=None if pending is None else pending.command,
             next_probability=None if pending is None else pending.probability,
             stage=stage,
             stage_probability=stage_probability,
             approach=stage == "T",
+            next_seen=0 if pending is None else counts.get(pending.command, 0),
+            next_total=sum(counts.values()),
         )
         _LOGGER.debug("observed %s -> %s", primitive, intent)
         return intent

@@ -68,7 +68,13 @@ def test_paper_motion_is_eq1_read_literally_and_logged(arm, tmp_path):
 
 
 def _approach(next_command: str | None = "D") -> Intent:
-    return Intent(next_command, 0.9, 0, "T", 0.9, True)
+    return Intent(
+        next_command=next_command,
+        next_probability=0.9,
+        stage="T",
+        stage_probability=0.9,
+        approach=True,
+    )
 
 
 def test_the_autonomous_approach_ends_pointing_down_and_the_grasp_can_go_on(arm, tmp_path):
@@ -422,3 +428,16 @@ def test_ctrl_c_halts_first_and_quits_only_when_pressed_twice(arm, tmp_path, pre
     end = load_session(tmp_path / "s.jsonl").events[-1]
     assert end["type"] == "session_end"
     assert end["reason"] == ("interrupted" if code == 130 else "quit")
+
+
+def test_a_prediction_from_one_observation_is_not_shown_as_certain(arm, tmp_path):
+    assistant = _session(arm, tmp_path, "spoon", learner="online")
+    for line in ["move left a little", "move right a little", "move left a little"]:
+        assistant.handle_text(line)
+    reply = assistant.handle_text("move right a little")
+    (shown,) = [m.text for m in reply.messages if m.key == "prediction"]
+    assert shown == "I think you'll say 'move left' next (67%, seen once)."
+    assistant.finish()
+    events = load_session(tmp_path / "s.jsonl").events
+    intent = [e for e in events if e["type"] == "intent"][-1]
+    assert intent["next_probability"] == 1.0 and intent["next_seen"] == intent["next_total"] == 1
