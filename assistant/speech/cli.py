@@ -50,7 +50,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=_replay)
 
     d = subparsers.add_parser("devices", help="list the audio input devices")
-    d.add_argument("--json", action="store_true")
+    d.add_argument(
+        "--json", action="store_true", help="the devices as one JSON list ([] when none)"
+    )
     d.set_defaults(func=_devices)
 
     m = subparsers.add_parser("models", help="list or download speech models")
@@ -125,7 +127,12 @@ def _replay(args: argparse.Namespace) -> int:
             close = getattr(assistant.robot, "close", None)
             if close is not None:
                 close()
-    return 1 if failed == len(args.files) and failed else 0
+    if failed:
+        print(
+            f"replay: {failed} of {len(args.files)} file(s) could not be read (see above)",
+            file=sys.stderr,
+        )
+    return 1 if failed else 0
 
 
 def _devices(args: argparse.Namespace) -> int:
@@ -133,10 +140,10 @@ def _devices(args: argparse.Namespace) -> int:
 
     devices = list_input_devices()
     if args.json:
-        for dev in devices:
-            print(json.dumps({"index": dev.index, "name": dev.name, "channels": dev.channels,
-                              "default_rate_hz": dev.default_rate_hz, "hostapi": dev.hostapi,
-                              "default": dev.is_default}))  # fmt: skip
+        # One JSON document, an empty list when there is no device (not an empty output).
+        print(json.dumps([{"index": dev.index, "name": dev.name, "channels": dev.channels,
+                           "default_rate_hz": dev.default_rate_hz, "hostapi": dev.hostapi,
+                           "default": dev.is_default} for dev in devices]))  # fmt: skip
         return 0
     if not devices:
         print("no audio input device found; plug in a microphone, or type your commands")

@@ -25,11 +25,14 @@ def test_replay_json_one_object_per_utterance(capsys):
 
 
 def test_replay_bad_file_is_one_clear_line_and_others_go_on(tmp_path, capsys):
+    """Issue 16: the others are still replayed, but the exit code says one failed."""
     bad = tmp_path / "notes.wav"
     bad.write_text("not audio at all")
     good = FIXTURES_DIR / "vad-clipped-start.flac"
-    assert main(["replay", "--engine", "pocketsphinx", str(bad), str(good)]) == 0
-    out = capsys.readouterr().out.splitlines()
+    assert main(["replay", "--engine", "pocketsphinx", str(bad), str(good)]) == 1
+    captured = capsys.readouterr()
+    assert "1 of 2 file(s) could not be read" in captured.err
+    out = captured.out.splitlines()
     assert "not a readable audio file" in out[0] and "notes.wav" in out[0]
     assert "Traceback" not in "\n".join(out)
     assert "L/very_small" in out[1]
@@ -57,6 +60,15 @@ def test_a_model_option_that_cannot_be_used_is_one_line(engine, option, message,
     assert code == 1
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
+
+
+def test_devices_json_is_a_list_even_with_no_device(monkeypatch, capsys):
+    """Issue 16: it printed nothing at all when there was no microphone."""
+    from assistant.speech import microphone
+
+    monkeypatch.setattr(microphone, "list_input_devices", lambda: [])
+    assert main(["devices", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out) == []
 
 
 def test_devices_and_models_list(capsys):
