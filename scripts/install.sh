@@ -30,7 +30,7 @@ if command -v apt-get >/dev/null 2>&1 && command -v dpkg >/dev/null 2>&1; then
   if [ -n "$missing" ]; then
     sudo=""
     [ "$(id -u)" -ne 0 ] && sudo="sudo"
-    echo "install.sh: installing system packages:$missing" >&2
+    echo "install.sh: installing system packages:$missing (apt; this can take a minute)" >&2
     $sudo apt-get update -q >/dev/null
     $sudo env DEBIAN_FRONTEND=noninteractive apt-get install -y -q $missing >/dev/null
   fi
@@ -52,14 +52,30 @@ if [ -z "$python" ]; then
   exit 1
 fi
 
-[ -x .venv/bin/python ] || "$python" -m venv .venv
+if [ ! -x .venv/bin/python ]; then
+  echo "install.sh: creating the virtual environment .venv" >&2
+  "$python" -m venv .venv
+fi
 extra=""
 [ "$whisper" = 1 ] && extra="[whisper]"
 [ "$dev" = 1 ] && extra="[dev,whisper]"
 log=$(mktemp)
-if ! .venv/bin/python -m pip install --quiet --disable-pip-version-check -e ".$extra" >"$log" 2>&1; then
+# pip is quiet for about a minute on a fresh machine: say so, and show that it is still working.
+echo "install.sh: installing Grasp Assistant and its Python packages into .venv (about a minute the first time)" >&2
+start=$SECONDS
+.venv/bin/python -m pip install --quiet --disable-pip-version-check -e ".$extra" >"$log" 2>&1 &
+pip_pid=$!
+while kill -0 "$pip_pid" 2>/dev/null; do
+  sleep 1
+  elapsed=$((SECONDS - start))
+  if [ $((elapsed % 15)) -eq 0 ] && kill -0 "$pip_pid" 2>/dev/null; then
+    echo "install.sh: still installing (${elapsed} s)" >&2
+  fi
+done
+if ! wait "$pip_pid"; then
   grep -v -e "^WARNING: Location" "$log" >&2 || true
   echo "install.sh: pip install failed (see above)" >&2
   exit 1
 fi
 rm -f "$log"
+echo "install.sh: done in $((SECONDS - start)) s; start a session with .venv/bin/grasp-assistant run --typed" >&2
