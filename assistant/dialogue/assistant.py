@@ -120,7 +120,8 @@ class Assistant:
         """Called with each message as soon as it is produced (e.g. announce before a move)."""
         self.notices = notices
         self.after_command: Callable[[], object] | None = None
-        """Called after the learner has seen each command (``app`` saves what it learned)."""
+        """Called after each utterance that executed a command, once its reply is complete
+        (``app`` saves what the learner learned)."""
         if intent is not None:
             intent.reset()
         if writer is not None:
@@ -189,7 +190,10 @@ class Assistant:
             )
             results: list[ActionResult] = []
             messages: list[Message] = []
+            executed = self.state.commands_executed
             self._run(event, results, messages)
+            if self.after_command is not None and self.state.commands_executed != executed:
+                self.after_command()  # once everything has been said: a save takes ~0.1 s
             return Reply(
                 parse=parse,
                 results=tuple(results),
@@ -262,8 +266,6 @@ class Assistant:
             if self.intent is None:
                 return None
             intent = _as_intent(self.intent.observe(effect.primitive))
-            if self.after_command is not None:
-                self.after_command()
             robot, object_xyz = self.robot.state(), self.robot.object_position()
             return IntentInferred(
                 intent=intent,
