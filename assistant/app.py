@@ -91,9 +91,9 @@ def keep_damaged(path: Path) -> Path:
     return backup
 
 
-def _load_learner(folder: Path, mode: str, notices: list[Message]) -> Any:
-    """The intent engine from ``folder``; damaged personal tables are kept aside, noticed, and
-    the session starts from the shared tables instead."""
+def _load_learner(folder: Path, mode: str, notices: list[Message], *, personal: bool) -> Any:
+    """The intent engine from ``folder``; damaged ``personal`` tables (the user's own) are kept
+    aside, noticed, and the session starts from the shared tables instead."""
     from assistant.errors import ModelMissing
     from assistant.learning.intent import PATTERNS_FILE, STAGES_FILE, IntentEngine
     from assistant.learning.patterns import PatternTable
@@ -102,7 +102,7 @@ def _load_learner(folder: Path, mode: str, notices: list[Message]) -> Any:
     try:
         return IntentEngine.load(folder, mode=mode)
     except ModelMissing:
-        if folder == paths.MODELS_DIR:
+        if not personal:
             raise
     for name, kind in ((PATTERNS_FILE, PatternTable), (STAGES_FILE, StageClassifier)):
         path = folder / name
@@ -214,7 +214,8 @@ def build_assistant(
     intent = None
     if learner != "off":
         folder = learner_models_dir(user, users_dir, models_dir, simulated=simulated)
-        intent = _load_learner(folder, learner, notices)
+        personal = models_dir is None and folder != paths.MODELS_DIR
+        intent = _load_learner(folder, learner, notices, personal=personal)
 
     writer = None
     session_id = None
