@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import logging
 import time
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -139,6 +140,37 @@ def _load_phrasebook(user: str, users_dir: Path | None, notices: list[Message]) 
     return book
 
 
+PAST_GRASPS_READ = 20
+"""How many of a user's most recent session logs are read for the pitch of their last grasp."""
+
+
+def past_grasp_pitch(user: str, object_name: str, sessions_dir: Path | None = None) -> float | None:
+    """The pitch at which this user last grasped this object (their latest grasped session's
+    close), for the autonomous approach to end in; None when they never have.
+
+    Reads at most ``PAST_GRASPS_READ`` recent logs; an unreadable one is skipped.
+    """
+    from assistant.errors import SessionFormatError
+    from assistant.sessions.store import load_session
+
+    folder = user_sessions_dir(sessions_root(sessions_dir), user)
+    if not folder.is_dir():
+        return None
+    for path in sorted(folder.glob("*.jsonl"), reverse=True)[:PAST_GRASPS_READ]:
+        try:
+            session = load_session(path)
+        except (OSError, ValueError, SessionFormatError):
+            continue
+        if session.object_name != object_name or not session.grasped:
+            continue
+        closes = [c for c in session.commands if c.get("primitive") == "C" and c.get("ok")]
+        if closes:
+            pitch = closes[-1].get("pose_before", {}).get("pitch_deg")
+            if isinstance(pitch, int | float):
+                return float(pitch)
+    return None
+
+
 def save_learned(assistant: Assistant, user: str, users_dir: Path | None = None) -> Path | None:
     """Keep what an offline-learner session learned of this user (JSON, not pickle), atomically.
 
@@ -231,6 +263,12 @@ def build_assistant(
         clock = (lambda: arm.state().sim_time_s) if simulated else time.monotonic
         writer = SessionWriter(session_path, clock=clock)
 
+    approach_pitch = None if simulated else past_grasp_pitch(user, object_name, sessions_dir)
+    config = DialogueConfig(
+        object_name=object_name, confirm_autonomous=confirm_autonomous, motion=motion
+    )
+    if approach_pitch is not None:
+        config = replace(config, approach_pitch_deg=round(approach_pitch, 1))
     info: dict[str, Any] = {
         "session_id": session_id,
         "user": user,
@@ -238,6 +276,7 @@ def build_assistant(
         "object": object_name,
         "learner_mode": learner,
         "motion": motion,
+        **({"approach_pitch_deg": config.approach_pitch_deg} if learner != "off" else {}),
         "simulated": simulated,
         "seed": seed,
         "started_at": None if simulated else time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
@@ -248,9 +287,7 @@ def build_assistant(
     assistant = Assistant(
         robot=robot,
         parser=parser,
-        config=DialogueConfig(
-            object_name=object_name, confirm_autonomous=confirm_autonomous, motion=motion
-        ),
+        config=config,
         writer=writer,
         intent=intent,
         phrasebook=phrasebook,

@@ -66,7 +66,8 @@ class DialogueConfig:
     max_undo: int = 50
     approach_pitch_deg: float | None = -90.0
     """The pitch an autonomous approach ends with: pointing down, from which "move down" and
-    "close" finish the grasp (None keeps the user's pitch, as the paper's move did)."""
+    "close" finish the grasp, or the pitch of this user's last grasp of this object (``app``);
+    None keeps the user's pitch, as the paper's move did."""
     offer_backoff_commands: int = 3
     """After a "no" to an offered move, offer again only once the stage changes or this many
     commands have passed."""

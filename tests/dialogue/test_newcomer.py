@@ -102,6 +102,23 @@ def test_the_autonomous_approach_ends_pointing_down_and_the_grasp_can_go_on(arm,
     assert intents[1]["withheld"] == "joint_limit"
 
 
+def test_the_approach_ends_at_the_pitch_of_this_users_last_grasp_of_the_object(arm, tmp_path):
+    sessions = tmp_path / "sessions"
+    first = _session(arm, tmp_path, "spoon", session_path=None, sessions_dir=sessions)
+    lines = ["tilt down", "tilt down a little", "rotate left more", "move left a lot"]
+    lines += ["move forward a lot", "move down a lot", "move down a lot", "close the gripper"]
+    for line in [*lines, "move up"]:
+        first.handle_text(line)
+    assert first.grasped
+    second = _session(
+        arm, tmp_path, "spoon", session_path=None, sessions_dir=sessions, learner="offline"
+    )
+    assert second.config.approach_pitch_deg == pytest.approx(-81.0, abs=0.5)
+    second.intent = ScriptedIntent([_approach()])
+    autonomous = second.handle_text("move left a lot").results[-1]
+    assert autonomous.ok and autonomous.after.pitch_deg == pytest.approx(-81.0, abs=0.5)
+
+
 def test_an_approach_the_arm_would_refuse_is_never_announced(arm, tmp_path):
     """Checked whole first: with the approach's pitch out of the wrist's range nothing is said."""
     assistant = _session(arm, tmp_path, "spoon")

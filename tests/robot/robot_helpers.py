@@ -27,6 +27,6 @@ def command(token: str) -> Command:
 
 
 def say(arm: PyBulletArm, token: str) -> ActionResult:
-    """Execute one scripted command the way the dialogue does: eq. 1 from the arm's state."""
-    # The scripts were written for eq. 1 read literally (``--motion paper``).
+    """Execute one scripted command as the dialogue does with --motion paper: eq. 1 from the arm's
+    state, read literally."""
     return arm.execute(plan(command(token), arm.state(), arm.object_position(), motion="paper"))
