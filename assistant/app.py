@@ -124,12 +124,8 @@ def _load_phrasebook(user: str, users_dir: Path | None, notices: list[Message]) 
     from assistant.language.phrasebook import PhraseBook
 
     root = users_root(users_dir)
-    legacy = legacy_users_dir(users_dir)
     try:
-        book = PhraseBook.load(user, root)
-        if not book.path.exists() and legacy is not None:
-            old = PhraseBook.load(user, legacy)
-            book = PhraseBook(user, book.path, old.phrases())
+        book = PhraseBook.load(user, users_dir)
     except ConfigError as e:
         path = Path(e.key) if getattr(e, "key", None) else root / user_slug(user) / "phrases.json"
         backup = keep_damaged(path)

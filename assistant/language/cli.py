@@ -34,14 +34,13 @@ def register(subparsers: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Parse and print every text; 0 when done, 2 for a usage error."""
-    from assistant.app import users_root
     from assistant.language.parser import CommandParser
     from assistant.language.phrasebook import PhraseBook
 
     phrasebook = None
     if args.user is not None:
         try:
-            phrasebook = PhraseBook.load(args.user, users_root(args.users_dir))
+            phrasebook = PhraseBook.load(args.user, args.users_dir)
         except ValueError as e:
             print(f"grasp-assistant parse: {e}", file=sys.stderr)
             return 2

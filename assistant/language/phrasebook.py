@@ -1,6 +1,7 @@
 """A user's own phrases ("when I say scoot, I mean move left"), kept per user across restarts.
 
-Each user's phrases live in ``<folder>/<user-slug>/phrases.json`` (``{"v": 1, "user": ...,
+Each user's phrases live in ``<folder>/<user-slug>/phrases.json`` (by default in the user's data
+folder, ``$XDG_DATA_HOME/grasp-assistant/users``) (``{"v": 1, "user": ...,
 "phrases": {phrase: meaning}}``), rewritten atomically on every change (a temporary file, then
 ``os.replace``), so a crash leaves the old book or the new one, never half of either. A taught
 phrase is checked against the grammar before it is kept: its meaning must parse to a command or
@@ -75,16 +76,28 @@ class PhraseBook:
         """Bumped on every change, so a parser knows to re-read the book."""
 
     @classmethod
-    def load(cls, user: str, folder: Path = paths.USERS_DIR) -> PhraseBook:
+    def load(cls, user: str, folder: Path | None = None) -> PhraseBook:
         """The phrase book of ``user`` under ``folder``; empty if the user has taught nothing.
+
+        ``folder`` None is the user's data folder (``paths.default_users_dir``); a user who has
+        no book there yet but one in the old place (``recordings/users``) gets that one's
+        phrases, kept from then on in the new place.
 
         Raises:
             ValueError: for a user name with no letters or digits.
             ConfigError: the file exists but is not a phrase book (it is left untouched).
         """
-        path = Path(folder) / user_slug(user) / "phrases.json"
-        if not path.exists():
-            return cls(user, path)
+        root = paths.default_users_dir() if folder is None else Path(folder)
+        path = root / user_slug(user) / "phrases.json"
+        if path.exists():
+            return cls(user, path, cls._read(user, path))
+        legacy = paths.USERS_DIR / user_slug(user) / "phrases.json"
+        if folder is None and legacy.exists():
+            return cls(user, path, cls._read(user, legacy))
+        return cls(user, path)
+
+    @staticmethod
+    def _read(user: str, path: Path) -> dict[str, str]:
         try:
             data = json.loads(path.read_text(encoding="utf-8"))
         except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
@@ -100,7 +113,7 @@ class PhraseBook:
                 key=str(path),
             )
         _LOGGER.info("loaded %d taught phrases for %r from %s", len(phrases), user, path)
-        return cls(user, path, {spoken(k): v for k, v in phrases.items() if spoken(k)})
+        return {spoken(k): v for k, v in phrases.items() if spoken(k)}
 
     def phrases(self) -> dict[str, str]:
         """Taught phrase → its meaning, both in spoken lower-case words."""
