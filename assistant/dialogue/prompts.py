@@ -25,8 +25,8 @@ PRIMITIVE_NAMES: dict[str, str] = {
 
 REFUSALS: dict[str, str] = {
     "out_of_reach": "I can't reach that: it is beyond the arm's reach.",
-    "joint_limit": "I can't do that: a joint would go past its limit.",
-    "singular": "I can't do that: the arm would be at a singular pose.",
+    "joint_limit": "I can't do that: the arm can't bend that far.",
+    "singular": "I can't do that: the arm can't hold that pose.",
     "table_collision": "I can't do that: the gripper would hit the table.",
     "blocked": "Something blocked the arm before it got there.",
     "no_object": "There is no such object on the table.",
@@ -43,7 +43,8 @@ REJECTIONS: dict[str, str] = {
     "out_of_grammar": "I didn't catch that.",
     "no_speech": "I didn't catch that.",
     "bad_audio": "I couldn't read that audio.",
-    "out_of_range": "That distance or angle is more than I will move in one go.",
+    "out_of_range": "That is farther than I will move in one command (at most 50 cm or 180°).",
+    "zero_amount": "Zero is no move at all. Say how far, like 'two centimetres'.",
     "ambiguous": "I'm not sure which command you meant.",
     "no_direction": "Which way? Say a direction, like 'move down' or 'rotate left'.",
     "negated": "I won't guess what you don't want. Tell me what to do instead.",
@@ -65,6 +66,105 @@ TEACH_REFUSALS: dict[str, str] = {
     "teach_known": "I already know that phrase; it means something else.",
     "teach_meaning_unknown": "I can't learn that: the meaning is not a command I know.",
 }
+
+CAUSES: dict[str, str] = {
+    "table": "I can't do that: the gripper would hit the table.",
+    "base": "I can't do that: the gripper would hit the robot's own base.",
+    "reach": "I can't reach that: it is beyond the arm's reach.",
+    "turn": "I can't do that: the arm can't turn any further that way.",
+    "shoulder": "I can't do that: the arm can't stretch or bend that far.",
+    "tilt": "I can't do that: the wrist can't tilt that far.",
+    "roll": "I can't do that: the wrist can't roll that far.",
+}
+"""A refusal by what really stops it (``ActionResult.extra["cause"]``, robot/trajectory.py)."""
+
+BEFORE: dict[str, str] = {
+    "table": "the table",
+    "base": "the robot's base",
+    "reach": "the end of my reach",
+    "turn": "the base can't turn further",
+    "shoulder": "the arm can't stretch further",
+}
+"""What a translation meets, for "I can go down at most 2.1 cm before the table"."""
+
+DIRECTIONS: dict[str, str] = {
+    "L": "left",
+    "R": "right",
+    "F": "forward",
+    "B": "back",
+    "U": "up",
+    "D": "down",
+    "RL": "left",
+    "RR": "right",
+    "TU": "up",
+    "TD": "down",
+}
+
+ROOM_MIN_M = 0.002
+"""Less room than this is reported as none."""
+
+
+def room(primitive: str | None, cause: str | None, possible: float | None) -> str | None:
+    """What is still possible in a refused command's direction, or None when not known.
+
+    >>> room("D", "table", 0.021)
+    'I can go down at most 2.1 cm before the table.'
+    >>> room("TD", "tilt", 0.0)
+    "The wrist can't tilt down any further."
+    """
+    if primitive not in DIRECTIONS or possible is None:
+        return None
+    way = DIRECTIONS[primitive]
+    if primitive in ("RL", "RR", "TU", "TD"):
+        verb = "roll" if primitive in ("RL", "RR") else "tilt"
+        if possible < 0.5:
+            return f"The wrist can't {verb} {way} any further."
+        return f"I can {verb} {way} at most {possible:.0f}° more."
+    if possible < ROOM_MIN_M:
+        return f"I can't go any further {way} from here."
+    before = BEFORE.get(str(cause))
+    tail = f" before {before}" if before else ""
+    return f"I can go {way} at most {possible * 100:.1f} cm{tail}."
+
+
+WAY_WORDS: dict[str, str] = {
+    "L": "to the left",
+    "R": "to the right",
+    "F": "further forward",
+    "B": "further back",
+}
+"""Where a missed object lies from the fingers, in the user's axes."""
+
+
+def grasp_news(grasp: dict[str, Any], name: str) -> str:
+    """After a close: whether the object is held, and when not, why and what to try.
+
+    >>> grasp_news({"held": False, "miss": "above", "by": 0.012}, "spoon").split(". ")[0]
+    "I'm not holding the spoon: the fingers closed 1.2 cm above it"
+    """
+    if grasp.get("held"):
+        return f"The fingers have the {name}: say 'move up' to lift it."
+    miss, by = grasp.get("miss"), grasp.get("by")
+    head = f"I'm not holding the {name}: "
+    if miss == "above" and by is not None:
+        return (
+            f"{head}the fingers closed {float(by) * 100:.1f} cm above it. "
+            "Open the gripper, move down a little, and close again."
+        )
+    if miss == "along" and by is not None:
+        roll = PRIMITIVE_NAMES.get(str(grasp.get("toward")), "rotate")
+        return (
+            f"{head}the jaws closed along its length, not across it ({float(by):.0f}° off). "
+            f"Open the gripper and '{roll}' until the fingers cross it."
+        )
+    if miss == "beside" and by is not None:
+        way = WAY_WORDS.get(str(grasp.get("toward")), "away")
+        return (
+            f"{head}the fingers closed beside it; it is {float(by) * 100:.1f} cm {way}. "
+            "Open the gripper, line up over it, and close again."
+        )
+    return f"{head}it slipped out of the fingers. Open the gripper and try again."
+
 
 NOISY_SNR_DB = 15.0
 """Below this speech-over-background figure (``Utterance.snr_db``) a speech rejection says the
@@ -97,6 +197,20 @@ HELP = (
 )
 
 
+COMMAND_WORD_EXAMPLES: dict[str, str] = {
+    "go": "go forward",
+    "move": "move left",
+    "lower": "go lower",
+    "up": "move up",
+    "down": "move down",
+    "more": "move left more",
+    "little": "move left a little",
+    "grab": "grab it",
+    "turn": "turn left",
+}
+"""A built-in command that shows a word in use, for the refusal to teach that word."""
+
+
 def _fmt_xyz(xyz: Any) -> str:
     if not xyz:
         return "?"
@@ -112,6 +226,12 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
     "I didn't understand that. Did you mean: 'move left'?"
     """
     p = params or {}
+    if key == "rejected" and p.get("reason") == "unknown_object":
+        return (
+            f"There is no {p.get('subject') or 'such thing'} here: I can grasp the objects on the "
+            "table (comb, spoon, tweezers, key, clip). To close the gripper, say 'close the "
+            "gripper'."
+        )
     if key == "rejected":
         text = REJECTIONS.get(str(p.get("reason")), REJECTIONS["no_match"])
         suggestions = [s for s in p.get("suggestions") or [] if s]
@@ -119,21 +239,42 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
             text += " Did you mean: " + ", ".join(f"'{s}'" for s in suggestions[:3]) + "?"
         return text
     if key == "refused":
-        text = REFUSALS.get(str(p.get("reason")), "I can't do that.")
+        text = CAUSES.get(str(p.get("cause"))) or REFUSALS.get(
+            str(p.get("reason")), "I can't do that."
+        )
         if p.get("autonomous"):
-            text = "I won't move on my own after all: " + text[0].lower() + text[1:]
-        return text
+            return "I won't move on my own after all: " + text[0].lower() + text[1:]
+        more = room(p.get("primitive"), p.get("cause"), p.get("possible"))
+        return text if more is None else f"{text} {more}"
     if key == "halted":
         return "Stopped. The arm holds where it is."
     if key == "moved":
         if p.get("autonomous"):
-            return "I moved above the object. Carry on when you're ready."
+            return (
+                "I moved above the object, pointing down. Line the fingers up, then "
+                "'move down' and 'close the gripper'."
+            )
         if p.get("primitive"):
-            return f"Done: {PRIMITIVE_NAMES.get(p['primitive'], p['primitive'])}."
+            done = f"Done: {PRIMITIVE_NAMES.get(p['primitive'], p['primitive'])}."
+            grasp = p.get("grasp")
+            if isinstance(grasp, dict):
+                return f"{done} {grasp_news(grasp, str(p.get('object') or 'object'))}"
+            return done
         return "Done."
     if key == "prediction":
         name = PRIMITIVE_NAMES.get(str(p.get("command")), str(p.get("command")))
-        return f"I think you'll say '{name}' next ({float(p.get('probability', 0)) * 100:.0f}%)."
+        seen = int(p.get("seen") or 0)
+        times = "" if not seen else ", seen once" if seen == 1 else f", seen {seen} times"
+        return (
+            f"I think you'll say '{name}' next "
+            f"({float(p.get('probability', 0)) * 100:.0f}%{times})."
+        )
+    if key == "undoing":
+        if p.get("autonomous"):
+            return "Undoing my move above the object: back to where you had the gripper."
+        if p.get("primitive"):
+            return f"Undoing '{PRIMITIVE_NAMES.get(p['primitive'], p['primitive'])}'."
+        return "Undoing the last move."
     if key == "announce_autonomous":
         where = _fmt_xyz(p.get("target_xyz"))
         return f"Heads up: I'm moving on my own to just above the object {where}. Say 'stop'."
@@ -144,6 +285,16 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
         )
     if key == "taught":
         return f"Got it: '{p.get('phrase')}' means '{p.get('meaning')}'."
+    if key == "teach_refused" and p.get("reason") == "teach_builtin":
+        found = [w for w in p.get("words") or [] if w]
+        word = f"'{found[0]}'" if found else "a word of it"
+        example = COMMAND_WORD_EXAMPLES.get(found[0]) if found else None
+        used = f" (as in '{example}')" if example else ""
+        return (
+            f"I can't learn '{p.get('phrase')}': {word} is already one of my command words"
+            f"{used}, and teaching it would change what those commands mean. "
+            "Pick a word I don't know yet, like 'scoot'."
+        )
     if key == "teach_refused":
         return TEACH_REFUSALS.get(
             str(p.get("reason")),
@@ -151,6 +302,12 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
         )
     if key == "did_you_say":
         return f"Did you say '{p.get('phrase')}'? (yes/no)"
+    if key == "data_damaged":
+        return (
+            f"Your {p.get('what', 'saved data')} file {p.get('path')} could not be read, so I "
+            f"kept it as {p.get('backup')} and start from the shared tables this time. "
+            "Nothing else is lost."
+        )
     if key == "grasped":
         return f"Grasped the {p.get('object', 'object')}! Well done."
     fixed = {
@@ -162,7 +319,6 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
         "nothing_to_undo": "There is nothing to undo.",
         "nothing_to_repeat": "There is nothing to repeat yet.",
         "nothing_to_confirm": "There is nothing to say yes or no to.",
-        "undoing": "Undoing the last move.",
         "repeating": "Repeating.",
         "declined": "All right, I'll stay here.",
         "say_again": "All right. Say it again, please.",

@@ -66,6 +66,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "this session only; off: no learner",
     )
     p.add_argument(
+        "--motion",
+        choices=("toward", "paper"),
+        default="toward",
+        help="how far a move goes: toward (default) moves a fraction of the object's offset "
+        "along the direction when the object lies that way, else of its distance; paper: always "
+        "a fraction of the straight-line distance (the paper's eq. 1 read literally)",
+    )
+    p.add_argument(
         "--confirm", action="store_true", help="ask before an autonomous move instead of announcing"
     )
     p.add_argument("--gui", action="store_true", help="show the PyBullet window (needs a display)")
@@ -76,13 +84,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument("--seed", type=int, default=0, help="simulation seed (default 0)")
     p.add_argument(
-        "--sessions-dir", type=Path, default=None, help="where logs go (recordings/sessions)"
+        "--sessions-dir",
+        type=Path,
+        default=None,
+        help="where logs go (default $XDG_DATA_HOME/grasp-assistant/sessions, i.e. "
+        "~/.local/share/grasp-assistant/sessions)",
     )
     p.add_argument(
         "--users-dir",
         type=Path,
         default=None,
-        help="where taught phrases and learned habits are kept (recordings/users)",
+        help="where taught phrases and learned habits are kept (default "
+        "$XDG_DATA_HOME/grasp-assistant/users; recordings/users, the old place, is still read)",
     )
     p.add_argument("--no-record", action="store_true", help="do not write a session log")
     p.set_defaults(func=_run)
@@ -146,6 +159,7 @@ def _run(args: argparse.Namespace) -> int:
         learner=args.learner,
         confirm_autonomous=args.confirm,
         users_dir=args.users_dir,
+        motion=args.motion,
     )
     try:
         how = "Say" if args.speech is not None and not args.typed else "Type"
@@ -153,6 +167,8 @@ def _run(args: argparse.Namespace) -> int:
             f"[bold]Grasp Assistant[/bold] — grasp the [bold]{args.object}[/bold]. "
             f"{how} a command ('move down a little'), 'help', or 'quit'.",
         )
+        for notice in assistant.notices:
+            console.print(notice.text, style="yellow")
         if assistant.writer is not None:
             console.print(f"Logging this session to {assistant.writer.path}", style="dim")
         if args.speech is not None and not args.typed:

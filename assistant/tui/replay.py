@@ -100,4 +100,9 @@ def _replay(args: argparse.Namespace) -> int:
         if assistant is not None:
             assistant.finish("quit")
             assistant.robot.close()
+    if failed:
+        print(
+            f"replay: {failed} of {len(args.files)} file(s) could not be read (see above)",
+            file=sys.stderr,
+        )
     return 1 if failed else 0
