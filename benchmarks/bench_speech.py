@@ -281,9 +281,13 @@ def _halt(pipeline, stop_files: list[Path]) -> dict[str, object]:
 def _synthetic(pipeline, entries: list[dict]) -> dict[str, object]:
     from assistant.speech.evaluate import replay_manifest, summarize
 
-    figures = summarize(replay_manifest(pipeline, entries))
+    results = replay_manifest(pipeline, entries)
+    figures = summarize(results)
     keep = ("accuracy_", "false_accept", "wrong_command", "n_")
-    return {f"synthetic_{k}": v for k, v in figures.items() if k.startswith(keep)}
+    out = {f"synthetic_{k}": v for k, v in figures.items() if k.startswith(keep)}
+    heard = [h for r in results for h in r.heard]
+    out["synthetic_ask_rate"] = sum(h.ask for h in heard) / max(1, len(heard))
+    return out
 
 
 def run(quick: bool = False) -> dict[str, object]:

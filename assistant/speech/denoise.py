@@ -33,20 +33,9 @@ _LOGGER = logging.getLogger(__name__)
 RNNOISE_RATE_HZ = 48_000
 """The rate RNNoise's model runs at."""
 RESIDUAL_MIX = 0.15
-"""How much of the input is added back to RNNoise's output: noise is then suppressed by at most
-about 16.5 dB, and RNNoise's own distortions of the speech are partly masked. Swept on the
-tuning voices (docs/speech.md): clean / 20 / 10 / 5 dB, 72.6 / 56.4 / 40.0 / 25.5 % without
-denoising; 64.5 / 52.7 / 50.9 / 52.7 % with RNNoise alone (0); 69.4 / 56.4 / 56.4 / 50.9 % at
-0.15 with no false accept in 34; 67.7 / 60.0 / 52.7 / 49.1 % at 0.3. The input is added as it
-arrives, so the denoised signal (about 10 ms behind it) is mixed with the input at the same
-sample count, exactly as measured."""
+"""Share of the input added back to RNNoise's output (caps suppression near 16.5 dB)."""
 GATE_DBFS = -55.0
-"""Noise floor (dB relative to full scale) from which RNNoise is on. A quiet room's floor is
--60 to -75 dBFS, 30 dB or more under speech at a normal distance, and RNNoise has nothing to
-gain there; a fan, a hiss or a street is well above -55. Not tuned. On the fixtures, RNNoise is
-on throughout 691 of the 696 noisy clips (20 dB SNR and worse; the other five are babble, which
-has quiet gaps) and never on in 228 of the 256 clean ones; the other 28 start with speech at
-sample 0, or hold too little silence, for the floor to be known at once."""
+"""Noise floor (dBFS) from which RNNoise is on; a quiet room is -60 to -75 (not tuned)."""
 GATE_WINDOW_S = 3.0
 """Seconds of input over which the noise floor is estimated (as the endpointer's)."""
 GATE_FRAME = SAMPLE_RATE_HZ // 100

@@ -55,7 +55,8 @@ class ClipResult:
 
     @property
     def accepted(self) -> tuple[Heard, ...]:
-        return tuple(h for h in self.heard if h.parse.kind != "rejected")
+        """What would be acted on without asking first."""
+        return tuple(h for h in self.heard if h.parse.kind != "rejected" and not h.ask)
 
     @property
     def correct(self) -> bool:

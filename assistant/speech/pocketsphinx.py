@@ -83,41 +83,15 @@ GARBAGE_PREFIX = "gbg_"
 GARBAGE_ENTRY_PROB = 0.1
 """Probability of taking the garbage loop instead of a phrase at the start."""
 GARBAGE_PHONE_PROB = 0.5
-"""Probability of each further garbage phone: higher rejects more (commands too), lower accepts
-more non-commands and executes more misrecognized ones. Swept 0.1..1.0 on the tuning voices (all
-noise levels) with the decoder options below (docs/speech.md): 0.3 is the lowest value whose
-false accepts on the tuning non-command and noise clips stay at 1/34 (0.2: 2/34, 0.1: 5/34), and
-0.3 and 0.5 tie there. We take 0.5, the stronger rejection, because a rejection is the safe
-error and a wrong move is not: on the tuning voices it executes 4.1 % of command clips as another
-command against 5.5 % at 0.3, for about 4 points of accuracy. (This tie-break was made after the
-held-out figures of both settings had been seen; docs/speech.md reports both.)
-Each garbage phone is a word, so it also pays the word insertion penalty: the best value
-depends on ``wip``."""
+"""The garbage loop's per-phone probability: false accepts against rejected commands."""
 BACKGROUND_WORDS_FILE = Path(__file__).parent / "data" / "background_words.txt"
-"""Everyday English words, most frequent first (``scripts/background_words.py`` makes it from the
-wheel's own English language model)."""
+"""The everyday words the garbage loop also holds (``scripts/background_words.py``)."""
 BACKGROUND_WORD_COUNT = 200
-"""How many background words the garbage loop holds (``background_words``). Each costs CPU: on
-the tuning voices the recognizer's median CPU per second of audio was 0.070 without them, 0.088
-with 100, 0.093 with 150, 0.096 with 200 and 0.109 with 300 (one run, two at a time on two
-cores), and the tuning non-command "i left my keys on the kitchen table" was rejected from 200
-words on. 200 is the fewest that reject every tuning non-command, within the 0.1 budget."""
+"""How many of the most frequent English words no phrase uses join the garbage loop."""
 BACKGROUND_WORD_WEIGHT = 1e-5
-"""A background word's weight in the loop, relative to its phones' (``GARBAGE_PHONE_PROB`` per
-phone). Swept on the tuning voices (all noise levels: 220 command clips, and their 18
-non-command sentences). At 1, commands are explained away as words: 7 of the first 39 clean
-commands right, against 25. With the whole 500 ms closing silence in each utterance, 1e-3,
-1e-4, 1e-5 and 1e-6 all rejected every tuning non-command (without the words: 1 of 18
-accepted), and recognized 115, 124, 126 and 128 commands (without: 127); 1e-8 accepted one
-again. Since utterances keep 330 ms of it (``EndpointerConfig.trailing_silence_ms``), 1e-6
-accepts "i left my keys on the kitchen table" again (also with 250 or 300 words), and 1e-5
-rejects them all and recognizes 127: the weakest that rejects them all."""
+"""A background word's weight in the loop, relative to spelling it with garbage phones."""
 MEANING_WEIGHT_EXPONENT = 0.5
-"""A phrase's prior is ``n ** -0.5`` where ``n`` is the number of phrases with the same meaning
-(``meaning_weights``). With uniform phrases (0), the magnitudes with many phrasings ("a tiny
-bit", "a wee bit"...: 286 phrases for one meaning, against 12 for a default magnitude) win on
-prior alone. Tuning voices, grammar only, clean / 10 dB: 87.3 / 60.0% (0), 90.9 / 61.8% (0.5),
-90.9 / 58.2% (1, uniform meanings)."""
+"""Phrase prior ``n ** -exponent``, ``n`` the phrasings of its meaning (0 uniform, 1 by meaning)."""
 DECODER_OPTIONS: dict[str, object] = {
     "bestpath": False,
     "beam": 1e-60,
@@ -127,36 +101,18 @@ DECODER_OPTIONS: dict[str, object] = {
     "topn": 8,
     "dither": False,
 }
-"""Measured on the tuning voices (docs/speech.md): the default beams (1e-48) prune the right
-path of a phrase list this large so that often no final state is reached; the lattice best-path
-pass re-ranks FSG results worse than the Viterbi path. ``wip`` 0.1 (default 0.65) stops filler
-and short-word insertions breaking a phrase (grammar only, clean: 83.6% -> 89.1%). ``topn`` 8
-(default 4) Gaussians per mixture: with the garbage loop, 76.4 -> 78.2% clean and 10 -> 9%
-wrong commands, at +4% CPU; 16 gained nothing more at +28%. No dither: the seeded floor
-(``NOISE_FLOOR_DBFS``) does its job, and the decoder's own dither generator runs on across
-utterances, so a clip's result depended on what was decoded before it. No effect measured:
-silprob, fillprob, remove_dc. (remove_noise, cmn, varnorm and agc cannot be set here: the
-model's feat.params override them; docs/speech.md.)"""
+"""Decoder settings that differ from PocketSphinx's defaults (each measured in docs/speech.md)."""
 MAX_INNER_PAUSE_S = 0.5
-"""Longest silence or noise the decoder may put between a phrase's words. The endpointer closes
-an utterance after ``end_silence_ms`` (500 ms) of unvoiced audio, so a longer "pause" inside one
-is voiced audio the phrase does not explain: "please read me a story" heard as "please
-<sil 0.85 s> do". Measured: no correctly recognized command has one over 0.28 s (natural
-voices; 0 on espeak-ng), so this rejects only what the phrase leaves unexplained."""
+"""Longest silence the decoder may put between a phrase's words before it is rejected."""
 WARM_SEARCH = "warm"
 WARM_FSG = (
     "FSG_BEGIN warm\nNUM_STATES 2\nSTART_STATE 0\nFINAL_STATE 1\nTRANSITION 0 1 1 a\nFSG_END\n"
 )
-"""A one-word grammar for the front end's warm-up pass: PocketSphinx searches whatever it has
-heard when an utterance ends, and this search costs ~8 ms per second of audio where the
-phrases' costs ~65 (a features-only pass still searches the phrases at ``end_utt``)."""
+"""A one-word grammar for the front end's cheap warm-up pass."""
 FRAMES_PER_S = 100
 """PocketSphinx's feature frame rate (``frate``)."""
 NOISE_FLOOR_DBFS = -50.0
-"""A seeded Gaussian floor added before decoding. Digitally silent stretches (exact zeros, as in
-a synthesized or gated recording) give the acoustic model degenerate features; a floor far below
-any microphone's own noise makes them look like a quiet room (clean accuracy 40% -> 84% on the
-tuning voices; no effect on audio that already has a noise floor)."""
+"""A seeded Gaussian floor added before decoding, so digital silence looks like a quiet room."""
 
 
 def _decoder(**kwargs: object):

@@ -51,10 +51,7 @@ N_FFT = 400
 HOP = 160
 N_MELS = 80
 PAD_S = 8.0
-"""Silence appended to the utterance before the encoder. Whisper was trained on 30 s windows;
-with 1 s after a command it hears speech going on and repeats the phrase ("drop down a lot drop
-down lot dropdown"). Tuning voices, clean / 10 dB, Whisper alone: 1 s 47.3 / 29.1%, 4 s 70.9 /
-49.1%, 8 s 72.7 / 54.5%, 25 s 72.7 / 56.4%, at an RTF of 0.074, 0.09, 0.12 and 0.44."""
+"""Silence after the utterance before the encoder (with less, Whisper hears speech going on)."""
 WINDOW_S = 30.0
 """Whisper's longest input."""
 CANDIDATES = 8
@@ -66,9 +63,7 @@ MODEL_SHA256: dict[str, str] = {
 }
 """The files of Systran/faster-whisper-tiny.en (revision 0d3d19a3), as the wheel ships them."""
 SAME_PHRASE_SIMILARITY = TOKEN_MIN_SIMILARITY
-"""A free decode this similar to the likeliest phrase (rapidfuzz ratio) is Whisper writing that
-phrase its own way ("open the drip up"), not something else said: its probability goes to the
-phrase. The grammar's own tolerance for a mis-heard word (``lexer.TOKEN_MIN_SIMILARITY``)."""
+"""A free decode this similar to the likeliest phrase is that phrase (the grammar's tolerance)."""
 MAX_FREE_TOKENS = 40
 """A command is a few words; a longer free decode is Whisper looping on noise."""
 INSTALL_HINT = "bash scripts/install.sh (or pip install -e .)"
