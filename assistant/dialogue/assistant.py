@@ -11,6 +11,7 @@ from __future__ import annotations
 import logging
 import math
 import threading
+import time
 from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
@@ -114,6 +115,8 @@ class Assistant:
         self.state = DialogueState()
         self._lock = threading.RLock()
         self._moving = threading.Event()
+        self.moving_since: float | None = None
+        """``time.monotonic()`` when the action executing now started (None: not moving)."""
         self._ended = False
         self.end_reason: str | None = None
         self.on_message: Callable[[Message], None] | None = None
@@ -253,11 +256,13 @@ class Assistant:
         elif isinstance(effect, StopMotion):
             self.robot.stop()
         elif isinstance(effect, Execute):
+            self.moving_since = time.monotonic()
             self._moving.set()
             try:
                 result = self.robot.execute(effect.action)
             finally:
                 self._moving.clear()
+                self.moving_since = None
             results.append(result)
             return ActionCompleted(
                 action=effect.action,

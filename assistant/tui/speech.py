@@ -5,7 +5,8 @@ The audio source (microphone, a file played in real time, raw PCM on stdin) feed
 what is not a command ("I didn't catch that") is never executed. The pipeline runs on the
 conversation's reader thread, so speech is heard while the arm is moving, and the moment
 someone starts speaking during a move the arm halts (``SpeechStarted``): any utterance may be a
-stop, and a halt is always safe. What the utterance was is then decided as usual.
+stop, and a halt is always safe. What the utterance was is then decided as usual. Speech that
+began before the move did is not a reaction to it, and halts nothing.
 """
 
 from __future__ import annotations
@@ -90,9 +91,13 @@ def _keys_drive(listening: Any, console: Console) -> None:
     threading.Thread(target=loop, name="push-to-talk", daemon=True).start()
 
 
-def halts(item: Any) -> bool:
-    """Whether a speech event halts a moving arm: speech starting, or a stop heard."""
-    return isinstance(item, SpeechStarted) or (isinstance(item, Heard) and is_stop(item.parse))
+def halts(item: Any, moving_since: float | None) -> bool:
+    """Whether a speech event halts the arm moving since ``moving_since``: a stop heard, or
+    speech that started after the motion did (speech begun before it is the next command, said
+    while the last was being recognized, not a reaction to the motion)."""
+    if isinstance(item, SpeechStarted):
+        return moving_since is not None and item.at >= moving_since
+    return isinstance(item, Heard) and is_stop(item.parse)
 
 
 def speech_conversation(
@@ -142,7 +147,13 @@ def speech_conversation(
                          done=assistant.done)  # fmt: skip
         return assistant.handle_heard(item)
 
-    return Conversation(assistant, inputs=events(), handle=handle, is_stop=halts, console=console)
+    return Conversation(
+        assistant,
+        inputs=events(),
+        handle=handle,
+        is_stop=lambda item: halts(item, assistant.moving_since),
+        console=console,
+    )
 
 
 def _save(folder: Path, number: int, heard: Heard) -> Path:

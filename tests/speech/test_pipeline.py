@@ -98,3 +98,19 @@ def test_a_bad_file_is_refused_before_anything_is_heard(pipeline, tmp_path):
     bad.write_bytes(b"RIFF0000WAVEjunk")
     with pytest.raises(AudioFormatError, match=r"bad\.wav"):
         pipeline.hear_file(bad)
+
+
+def test_speech_that_starts_during_a_move_halts_it_and_speech_before_it_does_not(parser):
+    """A halt is always safe; but a command said before the move began is the next command,
+    queued, not a reaction to the move (seen as a person: with slow recognition, every move was
+    halted by the next word)."""
+    from assistant.speech.types import Transcript, Utterance
+    from assistant.tui.speech import halts
+
+    assert halts(SpeechStarted(1.0, at=105.0), moving_since=100.0)
+    assert not halts(SpeechStarted(1.0, at=99.0), moving_since=100.0)
+    assert not halts(SpeechStarted(1.0, at=105.0), moving_since=None)
+    utt = Utterance(np.zeros(1600, np.int16), 0.0, 0.1, "microphone")
+    stop = Heard(utt, Transcript("stop", 1.0, (), "t", 0.0, 0.0), parser.parse("stop"), 0)
+    left = Heard(utt, Transcript("left", 1.0, (), "t", 0.0, 0.0), parser.parse("left"), 0)
+    assert halts(stop, moving_since=100.0) and not halts(left, moving_since=100.0)
