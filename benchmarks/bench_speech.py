@@ -11,6 +11,9 @@ Every clip goes through the whole ``SpeechPipeline`` (endpointer, recognizer, de
   "go", "on", "off"; PocketSphinx's test recordings: ``real_noncommand_executed``);
   ``real_wrong_motion``: clips where a motion other than the one said was executed;
   ``real_ask_rate``: utterances the assistant would confirm first.
+- **People talking, not to the arm** (``talk_*``): the English voice lines of the game Fish
+  Fillets NG (``fillets-ng-data``, GPL-2+, read at run time, never committed): its actors'
+  sentences, exclamations and grunts; ``talk_executed_as_motion`` must be 0.
 - **Stop after any silence** (``stop_*``): the real "stop" clips and espeak-ng voices saying
   "stop", "stop it", "stop now", "halt", "freeze", "wait", each after 0, 0.2, 0.4 and 0.8 s of
   silence: recall, and how many were executed as a motion (must be 0).
@@ -146,6 +149,25 @@ def _real(pipeline, entries: list[dict]) -> dict[str, object]:
         "real_wrong_motion": len(wrong),
         "real_ask_rate": sum(h.ask for h in heard) / max(1, len(heard)),
         "real_utterances": len(heard),
+    }
+
+
+TALK_DIR = Path("/usr/share/games/fillets-ng/sound")
+"""``fillets-ng-data``: ``<level>/en/*.ogg`` are the game's English voice lines."""
+
+
+def _talk(pipeline) -> dict[str, object]:
+    """People's voice lines that are not commands: how many would move the arm."""
+    files = sorted(TALK_DIR.glob("*/en/*.ogg"))
+    if not files:
+        return {"talk_skipped": "needs fillets-ng-data (bash scripts/install.sh --dev)"}
+    heard = [h for f in files for h in pipeline.hear_file(f)]
+    return {
+        "talk_clips": len(files),
+        "talk_utterances": len(heard),
+        "talk_executed_as_motion": sum(_is_motion(h) for h in heard),
+        "talk_accepted_other": sum(h.parse.kind == "meta" and not h.ask for h in heard),
+        "talk_asked": sum(h.ask for h in heard),
     }
 
 
@@ -310,6 +332,7 @@ def run(quick: bool = False) -> dict[str, object]:
         figures[f"{engine}_build_s"] = time.perf_counter() - t0
         with pipeline:
             measured = _real(pipeline, real)
+            measured.update(_talk(pipeline))
             measured.update(_stop_sweep(pipeline, stop_files, quick))
             measured.update(_live(pipeline, live_files[:: 3 if quick else 1]))
             measured.update(_halt(pipeline, stop_files))
