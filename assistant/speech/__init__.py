@@ -1,12 +1,15 @@
-"""Audio in: sources (microphone, files, stdin), endpointing, recognizers behind one protocol.
+"""Audio in: sources, the Silero endpointer, recognizers behind one protocol, the pipeline.
 
 API overview (names are imported lazily, so ``import assistant.speech`` stays cheap):
 
 - types: ``AudioBlock``, ``Utterance``, ``Hypothesis``, ``Transcript``, ``Heard``, ``Recognizer``
-- sources: ``open_microphone``, ``list_input_devices``, ``file_utterances``, ``stdin_utterances``
-- endpointing: ``Endpointer``, ``EndpointerConfig``
-- recognizers: ``make_recognizer`` (``auto`` | ``pocketsphinx`` | ``vosk``)
-- deciding: ``hear`` (best n-best hypothesis that parses, or a rejection with a reason)
+- sources: ``open_microphone``, ``list_input_devices``, ``file_blocks``, ``pcm_blocks``,
+  ``file_utterances``
+- endpointing: ``Endpointer``, ``EndpointerConfig`` and its events ``SpeechStarted``,
+  ``Drafted``, ``Closed``
+- recognizers: ``make_recognizer`` (``auto`` | ``whisper`` | ``pocketsphinx`` | ``vosk``)
+- deciding: ``decide`` (the stop rule, then execute, ask or refuse)
+- the whole path: ``SpeechPipeline`` (``events``, ``heard``, ``hear_file``, ``hear``)
 """
 
 from __future__ import annotations
@@ -24,12 +27,17 @@ _WHERE = {
     "SAMPLE_RATE_HZ": "types",
     "open_microphone": "microphone",
     "list_input_devices": "microphone",
+    "file_blocks": "sources",
+    "pcm_blocks": "sources",
     "file_utterances": "sources",
-    "stdin_utterances": "sources",
     "Endpointer": "endpoint",
     "EndpointerConfig": "endpoint",
+    "SpeechStarted": "endpoint",
+    "Drafted": "endpoint",
+    "Closed": "endpoint",
     "make_recognizer": "engines",
-    "hear": "hear",
+    "decide": "hear",
+    "SpeechPipeline": "pipeline",
 }
 
 __all__ = sorted(_WHERE)
