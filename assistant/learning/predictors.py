@@ -81,10 +81,12 @@ class _TablePredictor:
         *,
         threshold: float | None = 0.7,
         learn: bool = True,
+        strict: bool = False,
     ):
         self.table = PatternTable() if table is None else table
         self.threshold = threshold
         self.learn = learn
+        self.strict = strict
         self._stream: TableStream = self.table.stream(learn=learn)
 
     def reset(self) -> None:
@@ -106,7 +108,8 @@ class _TablePredictor:
         if best is None:
             return None
         command, probability = best
-        if self.threshold is not None and probability < self.threshold:
+        t = self.threshold
+        if t is not None and (probability <= t if self.strict else probability < t):
             return None
         return Prediction(command, probability, length)
 
@@ -122,6 +125,8 @@ class PaperPredictor(_TablePredictor):
         table: the pattern table to look up (and extend, when ``learn``); a new empty one if None.
         threshold: the paper's t (0.3..0.8); None predicts whenever C has a distribution.
         learn: extend the table with every observed command (the paper's incremental tables).
+        strict: predict only when p > t (the paper's Phase II filter: "greater than 70%");
+            by default p >= t.
 
     ``pattern`` is the current prediction pattern C.
     """
@@ -134,8 +139,9 @@ class PaperPredictor(_TablePredictor):
         *,
         threshold: float | None = 0.7,
         learn: bool = True,
+        strict: bool = False,
     ):
-        super().__init__(table, threshold=threshold, learn=learn)
+        super().__init__(table, threshold=threshold, learn=learn, strict=strict)
         self._c = 0
 
     def reset(self) -> None:

@@ -44,7 +44,9 @@ class StageClassifier:
         train_window: width of the training windows (the paper's 2..6).
         alpha: additive smoothing of ``MultinomialNB``.
         features: ``"counts"`` (default, the paper's) or ``"recency"`` (see the module docstring).
-        label: ``"last"`` (a window's label is its last command's stage) or ``"majority"``.
+        label: which windows are learned and how they are labelled (``windows.LABELS``):
+            ``"within"`` (the paper's reading: windows inside one stage), ``"last"`` (every
+            window, labelled by its last command's stage) or ``"majority"``.
 
     Learned attributes: ``classes_`` (stage codes), ``vocabulary_`` (command -> column),
     ``class_count_``, ``feature_count_``, ``class_log_prior_``, ``feature_log_prob_``.

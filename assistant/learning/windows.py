@@ -12,7 +12,8 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-LABELS: tuple[str, ...] = ("last", "majority")
+LABELS: tuple[str, ...] = ("within", "last", "majority")
+"""The window readings; ``within`` is the paper's."""
 
 
 def sliding_windows(sequence: Sequence[str], width: int) -> list[tuple[str, ...]]:
@@ -38,7 +39,12 @@ def window_label(stages: Sequence[str | None], *, label: str = "last") -> str | 
     'T'
     >>> window_label(["T", "T", "G"], label="majority")
     'T'
+    >>> window_label(["T", "T", "G"], label="within") is None
+    True
     """
+    if label == "within":
+        first = stages[0]
+        return first if all(s == first for s in stages) else None
     if label == "last":
         return stages[-1]
     if label == "majority":

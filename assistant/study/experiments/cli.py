@@ -1,7 +1,10 @@
 """``grasp-assistant experiment phase1|phase2``: the paper's experiments on any session folder.
 
-Each writes a report folder (CSV of every number, PNG plots, ``summary.md`` beside the paper's
-figures) and prints where; ``--json`` prints the figures instead.
+Each runs over ``--seeds N`` corpora (seeds S..S+N-1, default 2010..2014; see
+``assistant.study.experiments.seeds``) and writes a report folder: ``summary.md`` (which of the
+paper's findings reproduce, on how many seeds, each figure's mean and 95 % interval), CSVs, and
+each seed's full report (CSVs, PNG plots, its own ``summary.md``) under ``seed-<S>/``; it prints
+the findings and where the report is; ``--json`` prints the figures instead.
 """
 
 from __future__ import annotations
@@ -11,10 +14,18 @@ import json
 import logging
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from assistant.errors import ConfigError
+from assistant.study.experiments.seeds import DEFAULT_SEEDS
+
+if TYPE_CHECKING:
+    from assistant.study.experiments.seeds import CorpusSource
 
 _LOGGER = logging.getLogger(__name__)
+
+FIRST_SEED = 2010
+"""The first corpus seed: the committed corpus's (``assistant.study.corpus.DEFAULT_SEED``)."""
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -41,83 +52,127 @@ def register(subparsers: argparse._SubParsersAction) -> None:
             metavar="DIR",
             help=f"report folder (default: reports/{name})",
         )
-        p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+        p.add_argument(
+            "--seed",
+            type=int,
+            default=None,
+            metavar="S",
+            help=f"the first corpus seed (default {FIRST_SEED}, the committed corpus): corpora "
+            "S..S+N-1 are generated once into .cache/corpora/ and reused; with --sessions, "
+            + (
+                "phase 1 runs once on the folder"
+                if name == "phase1"
+                else "the seeds of the random batches"
+            ),
+        )
+        p.add_argument(
+            "--seeds",
+            type=int,
+            default=DEFAULT_SEEDS,
+            metavar="N",
+            help=f"how many seeds (default {DEFAULT_SEEDS}); the summary gives each figure's "
+            "mean and 95%% interval across them and how many agree with the paper",
+        )
         p.add_argument("--json", action="store_true", help="print the figures as JSON")
         if name == "phase2":
             p.add_argument(
                 "--batches",
                 type=int,
                 default=10,
-                help="random train/test batches (default 10, as the paper)",
+                help="random train/test batches per seed (default 10, as the paper)",
             )
         p.set_defaults(func=_phase1 if name == "phase1" else _phase2)
 
 
-def _folders(args: argparse.Namespace, name: str) -> tuple[Path, Path]:
-    from assistant.paths import CORPUS_DIR, REPO_ROOT
+def _folders(args: argparse.Namespace, name: str) -> Path:
+    from assistant.paths import REPO_ROOT
 
-    sessions = CORPUS_DIR if args.sessions is None else args.sessions
-    out = REPO_ROOT / "reports" / name if args.out is None else args.out
-    return sessions, out
+    return REPO_ROOT / "reports" / name if args.out is None else args.out
+
+
+def _corpora() -> CorpusSource:
+    """The corpora of the simulated users by seed (committed, else generated and cached)."""
+    from assistant.study.experiments.seeds import GeneratedCorpora
+
+    return GeneratedCorpora()
+
+
+def _source_and_seeds(args: argparse.Namespace, *, fixed_runs_once: bool):
+    from assistant.study.experiments.seeds import FixedFolder, seed_list
+
+    if args.seeds < 1:
+        raise ConfigError(f"expected at least 1 seed, actually: {args.seeds!r}", key="--seeds")
+    first = FIRST_SEED if args.seed is None else args.seed
+    if args.sessions is not None:
+        n = 1 if fixed_runs_once else args.seeds
+        return FixedFolder(args.sessions), seed_list(first, n)
+    return _corpora(), seed_list(first, args.seeds)
 
 
 def _phase1(args: argparse.Namespace) -> int:
     from assistant.learning import THRESHOLDS
-    from assistant.study.experiments import phase1
-    from assistant.study.experiments.study import load_study
-    from assistant.study.experiments.summary import write_phase1
+    from assistant.study.experiments.across import run_phase1_seeds
 
-    sessions, out = _folders(args, "phase1")
+    out = _folders(args, "phase1")
+    source, seeds = _source_and_seeds(args, fixed_runs_once=True)
     started = time.perf_counter()
-    study = load_study(sessions)
-    results = phase1.run_all(study, thresholds=THRESHOLDS)
-    summary = write_phase1(out, study, results, THRESHOLDS)
-    figures = phase1.figures(results)
+    result = run_phase1_seeds(source, seeds, out, thresholds=THRESHOLDS)
     if args.json:
-        print(json.dumps(figures))
+        print(json.dumps(_json(result)))
         return 0
     print(
-        f"phase 1 on {len(study)} sessions ({figures['patterns']} recurring patterns) "
+        f"phase 1 on {len(seeds)} corpus seed(s) {_seeds(seeds)} "
         f"in {time.perf_counter() - started:.1f} s"
     )
-    for r in figures["pooled"]:
-        print(
-            f"  {r['scenario']:<18} {r['group'] or 'all':<13} offline−online "
-            f"{r['offline_net'] - r['online_net']:>+5d}  p={_p(r['p_value'])}"
-        )
-    print(f"report: {summary}")
+    _print_findings(result.findings[""])
+    print(f"report: {result.summary}")
     return 0
 
 
 def _phase2(args: argparse.Namespace) -> int:
-    from assistant.study.experiments import phase2
-    from assistant.study.experiments.study import load_study
-    from assistant.study.experiments.summary import write_phase2
+    from assistant.study.experiments.across import READING_TITLES, run_phase2_seeds
 
     if args.batches < 1:
         raise ConfigError(f"expected at least 1 batch, actually: {args.batches!r}", key="--batches")
-    sessions, out = _folders(args, "phase2")
+    out = _folders(args, "phase2")
+    source, seeds = _source_and_seeds(args, fixed_runs_once=False)
     started = time.perf_counter()
-    study = load_study(sessions)
     try:
-        result = phase2.run_phase2(study, seed=args.seed, batches=args.batches)
+        result = run_phase2_seeds(source, seeds, out, batches=args.batches)
     except ValueError as e:
         raise ConfigError(str(e), key="--sessions") from e
-    summary = write_phase2(out, study, result, args.seed)
     if args.json:
-        print(json.dumps(phase2.figures(result)))
+        print(json.dumps(_json(result)))
         return 0
     print(
-        f"phase 2 on {len(study)} sessions, {len(result.splits)} batches "
+        f"phase 2 on {len(seeds)} seed(s) {_seeds(seeds)}, {args.batches} batches each, "
         f"in {time.perf_counter() - started:.1f} s"
     )
-    for r in phase2.rows(result, ("unfiltered", "filtered")):
-        if r["train_window"] == 3:
-            kind = "filtered  " if r["filtered"] else "unfiltered"
-            mean = "–" if r["mean"] is None else f"{100 * r['mean']:.1f} %"
-            print(f"  train 3 test {r['test_window']} {kind} {mean}")
-    print(f"report: {summary}")
+    for reading, rows in result.findings.items():
+        print(f" {READING_TITLES[reading]}:")
+        _print_findings(rows)
+    print(f"report: {result.summary}")
     return 0
+
+
+def _json(result) -> dict:
+    return {
+        "experiment": result.experiment,
+        "seeds": result.seeds,
+        "findings": result.findings,
+        "across_seeds": result.across,
+        "per_seed": result.per_seed,
+    }
+
+
+def _print_findings(rows) -> None:
+    for r in rows:
+        mean = "–" if r["mean"] is None else f"{r['mean']:+.3f}"
+        print(f"  {r['agree']}/{r['measured']} {r['verdict']:<18} {mean:>7}  {r['paper']}")
+
+
+def _seeds(seeds) -> str:
+    return f"{seeds[0]}" if len(seeds) == 1 else f"{seeds[0]}..{seeds[-1]}"
 
 
 def _p(p: float | None) -> str:

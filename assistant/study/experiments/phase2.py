@@ -5,9 +5,13 @@ What is run (paper III-B.4-5, Figs. 14-17, Table III; our reading where the text
 - Ten batches: the sessions are shuffled by ``np.random.default_rng(seed)`` and split 2/3 to
   train, 1/3 to test, by session (60 -> 40/20, as the paper's 726/326 commands).
 - For each training window 2..6 a :class:`StageClassifier` (MultinomialNB over window command
-  counts, the label being the stage of the window's last command) is fitted on every window of
-  the training sessions; it is scored on every labelled window of each test width 2..5 of the
-  test sessions. Accuracy is a fraction.
+  counts) is fitted on the labelled windows of the training sessions; it is scored on every
+  labelled window of each test width 2..5 of the test sessions. Accuracy is a fraction. Which
+  windows are labelled is the *reading* (``label``, see ``assistant.learning.windows``):
+  ``within``, the paper's (III-B.2: sessions segmented into stages, windows cut from inside one
+  stage; a window that straddles a stage boundary is neither learned nor scored), or ``last``
+  (every window, labelled by its last command's stage: what the engine meets live). The same
+  reading is used to train and to test.
 - *Filtered* (our reading of "the prediction algorithm ... used ... to filter only those
   commands that could be predicted with greater than 70% certainty to pass on to the NB
   classifier"): a Phase I pattern table is fitted on the same training sessions; the paper's
@@ -15,12 +19,13 @@ What is run (paper III-B.4-5, Figs. 14-17, Table III; our reading where the text
   command and then learning it, as the intent engine's offline table does in a session (no
   test command is known before it is predicted, and nothing carries over between test
   sessions). A test window is passed to the classifier — and scored — only when its *last*
-  command was predicted, with p >= 0.7, and the prediction was right. Why: the stage is asked
-  for after each command, the window ending at it is what is classified, and a command "could be
-  predicted" when the predictor got it; the share of windows that pass (coverage) is reported
-  beside, since filtering trades coverage for accuracy. Two other readings are measured too:
-  ``filtered_confident`` (predicted with p >= 0.7, right or wrong) and ``filtered_frozen``
-  (right, but the training table never learns from the test session).
+  command was predicted, with p > 0.7 (the paper's "greater than"), and the prediction was
+  right. Why: the stage is asked for after each command, the window ending at it is what is
+  classified, and a command "could be predicted" when the predictor got it; the share of
+  windows that pass (coverage) is reported beside, since filtering trades coverage for
+  accuracy. Two other readings are measured too: ``filtered_confident`` (predicted with
+  p > 0.7, right or wrong) and ``filtered_frozen`` (right, but the training table never learns
+  from the test session).
 - Mean and SD (ddof 1) over the batches; paired two-tailed t-tests (``scipy.stats.ttest_rel``)
   pair, batch by batch, unfiltered with filtered accuracy for each (train, test) pair, and over
   all pairs and batches together (Table III's aggregate). A batch where no window passes the
@@ -68,6 +73,8 @@ class Phase2Result:
     """(filter reading, test window) -> share of test windows that pass, per batch."""
     splits: list[tuple[int, int]] = field(default_factory=list)
     """(train sessions, test sessions) of each batch."""
+    label: str = "within"
+    """The window reading (``within``: the paper's; ``last``)."""
     train_windows: tuple[int, ...] = TRAIN_WINDOWS
     test_windows: tuple[int, ...] = TEST_WINDOWS
 
@@ -82,12 +89,14 @@ def split_sessions(n: int, rng: np.random.Generator) -> tuple[np.ndarray, np.nda
 def predicted_commands(
     table: PatternTable, commands: Sequence[str], threshold: float, *, learn: bool = False
 ) -> tuple[list[bool], list[bool]]:
-    """Per command: (predicted right with p >= t, predicted with p >= t).
+    """Per command: (predicted right with p > t, predicted with p > t).
 
     With ``learn`` a copy of ``table`` learns each command after it is predicted, as the intent
     engine's offline table does during a session; ``table`` itself is never changed.
     """
-    predictor = PaperPredictor(table.copy() if learn else table, threshold=threshold, learn=learn)
+    predictor = PaperPredictor(
+        table.copy() if learn else table, threshold=threshold, learn=learn, strict=True
+    )
     predictor.reset()
     right: list[bool] = []
     confident: list[bool] = []
@@ -111,6 +120,7 @@ def run_phase2(
     train_windows: Sequence[int] = TRAIN_WINDOWS,
     test_windows: Sequence[int] = TEST_WINDOWS,
     threshold: float = FILTER_THRESHOLD,
+    label: str = "within",
 ) -> Phase2Result:
     """Run the ten batches (see the module docstring)."""
     sessions = [s for s in study.all_sessions() if any(x is not None for x in s.stages)]
@@ -119,7 +129,9 @@ def run_phase2(
             f"phase 2 needs at least 3 sessions with stage labels, got {len(sessions)}"
         )
     rng = np.random.default_rng(seed)
-    result = Phase2Result(train_windows=tuple(train_windows), test_windows=tuple(test_windows))
+    result = Phase2Result(
+        train_windows=tuple(train_windows), test_windows=tuple(test_windows), label=label
+    )
     for _ in range(batches):
         train_idx, test_idx = split_sessions(len(sessions), rng)
         train = [sessions[i] for i in train_idx]
@@ -134,7 +146,7 @@ def run_phase2(
             windows, labels = [], []
             flags: dict[str, list[bool]] = {name: [] for name in FILTERS}
             for s, (ok, conf), still in zip(test, masks, frozen, strict=True):
-                w, y, ends = labelled_windows(s.commands, s.stages, tw)
+                w, y, ends = labelled_windows(s.commands, s.stages, tw, label=label)
                 windows += w
                 labels += y
                 flags["filtered"] += [ok[e] for e in ends]
@@ -149,9 +161,9 @@ def run_phase2(
             fitted = {}
             for features in ("counts", "recency"):
                 try:
-                    fitted[features] = StageClassifier(train_window=w, features=features).fit(
-                        _labelled(train)
-                    )
+                    fitted[features] = StageClassifier(
+                        train_window=w, features=features, label=label
+                    ).fit(_labelled(train))
                 except ValueError:
                     fitted[features] = None  # no training window that long
             for tw in test_windows:

@@ -45,8 +45,10 @@ def _provenance(study: Study, seed: int | None) -> str:
     )
 
 
-def write_phase1(out: Path, study: Study, results: dict[str, Any], thresholds) -> Path:
-    """CSVs, plots and ``summary.md`` of phase 1 under ``out``; returns the summary's path."""
+def write_phase1(
+    out: Path, study: Study, results: dict[str, Any], thresholds, *, plots: bool = True
+) -> Path:
+    """CSVs, plots (unless not ``plots``) and ``summary.md`` of phase 1 under ``out``."""
     out.mkdir(parents=True, exist_ok=True)
     paper, backoff = results["paper"], results["backoff"]
     write_csv(out / "points.csv", phase1.points_table(paper))
@@ -61,8 +63,9 @@ def write_phase1(out: Path, study: Study, results: dict[str, Any], thresholds) -
         out / "patterns_by_length.csv",
         [{"length": k, "patterns": v} for k, v in corpus["by_length"].items()],
     )
-    phase1_plots(out, paper, study, thresholds)
-    backoff_plot(out, paper, backoff, thresholds)
+    if plots:
+        phase1_plots(out, paper, study, thresholds)
+        backoff_plot(out, paper, backoff, thresholds)
 
     lines = [
         "# Phase I: offline vs online pattern tables (paper III-A)",
@@ -206,8 +209,10 @@ def write_phase1(out: Path, study: Study, results: dict[str, Any], thresholds) -
     return path
 
 
-def write_phase2(out: Path, study: Study, result: phase2.Phase2Result, seed: int) -> Path:
-    """CSVs, plots and ``summary.md`` of phase 2 under ``out``; returns the summary's path."""
+def write_phase2(
+    out: Path, study: Study, result: phase2.Phase2Result, seed: int, *, plots: bool = True
+) -> Path:
+    """CSVs, plots (unless not ``plots``) and ``summary.md`` of phase 2 under ``out``."""
     out.mkdir(parents=True, exist_ok=True)
     rows = phase2.rows(result)
     write_csv(out / "accuracy.csv", rows)
@@ -222,7 +227,8 @@ def write_phase2(out: Path, study: Study, result: phase2.Phase2Result, seed: int
         for v in ("filtered", "filtered_confident", "filtered_frozen", "recency")
     ]
     write_csv(out / "aggregate.csv", aggregates)
-    phase2_plots(out, rows, result.test_windows)
+    if plots:
+        phase2_plots(out, rows, result.test_windows)
 
     def cell(r: dict[str, Any]) -> str:
         if r["mean"] is None:

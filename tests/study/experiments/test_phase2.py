@@ -77,3 +77,29 @@ def test_same_seed_same_figures(study_dir, result):
     assert phase2.figures(again) == phase2.figures(result)
     other = phase2.run_phase2(load_study(study_dir), seed=1, batches=3)
     assert phase2.figures(other) != phase2.figures(result)
+
+
+def test_windows_straddling_a_stage_are_excluded_in_the_papers_reading():
+    """Issue 19: the paper cuts windows from inside one stage; a straddling one is dropped."""
+    from assistant.learning import labelled_windows
+
+    commands = ["TD", "RL", "F", "F", "L", "O", "C"]
+    stages = ["R", "R", "T", "T", "T", "G", "G"]
+    windows, labels, ends = labelled_windows(commands, stages, 3, label="within")
+    assert windows == [("F", "F", "L")] and labels == ["T"] and ends == [4]
+    windows, labels, _ = labelled_windows(commands, stages, 2, label="within")
+    assert labels == ["R", "T", "T", "G"]
+    assert ("RL", "F") not in windows and ("L", "O") not in windows
+    # today's reading keeps every window, labelled by its last command
+    windows, labels, _ = labelled_windows(commands, stages, 3, label="last")
+    assert len(windows) == 5 and labels[0] == "T"  # (TD, RL, F) straddles R and T
+
+
+def test_the_papers_reading_scores_fewer_windows_than_the_last_command_reading(study_dir):
+    study = load_study(study_dir)
+    within = phase2.run_phase2(study, seed=0, batches=1, label="within")
+    last = phase2.run_phase2(study, seed=0, batches=1, label="last")
+    assert within.label == "within" and last.label == "last"
+    # every scored window lies inside one stage: with equal splits, coverage of the filter is
+    # measured over fewer windows, so the two readings differ
+    assert within.accuracy != last.accuracy
