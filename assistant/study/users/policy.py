@@ -6,7 +6,12 @@ The user works through a plan of phases, each the paper's grasping stage it will
 attempt (fine moves, open, descend, close, lift). Every command is chosen closed-loop from a noisy
 ``Percept`` of the true ``View``; a failed grasp (fingers closed on nothing, object not rising) is
 seen, the gripper reopened, the pose corrected and the grasp retried. The label of a command is
-the phase the policy was in when it chose it, never inferred afterwards.
+decided when the policy chooses it, never inferred afterwards: the phase it was in, except in the
+mixed phase, where a command is labelled M only while the user is in fact mixing (both a turn and
+a translation still to do). Once the pose is aligned, the translations left are labelled T (and
+turns left with nothing to translate, R): the paper's M is where "patterns of translation and
+rotation commands are mixed" and "the robot transitions in and out of translation and rotation
+stages" (III-B.2), not a run of translations that happens to follow some turns.
 """
 
 from __future__ import annotations
@@ -101,6 +106,8 @@ class SimulatedUser(GraspPhase):
         else:
             self.plan = PLANS[int(self.rng.integers(0, len(PLANS)))]
         self._phase = 0
+        self._label = self.plan[0]
+        """The stage label of the command being chosen (see the module docstring)."""
         self._grasp_step = "align"
         self._refused: set[tuple[str, Magnitude]] = set()
         self._last: Utterance | None = None
@@ -129,10 +136,13 @@ class SimulatedUser(GraspPhase):
         self._learn_from_last(percept)
         while self._phase < len(self.plan):
             phase = self.plan[self._phase]
+            self._label = phase
             choice = self._choose(phase, percept)
             if choice is not None:
                 code, magnitude = choice
-                utterance = self.voice.say(code, magnitude, self.habits, self.rng, stage=phase)
+                utterance = self.voice.say(
+                    code, magnitude, self.habits, self.rng, stage=self._label
+                )
                 self._remember(utterance, percept)
                 return utterance
             self._phase += 1
@@ -352,7 +362,12 @@ class SimulatedUser(GraspPhase):
         translation = self._approach(percept, APPROACH_TOLERANCE_M)
         if rotation is not None and translation is not None:
             return rotation if self.rng.random() < self.habits.mix_rotation_prob else translation
-        return rotation if rotation is not None else translation
+        # Only one kind of move is left: the user is no longer mixing (see the module docstring).
+        if rotation is not None:
+            self._label = "R"
+            return rotation
+        self._label = "T"
+        return translation
 
 
 def _axis_of(code: str) -> int | None:
