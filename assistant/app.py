@@ -74,6 +74,7 @@ def build_assistant(
     session_path: Path | None = None,
     record: bool = True,
     learner: str = "off",
+    learner_settings: str = "paper",
     models_dir: Path | None = None,
     confirm_autonomous: bool = False,
     simulated: bool = False,
@@ -90,6 +91,8 @@ def build_assistant(
         record: False writes no log (``replay`` without ``--record``).
         learner: ``off``, ``offline`` (the saved tables, kept and extended) or ``online``
             (cleared for each session).
+        learner_settings: a name in ``assistant.learning.intent.SETTINGS``: ``paper`` (filtered,
+            test window 2, p > 0.7) or ``unfiltered`` (test window 3, p >= 0.7).
         simulated: a simulated user; the log's clock is then the simulation clock, so a seeded
             run reproduces its log byte for byte.
     """
@@ -109,10 +112,12 @@ def build_assistant(
 
     intent = None
     if learner != "off":
-        from assistant.learning.intent import IntentEngine
+        from assistant.learning.intent import SETTINGS, IntentEngine
 
         intent = IntentEngine.load(
-            learner_models_dir(user, users_dir, models_dir, simulated=simulated), mode=learner
+            learner_models_dir(user, users_dir, models_dir, simulated=simulated),
+            mode=learner,
+            **SETTINGS[learner_settings],
         )
 
     writer = None

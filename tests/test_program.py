@@ -93,7 +93,11 @@ def test_the_session_ends_cleanly_at_end_of_input(tmp_path):
 
 
 def test_the_learner_announces_its_move_and_keeps_the_users_habits(tmp_path):
-    """With the default (offline) learner, an approach triggers an announced autonomous move."""
+    """With the offline learner, an approach triggers an announced autonomous move.
+
+    The unfiltered settings: with the paper's (the default since issue 19) the stage is only
+    asked after a command Phase I predicted, which this new user's first commands never are.
+    """
     users = tmp_path / "users"
     out = run(
         "run",
@@ -102,6 +106,8 @@ def test_the_learner_announces_its_move_and_keeps_the_users_habits(tmp_path):
         "--user",
         "ana",
         "--fast",
+        "--learner-settings",
+        "unfiltered",
         "--sessions-dir",
         str(tmp_path),
         "--users-dir",

@@ -61,6 +61,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         metavar="N",
         help="Phase II training window (default 3, the paper's recommendation)",
     )
+    fit.add_argument(
+        "--label",
+        choices=("within", "last"),
+        default="within",
+        help="Phase II training windows: within (default, the paper's reading): only windows "
+        "inside one stage; last: every window, labelled by its last command's stage",
+    )
     fit.add_argument("--json", action="store_true", help="print what was written as JSON")
     fit.set_defaults(func=_fit)
 
@@ -128,7 +135,7 @@ def _fit(args: argparse.Namespace) -> int:
     if not has_labels(labelled):
         raise ModelMissing("the sessions carry no stage labels; cannot fit the stage classifier")
     try:
-        stages = StageClassifier(train_window=args.train_window).fit(labelled)
+        stages = StageClassifier(train_window=args.train_window, label=args.label).fit(labelled)
     except ValueError as e:
         raise ConfigError(str(e), key="--train-window") from e
     patterns_path = table.save(out / PATTERNS_FILE)

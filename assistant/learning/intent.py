@@ -3,16 +3,20 @@
 After each primitive the user gives, :meth:`IntentEngine.observe` returns an :class:`Intent`:
 
 - the next command Phase I predicts (paper III-A, the literal algorithm) with its probability,
-  when that probability is at least the threshold (0.7 by default, the paper's choice);
+  when that probability is greater than the threshold (0.7, the paper's choice);
 - the grasping stage Phase II classifies from the last ``test_window`` commands (naive Bayes),
   with its probability; None until ``test_window`` commands have been given;
 - ``approach``: True when that stage is T (approach/translate). The dialogue then moves the
   gripper to :func:`target_endpoint` — 2.3 cm above the object's geometric centre (paper III-B.3)
   — if the arm is farther than that and the pose is not singular; the engine never moves the arm.
 
-With ``filtered=True`` the stage is reported only after a command that Phase I had predicted
-with p >= threshold (the paper's filter, as the experiments read it); the default reports it
-after every command.
+The defaults are the paper's configuration (III-B.5: "a testing window size of two or three
+commands coupled with a training window of three commands and the filtered method", the filter
+passing commands "predicted with greater than 70% certainty"): ``filtered=True`` reports the
+stage only after a command that Phase I had predicted right with p > 0.7 (as the experiments
+read the filter), test window 2 (the classifier is fitted on windows of 3 by ``learn fit``), and
+``strict=True`` (p > t, not p >= t). ``SETTINGS["unfiltered"]`` is the earlier configuration:
+the stage after every command, test window 3, p >= 0.7.
 
 Modes: ``offline`` keeps the pattern table and extends it with every observed command and every
 learned session; ``online`` starts each session (``reset()``) with an empty table of the same
@@ -32,6 +36,11 @@ from assistant.learning.stages import StageClassifier
 _LOGGER = logging.getLogger(__name__)
 
 MODES: tuple[str, ...] = ("offline", "online")
+SETTINGS: dict[str, dict[str, object]] = {
+    "paper": {"threshold": 0.7, "strict": True, "test_window": 2, "filtered": True},
+    "unfiltered": {"threshold": 0.7, "strict": False, "test_window": 3, "filtered": False},
+}
+"""Named engine configurations: the paper's (the default) and the earlier unfiltered one."""
 ENDPOINT_ABOVE_M = 0.023
 """The target endpoint's height above the object's geometric centre (paper III-B.3), metres."""
 PATTERNS_FILE = "patterns.json"
@@ -71,9 +80,10 @@ class IntentEngine:
         patterns: the Phase I pattern table (``learn fit`` writes ``models/patterns.json``).
         stages: the Phase II stage classifier (``models/stages.json``).
         threshold: Phase I's prediction threshold t.
-        test_window: how many recent commands Phase II classifies.
+        test_window: how many recent commands Phase II classifies (the paper's 2).
         mode: ``"offline"`` (keep and extend the table) or ``"online"`` (cleared per session).
-        filtered: report the stage only after a confidently predicted command.
+        filtered: report the stage only after a command Phase I predicted right (the paper's).
+        strict: predict only when p > threshold (the paper's "greater than"); else p >= it.
     """
 
     def __init__(
@@ -82,9 +92,10 @@ class IntentEngine:
         stages: StageClassifier,
         *,
         threshold: float = 0.7,
-        test_window: int = 3,
+        test_window: int = 2,
         mode: str = "offline",
-        filtered: bool = False,
+        filtered: bool = True,
+        strict: bool = True,
     ):
         if mode not in MODES:
             raise ValueError(f"expected mode in {MODES}, actually: {mode!r}")
@@ -96,11 +107,15 @@ class IntentEngine:
         self.test_window = test_window
         self.mode = mode
         self.filtered = filtered
+        self.strict = strict
         self._table = patterns
-        self._predictor = PaperPredictor(patterns, threshold=threshold, learn=True)
+        self._predictor = self._new_predictor(patterns)
         self._observed: list[str] = []
         self._pending: Prediction | None = None
         self.reset()
+
+    def _new_predictor(self, table: PatternTable) -> PaperPredictor:
+        return PaperPredictor(table, threshold=self.threshold, learn=True, strict=self.strict)
 
     @classmethod
     def load(cls, models_dir: Path | str, **options: object) -> IntentEngine:
@@ -133,7 +148,7 @@ class IntentEngine:
                 max_length=self.patterns.max_length,
                 min_count=self.patterns.min_count,
             ).clear()
-            self._predictor = PaperPredictor(self._table, threshold=self.threshold, learn=True)
+            self._predictor = self._new_predictor(self._table)
         self._predictor.reset()
         self._observed = []
         self._pending = None

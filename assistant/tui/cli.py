@@ -67,6 +67,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "this session only; off: no learner",
     )
     p.add_argument(
+        "--learner-settings",
+        choices=("paper", "unfiltered"),
+        default="paper",
+        help="paper (default): the stage after a command Phase I predicted right, from the last "
+        "2 commands, predictions with p > 0.7; unfiltered: the stage after every command, from "
+        "the last 3, p >= 0.7",
+    )
+    p.add_argument(
         "--confirm", action="store_true", help="ask before an autonomous move instead of announcing"
     )
     p.add_argument("--gui", action="store_true", help="show the PyBullet window (needs a display)")
@@ -150,6 +158,7 @@ def _run(args: argparse.Namespace) -> int:
         sessions_dir=args.sessions_dir,
         record=not args.no_record,
         learner=args.learner,
+        learner_settings=args.learner_settings,
         confirm_autonomous=args.confirm,
         users_dir=args.users_dir,
     )

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from assistant.errors import ModelMissing
-from assistant.learning.intent import IntentEngine, target_endpoint
+from assistant.learning.intent import SETTINGS, IntentEngine, target_endpoint
 from assistant.learning.patterns import PatternTable
 from assistant.learning.stages import StageClassifier
 
@@ -20,7 +20,7 @@ def _engine(**options) -> IntentEngine:
 
 
 def test_predicts_next_and_detects_the_approach():
-    engine = _engine(threshold=0.7, test_window=3)
+    engine = _engine(**SETTINGS["unfiltered"])
     intents = [engine.observe(p) for p in HABIT[:5]]
     assert intents[0].next_command is None and intents[0].stage is None  # one command only
     assert intents[1].next_command == "F" and intents[1].next_probability == 1.0
@@ -82,3 +82,27 @@ def test_save_load_and_missing_models(tmp_path):
 def test_target_endpoint_is_23_mm_above_the_centre():
     assert target_endpoint((0.4, -0.1, 0.012)) == pytest.approx((0.4, -0.1, 0.035))
     assert IntentEngine.target_endpoint((0, 0, 0)) == pytest.approx((0.0, 0.0, 0.023))
+
+
+def test_the_default_is_the_papers_configuration():
+    """Issue 19: filtered, test window 2, predictions with p strictly greater than 0.7."""
+    engine = _engine()
+    assert (engine.filtered, engine.test_window, engine.threshold, engine.strict) == (
+        True,
+        2,
+        0.7,
+        True,
+    )
+    assert SETTINGS["paper"] == {
+        "threshold": 0.7,
+        "strict": True,
+        "test_window": 2,
+        "filtered": True,
+    }
+    # P(C | A B) = 7/10 exactly: "greater than 70 %" does not predict it, p >= 0.7 does
+    table = PatternTable().fit([["A", "B", "C"]] * 7 + [["A", "B", "D"]] * 3)
+    stages = StageClassifier(train_window=2).fit([(["A", "B", "C"], ["T", "T", "T"])] * 2)
+    for name, predicted in (("paper", None), ("unfiltered", "C")):
+        engine = IntentEngine(table.copy(), stages, **SETTINGS[name])
+        engine.observe("A")
+        assert engine.observe("B").next_command == predicted
