@@ -1,8 +1,10 @@
-"""Learner benchmarks: predict + update per command, building a table from 1 M commands, and
-both experiments end to end on the seed corpus.
+"""Learner benchmarks: predict + update per command, building a table from 1 M commands, every
+predictor on a shell-like trace of 1,000 distinct tokens, and both experiments over 5 seeds.
 
 Targets (issue 5): predict + update median <= 20 us per command; the table from one million
-commands in <= 10 s and <= 1 GB resident; each experiment on the seed corpus <= 2 minutes.
+commands in <= 10 s and <= 1 GB resident. Issue 19: every predictor <= 20 us per token (predict
++ update, mean) on 300,000 tokens of 1,000 distinct ones, the back-off predictor's top-1 above
+IPAM's there, and both experiments over 5 seeds <= 2 minutes.
 
 - Per command: the paper's predictor (offline, learning every command) on a synthetic habitual
   stream (``assistant.learning.synthetic``: 50 users, sessions of ~18 commands) after a
@@ -11,9 +13,13 @@ commands in <= 10 s and <= 1 GB resident; each experiment on the seed corpus <= 
 - Build: ``PatternTable().fit`` on 1 000 000 synthetic commands in a fresh subprocess, so its
   peak resident set size (``ru_maxrss``) is the build's own (the interpreter, numpy and the
   stream included).
-- Experiments: ``experiment phase1`` and ``phase2`` (10 batches) with their report folders, on
-  ``recordings/corpus/`` when it holds sessions, else on a synthetic 60-session folder (the
-  figure names then say ``synthetic``).
+- Vocabulary: ``synthetic.shell_like_stream`` (300 000 tokens, 1 000 distinct possible, 50
+  users, one line each, one table carried across lines); each predictor's predict + observe
+  timed per token (mean and median) and its top-1; ``load_average_1min`` says how busy the
+  machine was, since the figures are wall-clock.
+- Experiments: ``experiment phase1`` and ``phase2`` (10 batches, both readings) over 5 seeds
+  (2010..2014) with their report folders, the corpora generated into ``.cache/corpora`` first
+  if missing (``experiment_corpora_generated_s``, not counted in the experiments' figures).
 """
 
 from __future__ import annotations
@@ -22,11 +28,11 @@ import argparse
 import contextlib
 import io
 import json
+import os
 import subprocess
 import sys
 import tempfile
 import time
-from pathlib import Path
 
 import numpy as np
 
@@ -103,30 +109,68 @@ def time_build(quick: bool) -> dict[str, object]:
     }
 
 
+def time_vocabulary(quick: bool) -> dict[str, object]:
+    from assistant.learning.predictors import make_predictor
+    from assistant.learning.synthetic import shell_like_stream
+
+    n = 30_000 if quick else 300_000
+    trace = shell_like_stream(n, vocabulary=1000, users=50, seed=19)
+    figures: dict[str, object] = {
+        "vocabulary_tokens": sum(len(line) for line in trace),
+        "vocabulary_distinct": len({t for line in trace for t in line}),
+        "load_average_1min": os.getloadavg()[0],
+    }
+    clock = time.perf_counter_ns
+    for name in ("paper", "backoff", "frequency", "ipam"):
+        predictor = make_predictor(name, threshold=0.7 if name == "paper" else None)
+        us = np.empty(figures["vocabulary_tokens"], dtype=float)
+        right = i = 0
+        for line in trace:
+            predictor.reset()
+            for command in line:
+                t0 = clock()
+                guess = predictor.predict()
+                predictor.observe(command)
+                us[i] = clock() - t0
+                i += 1
+                right += guess is not None and guess.command == command
+        us /= 1000.0
+        figures[f"vocabulary_{name}_mean_us"] = float(us.mean())
+        figures[f"vocabulary_{name}_median_us"] = float(np.median(us))
+        if name != "paper":  # threshold-free: every guess counts, so right / tokens is top-1
+            figures[f"vocabulary_{name}_top1"] = right / us.size
+        del predictor
+    return figures
+
+
 def time_experiments(quick: bool) -> dict[str, object]:
-    from assistant.paths import CORPUS_DIR
     from assistant.study.experiments import cli
+    from assistant.study.experiments.seeds import GeneratedCorpora, seed_list
 
+    n_seeds = 2 if quick else 5
+    t0 = time.perf_counter()
+    source = GeneratedCorpora()
+    for seed in seed_list(cli.FIRST_SEED, n_seeds):
+        source.folder(seed)
+    figures: dict[str, object] = {
+        "experiment_seeds": n_seeds,
+        "experiment_corpora_generated": len(source.generated),
+        "experiment_corpora_generated_s": time.perf_counter() - t0,
+    }
     with tempfile.TemporaryDirectory() as tmp:
-        folder = CORPUS_DIR
-        tag = "corpus"
-        if not any(CORPUS_DIR.glob("*.jsonl")):
-            from assistant.learning.synthetic import write_sessions
-
-            folder = write_sessions(Path(tmp) / "sessions", n_users=15, seed=0)
-            tag = "synthetic"
         parser = argparse.ArgumentParser()
         cli.register(parser.add_subparsers())
-        figures: dict[str, object] = {}
         for name in ("phase1", "phase2"):
-            argv = ["experiment", name, "--sessions", str(folder), "--out", f"{tmp}/{name}"]
-            if name == "phase2" and quick:
-                argv += ["--batches", "2"]
+            argv = ["experiment", name, "--seeds", str(n_seeds), "--out", f"{tmp}/{name}"]
             args = parser.parse_args([*argv, "--json"])
             t0 = time.perf_counter()
             with contextlib.redirect_stdout(io.StringIO()):
                 args.func(args)
-            figures[f"experiment_{name}_{tag}_seconds"] = time.perf_counter() - t0
+            figures[f"experiment_{name}_{n_seeds}_seeds_seconds"] = time.perf_counter() - t0
+    figures["experiment_both_seconds"] = (
+        figures[f"experiment_phase1_{n_seeds}_seeds_seconds"]
+        + figures[f"experiment_phase2_{n_seeds}_seeds_seconds"]
+    )
     return figures
 
 
@@ -134,5 +178,6 @@ def run(quick: bool = False) -> dict[str, object]:
     figures: dict[str, object] = {}
     figures.update(time_predict_update(quick))
     figures.update(time_build(quick))
+    figures.update(time_vocabulary(quick))
     figures.update(time_experiments(quick))
     return figures

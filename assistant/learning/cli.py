@@ -3,7 +3,7 @@
 - ``learn evaluate [--json] --sequences FILE``: any command stream (one sequence per line,
   tokens separated by spaces), predicted online token by token (see
   ``assistant.learning.evaluate``): the paper's algorithm at t = 0.3..0.8, the frequency
-  baseline and the back-off predictor.
+  baseline, IPAM and the back-off predictor; ``--per-line`` learns each line on its own.
 - ``learn fit [--sessions DIR] [--out DIR]``: the pattern table and the stage classifier from
   session logs, written as ``patterns.json`` and ``stages.json``.
 """
@@ -30,9 +30,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "evaluate",
         help="predict each next token of a command stream, then learn it",
         description="Evaluate the predictors online on FILE: one sequence per line, tokens "
-        "separated by spaces (any tokens, not only the twelve primitives).",
+        "separated by spaces (any tokens, not only the twelve primitives): the paper's "
+        "algorithm at t = 0.3..0.8, the frequency baseline, IPAM (Davison & Hirsh 1998) and "
+        "the back-off predictor. By default one table is carried across the lines (each line "
+        "a session of the same user or users); --per-line learns each line (a user) alone.",
     )
     ev.add_argument("--sequences", required=True, type=Path, metavar="FILE")
+    ev.add_argument(
+        "--per-line",
+        action="store_true",
+        help="learn each line (user) separately, starting empty; default: one table carried "
+        "across all lines",
+    )
     ev.add_argument("--json", action="store_true", help="one JSON object per line per predictor")
     ev.set_defaults(func=_evaluate)
 
@@ -87,7 +96,7 @@ def _evaluate(args: argparse.Namespace) -> int:
         raise ConfigError(f"{str(args.sequences)!r} is not UTF-8 text", key="--sequences") from e
     if not sequences:
         raise ConfigError(f"{str(args.sequences)!r} holds no sequence", key="--sequences")
-    scores = evaluate_all(sequences)
+    scores = evaluate_all(sequences, per_line=args.per_line)
     if args.json:
         for score in scores:
             print(json.dumps(score.to_dict()))

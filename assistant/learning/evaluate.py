@@ -3,7 +3,9 @@
 Each sequence is walked command by command: the predictor is asked for its guess (and its top-3
 candidates) before the command is revealed, the guess is scored, then the predictor observes the
 command and learns it. Knowledge is kept from one sequence to the next (the offline table); the
-context is reset at every sequence start. Figures per predictor:
+context is reset at every sequence start; with ``per_line`` the predictor instead forgets
+everything at every sequence start, so each line (a user, in shell traces) is learned on its own.
+Figures per predictor:
 
 - ``predictions``: commands for which a confident guess (``p >= threshold``) was made;
   ``correct`` of them right; ``net`` = correct − wrong (the paper's +1/−1 score).
@@ -88,11 +90,16 @@ def run_sequence(predictor: Predictor, sequence: Sequence[str], *, rank: bool = 
     return tally
 
 
-def evaluate(predictor: Predictor, sequences: Sequence[Sequence[str]]) -> Score:
-    """Score ``predictor`` online over ``sequences``, knowledge kept across them."""
+def evaluate(
+    predictor: Predictor, sequences: Sequence[Sequence[str]], *, per_line: bool = False
+) -> Score:
+    """Score ``predictor`` online over ``sequences``, knowledge kept across them (unless
+    ``per_line``: forgotten at each sequence start)."""
     tally = Tally()
     elapsed_ns = 0
     for sequence in sequences:
+        if per_line:
+            predictor.forget()
         predictor.reset()
         for command in sequence:
             candidates = [c for c, _ in predictor.ranked(3)]
@@ -122,12 +129,18 @@ def evaluate(predictor: Predictor, sequences: Sequence[Sequence[str]]) -> Score:
 
 
 def evaluate_all(
-    sequences: Sequence[Sequence[str]], *, thresholds: Iterable[float] = THRESHOLDS
+    sequences: Sequence[Sequence[str]],
+    *,
+    thresholds: Iterable[float] = THRESHOLDS,
+    per_line: bool = False,
 ) -> list[Score]:
-    """The paper's algorithm at each threshold, then the frequency baseline and back-off."""
-    scores = [evaluate(make_predictor("paper", threshold=t), sequences) for t in thresholds]
-    scores.append(evaluate(make_predictor("frequency", threshold=None), sequences))
-    scores.append(evaluate(make_predictor("backoff", threshold=None), sequences))
+    """The paper's algorithm at each threshold, then the frequency baseline, IPAM and back-off."""
+    scores = [
+        evaluate(make_predictor("paper", threshold=t), sequences, per_line=per_line)
+        for t in thresholds
+    ]
+    for name in ("frequency", "ipam", "backoff"):
+        scores.append(evaluate(make_predictor(name, threshold=None), sequences, per_line=per_line))
     return scores
 
 

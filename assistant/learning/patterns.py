@@ -17,12 +17,15 @@ command equals one fitted on the finished sequences. ``fit`` is ``partial_fit`` 
 Ties between equally frequent next commands go to the command the table saw first.
 
 Speed and size: a pattern is keyed by one Python ``int`` (each command a ``bits_``-bit symbol,
-the most recent in the low bits; ``bits_`` grows, and the keys are re-coded, when the vocabulary
-outgrows it), so the live stream rolls its suffix keys with one shift-or per length instead of
-slicing tuples; a pattern seen with one successor stores that successor as a bare ``int`` and
-becomes a ``{successor: count}`` dict only on its second successor occurrence. ``fit`` counts
-with numpy when the keys fit in 64 bits (the twelve primitives do) and gives exactly the table
-that command-by-command learning gives.
+the most recent in the low bits; ``fit`` and ``load`` choose ``bits_`` for the vocabulary they
+know, a table that starts empty and learns command by command takes ``STREAM_BITS``, and only a
+vocabulary outgrowing the width re-codes every key, to at least ``STREAM_BITS``), so the live
+stream rolls its suffix keys with one shift-or per length instead of slicing tuples; a pattern
+seen with one successor stores that successor as a bare ``int`` and becomes a ``{successor:
+count}`` dict only on its second successor occurrence, and a looked-up pattern's best successor
+is cached and kept up to date, so no lookup scans a long successor dict. ``fit`` counts with
+numpy when the keys fit in 64 bits (the twelve primitives do) and gives exactly the table that
+command-by-command learning gives.
 """
 
 from __future__ import annotations
@@ -38,7 +41,10 @@ from assistant.learning.model_files import model_error, read_model, write_model
 _LOGGER = logging.getLogger(__name__)
 
 MIN_BITS = 4
-"""Bits per command in a pattern key at first (14 distinct commands); grows as needed."""
+"""Fewest bits per command in a pattern key (14 distinct commands: the twelve primitives fit)."""
+STREAM_BITS = 16
+"""Bits per command of a table that starts empty and learns as it goes (65 534 commands), so a
+growing vocabulary never makes it re-code every key it holds."""
 MAX_BITS = 24
 """A table holds at most 2**24 - 2 distinct commands."""
 
@@ -46,6 +52,15 @@ MAX_BITS = 24
 def _sentinel(bits: int) -> int:
     """The symbol of a command the table has never seen (a frozen stream does not add it)."""
     return (1 << bits) - 1
+
+
+def _bits_for(n_tokens: int) -> int:
+    """Bits per command for ``n_tokens`` distinct commands plus the unknown symbol.
+
+    >>> _bits_for(12), _bits_for(15), _bits_for(1000)
+    (4, 5, 10)
+    """
+    return max(MIN_BITS, (n_tokens + 1).bit_length())
 
 
 def _recode(key: int, old_bits: int, new_bits: int) -> int:
@@ -98,15 +113,18 @@ class PatternTable:
         if self.min_count < 1:
             raise ValueError(f"expected min_count >= 1, actually: {self.min_count!r}")
 
-    def _initialise(self) -> None:
+    def _initialise(self, bits: int = STREAM_BITS) -> None:
         self._validate()
         self.vocabulary_: dict[str, int] = {}
         self.tokens_: list[str] = [""]
-        self.bits_ = MIN_BITS
+        self.bits_ = bits
         self.n_sequences_ = 0
         self.n_commands_ = 0
         self._occ: dict[int, int] = {}
         self._next: dict[int, int | dict[int, int]] = {}
+        self._top: dict[int, list[int]] = {}
+        """Cache: key -> [best successor, its count, all successor counts], kept up to date by
+        learning once a lookup has filled it, so a lookup never scans a long successor dict."""
 
     def copy(self) -> PatternTable:
         """An independent copy (same parameters and counts) that can learn on its own."""
@@ -121,6 +139,7 @@ class PatternTable:
         other.n_commands_ = self.n_commands_
         other._occ = dict(self._occ)
         other._next = {k: v if type(v) is int else dict(v) for k, v in self._next.items()}
+        other._top = {}
         return other
 
     def clear(self) -> PatternTable:
@@ -130,8 +149,8 @@ class PatternTable:
 
     def fit(self, sequences: Iterable[Sequence[str]]) -> PatternTable:
         """Learn the table from scratch from ``sequences`` (each a list of commands)."""
-        self._initialise()
         sequences = [list(s) for s in sequences]
+        self._initialise(_bits_for(len({t for s in sequences for t in s})))
         for sequence in sequences:
             for token in sequence:
                 self._symbol(token, learn=True)
@@ -182,7 +201,7 @@ class PatternTable:
                     f"a pattern table holds at most {_sentinel(MAX_BITS) - 1} distinct "
                     f"commands; {token!r} would be one more"
                 )
-            self._rekey(self.bits_ + 1)
+            self._rekey(min(max(2 * self.bits_, STREAM_BITS), MAX_BITS))
         self.vocabulary_[token] = symbol
         self.tokens_.append(token)
         return symbol
@@ -192,6 +211,7 @@ class PatternTable:
         old = self.bits_
         self._occ = {_recode(k, old, bits): n for k, n in self._occ.items()}
         self._next = {_recode(k, old, bits): v for k, v in self._next.items()}
+        self._top = {}
         self.bits_ = bits
         _LOGGER.debug("pattern keys re-coded from %d to %d bits per command", old, bits)
 
@@ -307,7 +327,7 @@ class PatternTable:
         if int(data.get("version", 0)) > FORMAT_VERSION:
             raise ValueError(f"pattern table version {data.get('version')!r} is newer than ours")
         table = cls(**data["params"])
-        table._initialise()
+        table._initialise(_bits_for(len(data["tokens"])))
         for token in data["tokens"]:
             table._symbol(str(token), learn=True)
         table.n_sequences_ = int(data.get("n_sequences", 0))
@@ -366,30 +386,42 @@ class TableStream:
 
     def push(self, token: str) -> None:
         table = self._table
-        symbol = table._symbol(token, self._learn)
+        symbol = table.vocabulary_.get(token)
+        if symbol is None:
+            symbol = table._symbol(token, self._learn)
         bits = table.bits_
         old = self.keys
         if bits != self._bits:  # the table re-coded its keys: follow it
             old = [_recode(k, self._bits, bits) for k in old]
             self._bits = bits
-        max_length = table.max_length
-        new = [symbol]
-        new.extend([(k << bits) | symbol for k in old[: max_length - 1]])
+        keep = table.max_length - 1
+        new = [symbol, *[(k << bits) | symbol for k in (old[:keep] if len(old) > keep else old)]]
         if self._learn:
+            skip = table.min_length - 1
             successors = table._next
-            for key in old[table.min_length - 1 :]:
-                value = successors.get(key)
+            get = successors.get
+            tops = table._top
+            for key in old[skip:] if skip else old:
+                value = get(key)
                 if value is None:
                     successors[key] = symbol
-                elif type(value) is int:
+                elif value.__class__ is int:
                     successors[key] = {symbol: 2} if value == symbol else {value: 1, symbol: 1}
                 else:
-                    value[symbol] = value.get(symbol, 0) + 1
+                    n = value.get(symbol, 0) + 1
+                    value[symbol] = n
+                    top = tops.get(key)
+                    if top is not None:
+                        top[2] += 1
+                        if n > top[1] or (n == top[1] and symbol < top[0]):
+                            top[0] = symbol
+                            top[1] = n
             if not old:
                 table.n_sequences_ += 1
             occ = table._occ
-            for key in new[table.min_length - 1 :]:
-                occ[key] = occ.get(key, 0) + 1
+            count = occ.get
+            for key in new[skip:] if skip else new:
+                occ[key] = count(key, 0) + 1
             table.n_commands_ += 1
         self.keys = new
         self.length += 1
@@ -407,13 +439,29 @@ class TableStream:
             return None
         if type(value) is int:
             return self._table.tokens_[value], 1.0
-        top_symbol, top = 0, 0
-        total = 0
-        for s, n in value.items():
-            total += n
-            if n > top or (n == top and s < top_symbol):
-                top_symbol, top = s, n
-        return self._table.tokens_[top_symbol], top / total
+        key = self.keys[length - 1]
+        cached = self._table._top.get(key)
+        if cached is None:
+            top_symbol, top = 0, 0
+            total = 0
+            for s, n in value.items():
+                total += n
+                if n > top or (n == top and s < top_symbol):
+                    top_symbol, top = s, n
+            cached = self._table._top[key] = [top_symbol, top, total]
+        return self._table.tokens_[cached[0]], cached[1] / cached[2]
+
+    def top(self, length: int) -> tuple[str, int, int, int] | None:
+        """(best next command, its count, all successor counts, distinct successors) after the
+        last ``length`` commands; None when nothing followed them."""
+        value = self._table._next.get(self.keys[length - 1])
+        if value is None:
+            return None
+        if type(value) is int:
+            return self._table.tokens_[value], 1, 1, 1
+        self.best(length)  # fills the cache
+        cached = self._table._top[self.keys[length - 1]]
+        return self._table.tokens_[cached[0]], cached[1], cached[2], len(value)
 
     def ranked(self, length: int, k: int) -> list[tuple[str, float]]:
         """The ``k`` most probable next commands after the last ``length`` commands."""

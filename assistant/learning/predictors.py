@@ -16,10 +16,13 @@ predictor only looks up what it was given (a frozen table).
   it is not in the table or grows past ``max_length``, and the *next* command starts a new C,
   which is looked up only once it again holds ``min_length`` commands. It predicts the most
   probable next command of C when that probability is at least the threshold.
-- :class:`BackoffPredictor` (beyond the paper, PPM-style): predicts from the longest suffix of
-  the history, ``max_length`` down to ``min_length``, that is in the table; it never clears.
+- :class:`BackoffPredictor` (beyond the paper, PPM-style): every recurring suffix of the
+  history, single commands included, offers its best next command and the most probable after
+  Witten-Bell smoothing wins; the most frequent command when none recurs; it never clears.
 - :class:`FrequencyPredictor`: the paper's "Other findings" baseline, the most frequent command
   learned so far, with its relative frequency as the probability.
+- ``ipam`` (:class:`assistant.learning.ipam.IpamPredictor`): Davison & Hirsh's first-order
+  table with decay, the usual baseline for command-line prediction.
 """
 
 from __future__ import annotations
@@ -33,7 +36,10 @@ from assistant.learning.patterns import PatternTable, TableStream
 
 _LOGGER = logging.getLogger(__name__)
 
-PREDICTOR_NAMES: tuple[str, ...] = ("paper", "backoff", "frequency")
+PREDICTOR_NAMES: tuple[str, ...] = ("paper", "backoff", "frequency", "ipam")
+BACKOFF_MAX_LENGTH = 6
+"""The longest context of the back-off predictor's own table: longer ones win nothing on
+shell-like traces (top-1 0.470 at 6, 0.468 at 12) and cost a third more per command."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -173,51 +179,172 @@ class PaperPredictor(_TablePredictor):
 
 
 class BackoffPredictor(_TablePredictor):
-    """Predicts from the longest suffix of the history that is in the table; never clears."""
+    """Blends the suffixes of the history that are in the table; never clears (PPM-style).
+
+    Every suffix of the history that recurs — the longest one down to single commands, when the
+    table holds patterns of one command (its own table does: ``min_length=1``, up to
+    ``BACKOFF_MAX_LENGTH``) — offers its most
+    probable next command, and the one most probable after Witten-Bell smoothing wins: a
+    context seen ``n`` times with ``u`` different successors gives its best, seen ``c`` times,
+    ``c / (n + u)``, so a long context seen twice does not outvote a short one seen a hundred
+    times. With no recurring suffix it falls back to the most frequent command (order 0).
+
+    The longest recurring suffix is followed as commands come: it can grow by at most one
+    command per command (a longer one would contain a suffix one shorter that did not recur),
+    so finding it costs a lookup or two, not one per length.
+    """
 
     name = "backoff"
 
+    def __init__(
+        self,
+        table: PatternTable | None = None,
+        *,
+        threshold: float | None = 0.7,
+        learn: bool = True,
+        strict: bool = False,
+    ):
+        if table is None:
+            table = PatternTable(min_length=1, max_length=BACKOFF_MAX_LENGTH)
+        super().__init__(table, threshold=threshold, learn=learn, strict=strict)
+        self._frequency = FrequencyPredictor(threshold=None, learn=learn)
+        self._longest = 0
+        self._choice: tuple[str, float, int] | None = None
+
+    def reset(self) -> None:
+        super().reset()
+        self._longest = 0
+        self._choice = None
+
+    def forget(self) -> None:
+        super().forget()
+        self._frequency.forget()
+
     def observe(self, command: str) -> None:
-        self._stream.push(command)
+        stream = self._stream
+        stream.push(command)
+        self._frequency.observe(command)
+        minimum = self.table.min_length
+        length = min(max(self._longest + 1, minimum), len(stream.keys))
+        while length >= minimum and not stream.in_table(length):
+            length -= 1
+        self._longest = length if length >= minimum else 0
+        self._choice = None
+
+    def _choose(self) -> tuple[str, float, int] | None:
+        """(command, smoothed score, context length) of the best suffix; cached per command."""
+        if self._choice is not None or self._longest == 0:
+            return self._choice
+        stream = self._stream
+        best: tuple[str, float, int] | None = None
+        for length in range(self._longest, self.table.min_length - 1, -1):
+            top = stream.top(length)
+            if top is None:
+                continue
+            command, count, total, distinct = top
+            score = count / (total + distinct)
+            if best is None or score > best[1]:
+                best = (command, score, length)
+        self._choice = best
+        return best
 
     def _length(self) -> int:
-        stream = self._stream
-        for length in range(len(stream.keys), self.table.min_length - 1, -1):
-            if stream.in_table(length) and stream.best(length) is not None:
-                return length
-        return 0
+        choice = self._choose()
+        return 0 if choice is None else choice[2]
+
+    def predict(self) -> Prediction | None:
+        choice = self._choose()
+        if choice is None:
+            guess = self._frequency.predict()
+            if guess is None:
+                return None
+            command, probability, length = guess.command, guess.probability, 0
+        else:
+            command, _, length = choice
+            probability = self._stream.best(length)[1]  # type: ignore[index]
+        t = self.threshold
+        if t is not None and (probability <= t if self.strict else probability < t):
+            return None
+        return Prediction(command, probability, length)
+
+    def ranked(self, k: int = 3) -> list[tuple[str, float]]:
+        """The chosen suffix's candidates, then shorter suffixes', then the most frequent."""
+        out: list[tuple[str, float]] = []
+        seen: set[str] = set()
+        choice = self._choose()
+        lengths = [] if choice is None else [choice[2]]
+        lengths += [n for n in range(self._longest, self.table.min_length - 1, -1)]
+        for length in lengths:
+            for command, p in self._stream.ranked(length, k):
+                if command not in seen:
+                    seen.add(command)
+                    out.append((command, p))
+            if len(out) >= k:
+                return out[:k]
+        for command, p in self._frequency.ranked(k):
+            if command not in seen:
+                seen.add(command)
+                out.append((command, p))
+        return out[:k]
 
 
 class FrequencyPredictor:
-    """The frequency baseline: the most frequent command so far, P = its relative frequency."""
+    """The frequency baseline: the most frequent command so far, P = its relative frequency.
+
+    The three most frequent commands are kept as the counts grow (only the observed command's
+    count changes, so only it can move up), so a prediction never scans the counts.
+    """
 
     name = "frequency"
 
     def __init__(self, *, threshold: float | None = None, learn: bool = True):
         self.threshold = threshold
         self.learn = learn
-        self.counts_: dict[str, int] = {}
-        self._total = 0
+        self.forget()
 
     def reset(self) -> None:
         """A new sequence changes nothing: frequencies are context-free."""
 
     def forget(self) -> None:
-        self.counts_ = {}
+        self.counts_: dict[str, int] = {}
         self._total = 0
+        self._top: list[str] = []
+        """The most frequent commands, best first; ties go to the command seen first."""
+        self._first: dict[str, int] = {}
+        """Command -> the order it was first seen in (the ties' rule)."""
 
     def fit(self, sequences: Iterable[Sequence[str]]) -> FrequencyPredictor:
         self.forget()
         for sequence in sequences:
             for command in sequence:
-                self.counts_[command] = self.counts_.get(command, 0) + 1
-                self._total += 1
+                self._count(command)
         return self
+
+    def _count(self, command: str) -> None:
+        counts = self.counts_
+        first = self._first
+        n = counts.get(command, 0) + 1
+        if n == 1:
+            first[command] = len(first)
+        counts[command] = n
+        self._total += 1
+        top = self._top
+        if command in top:
+            top.remove(command)
+        elif len(top) >= _TOP and n <= counts[top[-1]]:
+            return
+        i = 0
+        while i < len(top) and (
+            counts[top[i]] > n or (counts[top[i]] == n and first[top[i]] < first[command])
+        ):
+            i += 1
+        top.insert(i, command)
+        del top[_TOP:]
 
     def predict(self) -> Prediction | None:
         if not self._total:
             return None
-        command = max(self.counts_, key=self.counts_.__getitem__)
+        command = self._top[0]
         probability = self.counts_[command] / self._total
         if self.threshold is not None and probability < self.threshold:
             return None
@@ -226,13 +353,19 @@ class FrequencyPredictor:
     def ranked(self, k: int = 3) -> list[tuple[str, float]]:
         if not self._total:
             return []
-        top = sorted(self.counts_.items(), key=lambda kv: -kv[1])[:k]
-        return [(command, n / self._total) for command, n in top]
+        if k <= _TOP:
+            top = self._top[:k]
+        else:
+            top = sorted(self.counts_, key=lambda c: (-self.counts_[c], self._first[c]))[:k]
+        return [(command, self.counts_[command] / self._total) for command in top]
 
     def observe(self, command: str) -> None:
         if self.learn:
-            self.counts_[command] = self.counts_.get(command, 0) + 1
-            self._total += 1
+            self._count(command)
+
+
+_TOP = 3
+"""How many of the most frequent commands the frequency baseline keeps at hand."""
 
 
 def make_predictor(
@@ -242,11 +375,15 @@ def make_predictor(
     table: PatternTable | None = None,
     learn: bool = True,
 ) -> Predictor:
-    """Build a predictor by name (``paper``, ``backoff``, ``frequency``)."""
+    """Build a predictor by name (``paper``, ``backoff``, ``frequency``, ``ipam``)."""
     if name == "paper":
         return PaperPredictor(table, threshold=threshold, learn=learn)
     if name == "backoff":
         return BackoffPredictor(table, threshold=threshold, learn=learn)
     if name == "frequency":
         return FrequencyPredictor(threshold=threshold, learn=learn)
+    if name == "ipam":
+        from assistant.learning.ipam import IpamPredictor
+
+        return IpamPredictor(threshold=threshold, learn=learn)
     raise ValueError(f"expected one of {PREDICTOR_NAMES}, actually: {name!r}")

@@ -155,3 +155,57 @@ def write_sessions(folder: Path | str, *, n_users: int = 3, seed: int = 0) -> Pa
     }
     (folder / "manifest.json").write_text(json.dumps(manifest, indent=2) + "\n", "utf-8")
     return folder
+
+
+def shell_like_stream(
+    n_tokens: int, *, vocabulary: int = 1000, users: int = 50, seed: int = 0
+) -> list[list[str]]:
+    """A long command history of many users, shaped like public UNIX shell traces: one line each.
+
+    Not real data (none ships with the project): a stand-in with the traits those traces are
+    known for (Greenberg 1988; Davison & Hirsh 1998), to compare predictors at their scale.
+    Command popularity is Zipfian over ``vocabulary`` tokens; each user uses a personal subset,
+    has favourite successors for each command (first-order habits), recurring routines of 3..8
+    commands (edit, compile, run, ...), works on one task at a time — a task changes some
+    favourites and routines, and tasks change every few hundred commands (drift, which favours
+    a predictor that forgets) — and types something unexpected now and then.
+
+    Returns:
+        ``users`` lines of about ``n_tokens / users`` tokens each (``c0``, ``c1``, ...).
+    """
+    rng = np.random.default_rng([seed, 19])
+    ranks = np.arange(1, vocabulary + 1, dtype=float)
+    popularity = 1.0 / ranks
+    popularity /= popularity.sum()
+    per_user = max(1, n_tokens // users)
+    lines: list[list[str]] = []
+    for _ in range(users):
+        size = int(rng.integers(60, 200))
+        own = rng.choice(vocabulary, size=min(size, vocabulary), replace=False, p=popularity)
+        weights = popularity[own] / popularity[own].sum()
+        line: list[str] = []
+        while len(line) < per_user:
+            # a task: favourites and routines for the next few hundred commands
+            favourites = {
+                int(c): rng.choice(own, size=int(rng.integers(1, 4)), p=weights) for c in own
+            }
+            routines = [
+                [int(c) for c in rng.choice(own, size=int(rng.integers(3, 9)), p=weights)]
+                for _ in range(int(rng.integers(2, 6)))
+            ]
+            length = int(rng.integers(100, 600))
+            current = int(rng.choice(own, p=weights))
+            for _ in range(length):
+                r = rng.random()
+                if r < 0.15:
+                    steps = routines[int(rng.integers(len(routines)))]
+                elif r < 0.27:
+                    steps = [int(rng.choice(own, p=weights))]
+                else:
+                    choices = favourites[current]
+                    steps = [int(choices[min(int(rng.geometric(0.6)) - 1, len(choices) - 1)])]
+                for c in steps:
+                    line.append(f"c{c}")
+                    current = c
+        lines.append(line[:per_user])
+    return lines

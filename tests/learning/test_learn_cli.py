@@ -36,14 +36,27 @@ def test_evaluate_json_on_any_tokens(tmp_path, capsys):
     path.write_text("# a comment\nthe cat sat on the mat\n\nthe cat sat on the hat\nthe cat sat\n")
     assert _run(["learn", "evaluate", "--json", "--sequences", str(path)]) == 0
     rows = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
-    assert [r["predictor"] for r in rows] == ["paper"] * 6 + ["frequency", "backoff"]
-    assert [r["threshold"] for r in rows] == [0.3, 0.4, 0.5, 0.6, 0.7, 0.8, None, None]
+    assert [r["predictor"] for r in rows] == ["paper"] * 6 + ["frequency", "ipam", "backoff"]
+    assert [r["threshold"] for r in rows] == [0.3, 0.4, 0.5, 0.6, 0.7, 0.8, None, None, None]
     for row in rows:
         assert set(row) == KEYS
         assert row["tokens"] == 15
         assert row["net"] == 2 * row["correct"] - row["predictions"]
     # by hand: sequence 2 repeats "the cat sat on the" -> the paper's C finds "the cat" etc.
     assert rows[0]["correct"] > 0
+    # --per-line: every line learned alone; nothing of line 1 helps line 2
+    assert _run(["learn", "evaluate", "--json", "--per-line", "--sequences", str(path)]) == 0
+    alone = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    assert [set(r) for r in alone] == [KEYS] * 9
+    assert alone[0]["correct"] == 0 and alone[0]["tokens"] == 15
+    assert alone[-1]["top1"] < rows[-1]["top1"]
+
+
+def test_evaluate_help_says_which_is_the_default(capsys):
+    with pytest.raises(SystemExit):
+        _run(["learn", "evaluate", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "--per-line" in text and "default: one table carried across all lines" in text
 
 
 def test_evaluate_table_and_bad_input(tmp_path, capsys):

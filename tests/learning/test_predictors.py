@@ -112,7 +112,7 @@ def test_frequency_baseline():
 
 
 def test_protocol_and_factory():
-    for name in ("paper", "backoff", "frequency"):
+    for name in ("paper", "backoff", "frequency", "ipam"):
         predictor = make_predictor(name, threshold=0.7)
         assert isinstance(predictor, Predictor)
         assert predictor.name == name
@@ -129,3 +129,84 @@ def test_evaluate_counts_and_top_k():
     assert score.top1 == pytest.approx(1 / 9) and score.top3 == pytest.approx(1 / 9)
     assert score.us_per_token > 0
     assert Tally(tokens=3, predictions=2, correct=1).net == 0
+
+
+def test_frequency_ties_go_to_the_first_seen_and_ranked_keeps_up():
+    freq = FrequencyPredictor()
+    for command in "BAAB":
+        freq.observe(command)
+    assert freq.predict().command == "B"  # 2 each: B was seen first
+    freq.observe("C")
+    freq.observe("C")
+    freq.observe("C")
+    assert [c for c, _ in freq.ranked(3)] == ["C", "B", "A"]
+    assert freq.ranked(5)[:3] == freq.ranked(3)
+    assert freq.ranked(1) == [("C", 3 / 7)]
+
+
+def test_ipam_update_on_a_hand_worked_sequence():
+    """Issue 19: Davison & Hirsh's rule, alpha 0.8, on A B A, worked by hand.
+
+    A: default {A: .2}; row A made from it, {A: .2}.
+    B after A: row A {A: .16, B: .2}; default {A: .16, B: .2}; row B made, {A: .16, B: .2}.
+    A after B: row B {A: .128 + .2, B: .16}; default the same.
+    """
+    from assistant.learning.ipam import IpamPredictor
+
+    ipam = IpamPredictor(alpha=0.8)
+    assert ipam.predict() is None
+    ipam.observe("A")
+    assert ipam.probability("A") == pytest.approx(0.2)  # row A, a copy of the default
+    ipam.observe("B")
+    assert ipam.probability("A") == pytest.approx(0.16)  # row B
+    assert ipam.probability("B") == pytest.approx(0.2)
+    ipam.observe("A")
+    assert ipam.rows_["B"].p("A") == pytest.approx(0.328)
+    assert ipam.rows_["B"].p("B") == pytest.approx(0.16)
+    assert ipam.default_.p("A") == pytest.approx(0.328)
+    guess = ipam.predict()  # after A: row A {A: .16, B: .2}
+    assert (guess.command, guess.probability) == ("B", pytest.approx(0.2))
+    assert ipam.ranked(3) == [("B", pytest.approx(0.2)), ("A", pytest.approx(0.16))]
+    ipam.reset()  # a new sequence: the default row predicts
+    assert ipam.predict().command == "A"
+    frozen = IpamPredictor(learn=False)
+    frozen.observe("A")
+    assert frozen.predict() is None
+
+
+def test_ipam_rows_stay_exact_over_long_runs():
+    """The scaled rows fold their scale back in before it underflows; P stays a probability."""
+    from assistant.learning.ipam import IpamPredictor
+
+    ipam = IpamPredictor(alpha=0.5)
+    for _ in range(2000):
+        ipam.observe("A")
+    assert ipam.probability("A") == pytest.approx(1.0)
+    ipam.observe("B")
+    ipam.observe("A")
+    assert ipam.probability("B") == pytest.approx(0.5)  # row A: B once, just now
+    with pytest.raises(ValueError, match="0 < alpha < 1"):
+        IpamPredictor(alpha=1.0)
+
+
+def test_backoff_beats_ipam_top1_on_a_shell_like_trace():
+    """Issue 19: on a long trace with hundreds of distinct commands and drift."""
+    from assistant.learning.synthetic import shell_like_stream
+
+    trace = shell_like_stream(12_000, vocabulary=1000, users=6, seed=3)
+    assert len({t for line in trace for t in line}) > 150
+    backoff = evaluate(make_predictor("backoff"), trace)
+    ipam = evaluate(make_predictor("ipam"), trace)
+    assert backoff.top1 > ipam.top1
+
+
+def test_backoff_falls_back_to_shorter_contexts_and_frequency():
+    backoff = BackoffPredictor(threshold=None)
+    backoff.reset()
+    assert backoff.predict() is None
+    for command in "ABAB":
+        backoff.observe(command)
+    assert backoff.predict().command == "A"  # after ...B: A followed B before
+    backoff.observe("Z")  # never seen: no context recurs, the most frequent command
+    guess = backoff.predict()
+    assert guess.command == "A" and guess.pattern_length == 0
