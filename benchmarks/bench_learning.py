@@ -15,8 +15,9 @@ IPAM's there, and both experiments over 5 seeds <= 2 minutes.
   stream included).
 - Vocabulary: ``synthetic.shell_like_stream`` (300 000 tokens, 1 000 distinct possible, 50
   users, one line each, one table carried across lines); each predictor's predict + observe
-  timed per token (mean and median) and its top-1; ``load_average_1min`` says how busy the
-  machine was, since the figures are wall-clock.
+  timed per token (wall-clock mean and median) and as CPU time of the whole loop per token
+  (``_cpu_us``: the machine's other processes inflate the wall-clock mean, not this), and its
+  top-1; ``load_average_1min`` says how busy the machine was.
 - Experiments: ``experiment phase1`` and ``phase2`` (10 batches, both readings) over 5 seeds
   (2010..2014) with their report folders, the corpora generated into ``.cache/corpora`` first
   if missing (``experiment_corpora_generated_s``, not counted in the experiments' figures).
@@ -121,10 +122,12 @@ def time_vocabulary(quick: bool) -> dict[str, object]:
         "load_average_1min": os.getloadavg()[0],
     }
     clock = time.perf_counter_ns
+    n_tokens = figures["vocabulary_tokens"]
     for name in ("paper", "backoff", "frequency", "ipam"):
         predictor = make_predictor(name, threshold=0.7 if name == "paper" else None)
-        us = np.empty(figures["vocabulary_tokens"], dtype=float)
+        us = np.empty(n_tokens, dtype=float)
         right = i = 0
+        cpu0 = time.thread_time()
         for line in trace:
             predictor.reset()
             for command in line:
@@ -134,7 +137,11 @@ def time_vocabulary(quick: bool) -> dict[str, object]:
                 us[i] = clock() - t0
                 i += 1
                 right += guess is not None and guess.command == command
+        cpu_s = time.thread_time() - cpu0
         us /= 1000.0
+        # CPU time of the whole loop per token (clock reads included): what the machine's
+        # other processes cannot inflate, unlike the wall-clock mean
+        figures[f"vocabulary_{name}_cpu_us"] = cpu_s / n_tokens * 1e6
         figures[f"vocabulary_{name}_mean_us"] = float(us.mean())
         figures[f"vocabulary_{name}_median_us"] = float(np.median(us))
         if name != "paper":  # threshold-free: every guess counts, so right / tokens is top-1

@@ -125,10 +125,14 @@ class PatternTable:
         self._top: dict[int, list[int]] = {}
         """Cache: key -> [best successor, its count, all successor counts], kept up to date by
         learning once a lookup has filled it, so a lookup never scans a long successor dict."""
+        self._pending: dict[int, tuple[TableStream, int, int]] = {}
+        """The shortest pattern seen once at a position -> (its stream, position, length): the
+        longer patterns ending there are written only if it recurs (see ``TableStream``)."""
 
     def copy(self) -> PatternTable:
         """An independent copy (same parameters and counts) that can learn on its own."""
         self._check_fitted()
+        self._complete()
         other = PatternTable(
             min_length=self.min_length, max_length=self.max_length, min_count=self.min_count
         )
@@ -140,6 +144,7 @@ class PatternTable:
         other._occ = dict(self._occ)
         other._next = {k: v if type(v) is int else dict(v) for k, v in self._next.items()}
         other._top = {}
+        other._pending = {}
         return other
 
     def clear(self) -> PatternTable:
@@ -206,8 +211,45 @@ class PatternTable:
         self.tokens_.append(token)
         return symbol
 
+    def _complete(self) -> None:
+        """Write every pattern still held back (see ``TableStream``): the table becomes exact."""
+        pending = self._pending
+        while pending:
+            _, item = pending.popitem()
+            self._materialise(*item)
+
+    def _materialise(self, stream: TableStream, position: int, length: int) -> None:
+        """Write the patterns longer than ``length`` that end at ``position`` of ``stream``.
+
+        Each occurred once (there), and is followed by the stream's next command if it has one.
+        """
+        history = stream.history
+        bits = self.bits_
+        key = stream.key_at(position, length, bits)
+        occ = self._occ
+        following = history[position + 1] if position + 1 < len(history) else None
+        for n in range(length + 1, min(self.max_length, position + 1) + 1):
+            key |= history[position - n + 1] << (bits * (n - 1))
+            occ[key] = occ.get(key, 0) + 1
+            if following is not None:
+                self._add_successor(key, following)
+        if following is None:
+            stream._stored = len(stream.keys)  # its next command follows all of them
+
+    def _add_successor(self, key: int, symbol: int) -> None:
+        successors = self._next
+        value = successors.get(key)
+        if value is None:
+            successors[key] = symbol
+        elif type(value) is int:
+            successors[key] = {symbol: 2} if value == symbol else {value: 1, symbol: 1}
+        else:
+            value[symbol] = value.get(symbol, 0) + 1
+            self._top.pop(key, None)
+
     def _rekey(self, bits: int) -> None:
         """Re-code every key with ``bits`` per symbol (the vocabulary outgrew the old width)."""
+        self._complete()
         old = self.bits_
         self._occ = {_recode(k, old, bits): n for k, n in self._occ.items()}
         self._next = {_recode(k, old, bits): v for k, v in self._next.items()}
@@ -239,6 +281,7 @@ class PatternTable:
     def occurrences(self, pattern: Sequence[str]) -> int:
         """How many times ``pattern`` occurred in what was learned (0 if never)."""
         self._check_fitted()
+        self._complete()
         key = self._key(pattern)
         return 0 if key is None else self._occ.get(key, 0)
 
@@ -283,6 +326,8 @@ class PatternTable:
     def patterns(self, *, recurring: bool = True) -> Iterator[tuple[tuple[str, ...], int]]:
         """(pattern, occurrences) pairs; only the recurring ones unless ``recurring=False``."""
         self._check_fitted()
+        if not recurring:
+            self._complete()
         threshold = self.min_count if recurring else 1
         for key, n in self._occ.items():
             if n >= threshold:
@@ -300,6 +345,7 @@ class PatternTable:
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready form holding every observed pattern (so learning can continue exactly)."""
         self._check_fitted()
+        self._complete()
         rows = []
         for key, n in self._occ.items():
             counts = self._counts_of(key)
@@ -372,10 +418,16 @@ class TableStream:
 
     ``keys[i]`` is the key of the pattern formed by the last ``i + 1`` commands. When learning,
     :meth:`push` counts the new command as the successor of every pattern ending just before it
-    and counts the occurrence of every pattern ending at it.
+    and counts the occurrence of every pattern ending at it — with one saving that keeps the
+    table small when most long patterns occur only once (a large vocabulary): once a pattern
+    ending at the new command has never been seen, neither has any longer one ending there, so
+    only that shortest new one is written, and the longer ones are written (with their next
+    command) when it recurs, or when the table is saved, copied or asked for every pattern. A
+    pattern that recurs is therefore always written, with every count exact; only patterns seen
+    once may be held back. (Not with ``min_count=1``, where one occurrence already counts.)
     """
 
-    __slots__ = ("_bits", "_learn", "_table", "keys", "length")
+    __slots__ = ("_bits", "_learn", "_stored", "_table", "history", "keys", "length")
 
     def __init__(self, table: PatternTable, *, learn: bool):
         self._table = table
@@ -383,6 +435,18 @@ class TableStream:
         self._bits = table.bits_
         self.keys: list[int] = []
         self.length = 0
+        self.history: list[int] = []
+        """The symbols of this sequence (learning streams only)."""
+        self._stored = 0
+        """How many of ``keys`` (shortest first) the table holds: the patterns ending at the
+        last command that the next one must be counted after."""
+
+    def key_at(self, position: int, length: int, bits: int) -> int:
+        """The key of the ``length`` commands of :attr:`history` ending at ``position``."""
+        key = 0
+        for symbol in self.history[position - length + 1 : position + 1]:
+            key = (key << bits) | symbol
+        return key
 
     def push(self, token: str) -> None:
         table = self._table
@@ -397,11 +461,13 @@ class TableStream:
         keep = table.max_length - 1
         new = [symbol, *[(k << bits) | symbol for k in (old[:keep] if len(old) > keep else old)]]
         if self._learn:
+            history = self.history
+            history.append(symbol)
             skip = table.min_length - 1
             successors = table._next
             get = successors.get
             tops = table._top
-            for key in old[skip:] if skip else old:
+            for key in old[skip : self._stored]:
                 value = get(key)
                 if value is None:
                     successors[key] = symbol
@@ -420,8 +486,24 @@ class TableStream:
                 table.n_sequences_ += 1
             occ = table._occ
             count = occ.get
-            for key in new[skip:] if skip else new:
-                occ[key] = count(key, 0) + 1
+            stored = len(new)
+            if table.min_count > 1:
+                pending = table._pending
+                for i in range(skip, stored):
+                    key = new[i]
+                    n = count(key, 0)
+                    if n == 0:
+                        occ[key] = 1
+                        pending[key] = (self, len(history) - 1, i + 1)
+                        stored = i + 1
+                        break
+                    if n == 1 and key in pending:
+                        table._materialise(*pending.pop(key))
+                    occ[key] = n + 1
+            else:
+                for key in new[skip:]:
+                    occ[key] = count(key, 0) + 1
+            self._stored = stored
             table.n_commands_ += 1
         self.keys = new
         self.length += 1
@@ -450,18 +532,6 @@ class TableStream:
                     top_symbol, top = s, n
             cached = self._table._top[key] = [top_symbol, top, total]
         return self._table.tokens_[cached[0]], cached[1] / cached[2]
-
-    def top(self, length: int) -> tuple[str, int, int, int] | None:
-        """(best next command, its count, all successor counts, distinct successors) after the
-        last ``length`` commands; None when nothing followed them."""
-        value = self._table._next.get(self.keys[length - 1])
-        if value is None:
-            return None
-        if type(value) is int:
-            return self._table.tokens_[value], 1, 1, 1
-        self.best(length)  # fills the cache
-        cached = self._table._top[self.keys[length - 1]]
-        return self._table.tokens_[cached[0]], cached[1], cached[2], len(value)
 
     def ranked(self, length: int, k: int) -> list[tuple[str, float]]:
         """The ``k`` most probable next commands after the last ``length`` commands."""

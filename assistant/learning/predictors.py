@@ -209,7 +209,7 @@ class BackoffPredictor(_TablePredictor):
         super().__init__(table, threshold=threshold, learn=learn, strict=strict)
         self._frequency = FrequencyPredictor(threshold=None, learn=learn)
         self._longest = 0
-        self._choice: tuple[str, float, int] | None = None
+        self._choice: tuple[str, float, int, float] | None = None
 
     def reset(self) -> None:
         super().reset()
@@ -231,22 +231,35 @@ class BackoffPredictor(_TablePredictor):
         self._longest = length if length >= minimum else 0
         self._choice = None
 
-    def _choose(self) -> tuple[str, float, int] | None:
-        """(command, smoothed score, context length) of the best suffix; cached per command."""
+    def _choose(self) -> tuple[str, float, int, float] | None:
+        """(command, smoothed score, context length, P) of the best suffix; cached per command."""
         if self._choice is not None or self._longest == 0:
             return self._choice
         stream = self._stream
-        best: tuple[str, float, int] | None = None
+        keys = stream.keys
+        successors = self.table._next
+        tops = self.table._top
+        best_score = -1.0
+        best_length = 0
         for length in range(self._longest, self.table.min_length - 1, -1):
-            top = stream.top(length)
-            if top is None:
+            value = successors.get(keys[length - 1])
+            if value is None:
                 continue
-            command, count, total, distinct = top
-            score = count / (total + distinct)
-            if best is None or score > best[1]:
-                best = (command, score, length)
-        self._choice = best
-        return best
+            if value.__class__ is int:
+                score = 0.5  # seen once, followed once: 1 / (1 + 1)
+            else:
+                top = tops.get(keys[length - 1])
+                if top is None:
+                    stream.best(length)  # fills the cache
+                    top = tops[keys[length - 1]]
+                score = top[1] / (top[2] + len(value))
+            if score > best_score:
+                best_score, best_length = score, length
+        if best_length == 0:
+            return None
+        command, probability = stream.best(best_length)  # type: ignore[misc]
+        self._choice = (command, best_score, best_length, probability)
+        return self._choice
 
     def _length(self) -> int:
         choice = self._choose()
@@ -260,8 +273,7 @@ class BackoffPredictor(_TablePredictor):
                 return None
             command, probability, length = guess.command, guess.probability, 0
         else:
-            command, _, length = choice
-            probability = self._stream.best(length)[1]  # type: ignore[index]
+            command, _, length, probability = choice
         t = self.threshold
         if t is not None and (probability <= t if self.strict else probability < t):
             return None

@@ -177,11 +177,13 @@ def shell_like_stream(
     ranks = np.arange(1, vocabulary + 1, dtype=float)
     popularity = 1.0 / ranks
     popularity /= popularity.sum()
+    reach = 1.0 / np.sqrt(ranks)  # who uses a command at all: flatter than how often
+    reach /= reach.sum()
     per_user = max(1, n_tokens // users)
     lines: list[list[str]] = []
     for _ in range(users):
-        size = int(rng.integers(60, 200))
-        own = rng.choice(vocabulary, size=min(size, vocabulary), replace=False, p=popularity)
+        size = int(rng.integers(300, 700))
+        own = rng.choice(vocabulary, size=min(size, vocabulary), replace=False, p=reach)
         weights = popularity[own] / popularity[own].sum()
         line: list[str] = []
         while len(line) < per_user:

@@ -107,3 +107,21 @@ def test_vocabulary_growth_recodes_keys():
         streamed.partial_fit(s)
     assert streamed.to_dict() == table.to_dict()
     assert table.distribution(["w0", "w1"]) == {"w2": 1.0}
+
+
+def test_patterns_seen_once_are_held_back_but_every_recurring_one_is_exact():
+    """Issue 19: a large vocabulary's many once-seen long patterns are written only if needed."""
+    from assistant.learning.synthetic import shell_like_stream
+
+    trace = shell_like_stream(3_000, vocabulary=300, users=3, seed=2)
+    streamed = PatternTable()
+    for line in trace:
+        streamed.partial_fit(line)
+    batch = PatternTable().fit(trace).copy()  # a copy writes everything held back
+    assert streamed._pending and not batch._pending
+    assert len(streamed._occ) < len(batch._occ) / 2
+    assert streamed.n_patterns_ == batch.n_patterns_  # without completing
+    for pattern, _ in batch.patterns():
+        assert streamed.next_counts(pattern) == batch.next_counts(pattern)
+    assert streamed.to_dict() == batch.to_dict()  # saving writes everything held back
+    assert not streamed._pending
