@@ -224,9 +224,13 @@ class BackoffPredictor(_TablePredictor):
         stream = self._stream
         stream.push(command)
         self._frequency.observe(command)
-        minimum = self.table.min_length
-        length = min(max(self._longest + 1, minimum), len(stream.keys))
-        while length >= minimum and not stream.in_table(length):
+        table = self.table
+        minimum = table.min_length
+        keys = stream.keys
+        occ = table._occ
+        recurs = table.min_count
+        length = min(max(self._longest + 1, minimum), len(keys))
+        while length >= minimum and occ.get(keys[length - 1], 0) < recurs:
             length -= 1
         self._longest = length if length >= minimum else 0
         self._choice = None
