@@ -124,7 +124,7 @@ def _ci(row: dict[str, Any], percent: bool = False) -> str:
     k = 100.0 if percent else 1.0
     if row["low"] is None:
         return fmt(k * row["mean"], 1 if percent else 3)
-    d = 1 if percent else 3
+    d = 1 if percent or abs(row["mean"]) >= 1 else 3
     return f"{k * row['mean']:.{d}f} [{k * row['low']:.{d}f}, {k * row['high']:.{d}f}]"
 
 
@@ -135,7 +135,7 @@ def _findings_table(rows: list[dict[str, Any]], percent: bool) -> str:
             [
                 r["paper"],
                 r["measure"],
-                _ci(r, percent and r["finding"] not in ("aggregate",)),
+                _ci(r, percent),
                 f"{r['agree']} / {r['measured']}",
                 f"**{r['verdict']}**",
             ]
@@ -190,12 +190,14 @@ def _write(out: Path, result: SeedsResult, study: Study) -> Path:
 
 def _phase1_lines(result: SeedsResult) -> list[str]:
     rows = result.findings[""]
-    held = [r["paper"] for r in rows if r["verdict"] == "reproduces"]
-    failed = [r["paper"] for r in rows if r["verdict"] != "reproduces"]
     lines = ["## Which findings reproduce", ""]
-    lines += [f"- Reproduces: {h}." for h in held] or ["- None of the paper's findings reproduce."]
-    lines += [f"- Does not reproduce (or only on some seeds): {f}." for f in failed]
-    lines += ["", _findings_table(rows, percent=False), ""]
+    for verdict in ("reproduces", "seed-dependent", "does not reproduce", "not measurable"):
+        mine = [r for r in rows if r["verdict"] == verdict]
+        if mine:
+            lines.append(f"**{verdict.capitalize()}:**")
+            lines += [f"- {r['paper']} ({r['agree']} of {r['measured']} seeds)" for r in mine]
+            lines.append("")
+    lines += [_findings_table(rows, percent=False), ""]
     pooled = [
         r
         for r in result.across
