@@ -37,6 +37,8 @@ from assistant.learning.patterns import PatternTable, TableStream
 _LOGGER = logging.getLogger(__name__)
 
 PREDICTOR_NAMES: tuple[str, ...] = ("paper", "backoff", "frequency", "ipam")
+BLEND_ORDERS = 6
+"""How many suffixes, the longest recurring one down, the back-off predictor weighs."""
 BACKOFF_MAX_LENGTH = 6
 """The longest context of the back-off predictor's own table: longer ones win nothing on
 shell-like traces (top-1 0.470 at 6, 0.468 at 12) and cost a third more per command."""
@@ -183,7 +185,7 @@ class BackoffPredictor(_TablePredictor):
 
     Every suffix of the history that recurs — the longest one down to single commands, when the
     table holds patterns of one command (its own table does: ``min_length=1``, up to
-    ``BACKOFF_MAX_LENGTH``) — offers its most
+    ``BACKOFF_MAX_LENGTH``), at most ``BLEND_ORDERS`` of them — offers its most
     probable next command, and the one most probable after Witten-Bell smoothing wins: a
     context seen ``n`` times with ``u`` different successors gives its best, seen ``c`` times,
     ``c / (n + u)``, so a long context seen twice does not outvote a short one seen a hundred
@@ -245,7 +247,8 @@ class BackoffPredictor(_TablePredictor):
         tops = self.table._top
         best_score = -1.0
         best_length = 0
-        for length in range(self._longest, self.table.min_length - 1, -1):
+        shortest = max(self.table.min_length, self._longest - BLEND_ORDERS + 1)
+        for length in range(self._longest, shortest - 1, -1):
             value = successors.get(keys[length - 1])
             if value is None:
                 continue
