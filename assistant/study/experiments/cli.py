@@ -43,7 +43,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
             type=Path,
             default=None,
             metavar="DIR",
-            help="session logs (default: the seed corpus, recordings/corpus/)",
+            help="session logs (default: the simulated corpus of each seed; seed 2010's is "
+            "recordings/corpus/)",
         )
         p.add_argument(
             "--out",
@@ -120,10 +121,12 @@ def _phase1(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(_json(result)))
         return 0
-    print(
-        f"phase 1 on {len(seeds)} corpus seed(s) {_seeds(seeds)} "
-        f"in {time.perf_counter() - started:.1f} s"
+    where = (
+        f"{args.sessions} (one folder: phase 1 runs once)"
+        if args.sessions is not None
+        else f"{len(seeds)} corpus seed(s) {_seeds(seeds)}"
     )
+    print(f"phase 1 on {where} in {time.perf_counter() - started:.1f} s")
     _print_findings(result.findings[""])
     print(f"report: {result.summary}")
     return 0
