@@ -95,7 +95,37 @@ def evaluate(
 ) -> Score:
     """Score ``predictor`` online over ``sequences``, knowledge kept across them (unless
     ``per_line``: forgotten at each sequence start)."""
-    tally = Tally()
+    return _walk(predictor, sequences, per_line, [predictor.threshold], own_threshold=True)[0]
+
+
+def evaluate_thresholds(
+    predictor: Predictor,
+    sequences: Sequence[Sequence[str]],
+    thresholds: Sequence[float | None],
+    *,
+    per_line: bool = False,
+) -> list[Score]:
+    """One walk scored at every threshold (a guess counts at t when p >= t).
+
+    For a predictor whose context and learning do not depend on its threshold (the paper's:
+    C, its clearing and the table never do), this equals one :func:`evaluate` per threshold.
+    ``predictor`` must have no threshold of its own.
+    """
+    if predictor.threshold is not None:
+        raise ValueError(f"expected a predictor without a threshold, actually: {predictor!r}")
+    return _walk(predictor, sequences, per_line, list(thresholds), own_threshold=False)
+
+
+def _walk(
+    predictor: Predictor,
+    sequences: Sequence[Sequence[str]],
+    per_line: bool,
+    thresholds: list[float | None],
+    *,
+    own_threshold: bool,
+) -> list[Score]:
+    tallies = [Tally() for _ in thresholds]
+    tokens = top1 = top3 = 0
     elapsed_ns = 0
     for sequence in sequences:
         if per_line:
@@ -104,28 +134,35 @@ def evaluate(
         for command in sequence:
             candidates = [c for c, _ in predictor.ranked(3)]
             if candidates:
-                tally.top1 += candidates[0] == command
-                tally.top3 += command in candidates
+                top1 += candidates[0] == command
+                top3 += command in candidates
             t0 = time.perf_counter_ns()
             guess = predictor.predict()
             predictor.observe(command)
             elapsed_ns += time.perf_counter_ns() - t0
-            if guess is not None:
-                tally.predictions += 1
-                tally.correct += guess.command == command
-            tally.tokens += 1
-    n = max(tally.tokens, 1)
-    return Score(
-        predictor=predictor.name,
-        threshold=predictor.threshold,
-        tokens=tally.tokens,
-        predictions=tally.predictions,
-        correct=tally.correct,
-        net=tally.net,
-        top1=tally.top1 / n,
-        top3=tally.top3 / n,
-        us_per_token=elapsed_ns / n / 1000.0,
-    )
+            tokens += 1
+            if guess is None:
+                continue
+            right = guess.command == command
+            for tally, t in zip(tallies, thresholds, strict=True):
+                if own_threshold or t is None or guess.probability >= t:
+                    tally.predictions += 1
+                    tally.correct += right
+    n = max(tokens, 1)
+    return [
+        Score(
+            predictor=predictor.name,
+            threshold=t,
+            tokens=tokens,
+            predictions=tally.predictions,
+            correct=tally.correct,
+            net=tally.net,
+            top1=top1 / n,
+            top3=top3 / n,
+            us_per_token=elapsed_ns / n / 1000.0,
+        )
+        for tally, t in zip(tallies, thresholds, strict=True)
+    ]
 
 
 def evaluate_all(
@@ -134,11 +171,10 @@ def evaluate_all(
     thresholds: Iterable[float] = THRESHOLDS,
     per_line: bool = False,
 ) -> list[Score]:
-    """The paper's algorithm at each threshold, then the frequency baseline, IPAM and back-off."""
-    scores = [
-        evaluate(make_predictor("paper", threshold=t), sequences, per_line=per_line)
-        for t in thresholds
-    ]
+    """The paper's algorithm at each threshold (one walk, scored at each), then the frequency
+    baseline, IPAM and back-off."""
+    paper = make_predictor("paper", threshold=None)
+    scores = evaluate_thresholds(paper, sequences, list(thresholds), per_line=per_line)
     for name in ("frequency", "ipam", "backoff"):
         scores.append(evaluate(make_predictor(name, threshold=None), sequences, per_line=per_line))
     return scores

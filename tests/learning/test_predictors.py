@@ -210,3 +210,22 @@ def test_backoff_falls_back_to_shorter_contexts_and_frequency():
     backoff.observe("Z")  # never seen: no context recurs, the most frequent command
     guess = backoff.predict()
     assert guess.command == "A" and guess.pattern_length == 0
+
+
+def test_one_walk_scored_at_every_threshold_equals_one_run_per_threshold():
+    from assistant.learning.evaluate import evaluate_thresholds
+    from assistant.learning.synthetic import synthetic_stream
+
+    stream = synthetic_stream(2_000, seed=4)
+    thresholds = [0.3, 0.5, 0.7, 0.8]
+    walked = evaluate_thresholds(PaperPredictor(threshold=None), stream, thresholds)
+    for score, t in zip(walked, thresholds, strict=True):
+        alone = evaluate(PaperPredictor(threshold=t), stream)
+        assert (score.threshold, score.predictions, score.correct, score.top1) == (
+            t,
+            alone.predictions,
+            alone.correct,
+            alone.top1,
+        )
+    with pytest.raises(ValueError, match="without a threshold"):
+        evaluate_thresholds(PaperPredictor(threshold=0.7), stream, thresholds)
