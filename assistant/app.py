@@ -96,16 +96,19 @@ def keep_damaged(path: Path) -> Path:
     return backup
 
 
-def _load_learner(folder: Path, mode: str, notices: list[Message], *, personal: bool) -> Any:
-    """The intent engine from ``folder``; damaged ``personal`` tables (the user's own) are kept
-    aside, noticed, and the session starts from the shared tables instead."""
+def _load_learner(
+    folder: Path, mode: str, notices: list[Message], *, personal: bool, settings: dict[str, Any]
+) -> Any:
+    """The intent engine from ``folder`` with ``settings`` (``intent.SETTINGS``); damaged
+    ``personal`` tables (the user's own) are kept aside, noticed, and the session starts from
+    the shared tables instead."""
     from assistant.errors import ModelMissing
     from assistant.learning.intent import PATTERNS_FILE, STAGES_FILE, IntentEngine
     from assistant.learning.patterns import PatternTable
     from assistant.learning.stages import StageClassifier
 
     try:
-        return IntentEngine.load(folder, mode=mode)
+        return IntentEngine.load(folder, mode=mode, **settings)
     except ModelMissing:
         if not personal:
             raise
@@ -118,7 +121,7 @@ def _load_learner(folder: Path, mode: str, notices: list[Message], *, personal: 
             _LOGGER.warning("damaged learner table %s (%s); kept as %s", path, e, backup)
             params = {"path": str(path), "backup": str(backup), "what": "learned habits"}
             notices.append(Message("data_damaged", prompts.render("data_damaged", params), params))
-    return IntentEngine.load(paths.MODELS_DIR, mode=mode)
+    return IntentEngine.load(paths.MODELS_DIR, mode=mode, **settings)
 
 
 def _load_phrasebook(user: str, users_dir: Path | None, notices: list[Message]) -> Any:
@@ -201,6 +204,7 @@ def build_assistant(
     session_path: Path | None = None,
     record: bool = True,
     learner: str = "off",
+    learner_settings: str = "paper",
     models_dir: Path | None = None,
     confirm_autonomous: bool = False,
     simulated: bool = False,
@@ -221,6 +225,8 @@ def build_assistant(
         record: False writes no log (``replay`` without ``--record``).
         learner: ``off``, ``offline`` (the saved tables, kept and extended) or ``online``
             (cleared for each session).
+        learner_settings: a name in ``assistant.learning.intent.SETTINGS``: ``paper`` (filtered,
+            test window 2, p > 0.7) or ``unfiltered`` (test window 3, p >= 0.7).
         simulated: a simulated user; the log's clock is then the simulation clock, so a seeded
             run reproduces its log byte for byte.
         motion: how a translation's size is read, ``toward`` or ``paper``
@@ -245,9 +251,13 @@ def build_assistant(
 
     intent = None
     if learner != "off":
+        from assistant.learning.intent import SETTINGS
+
         folder = learner_models_dir(user, users_dir, models_dir, simulated=simulated)
         personal = models_dir is None and folder != paths.MODELS_DIR
-        intent = _load_learner(folder, learner, notices, personal=personal)
+        intent = _load_learner(
+            folder, learner, notices, personal=personal, settings=SETTINGS[learner_settings]
+        )
 
     writer = None
     session_id = None

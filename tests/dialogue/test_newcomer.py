@@ -339,7 +339,9 @@ SPOON = [*TILTED, "rotate left more", "move left a lot", "move forward a lot", "
 
 @pytest.mark.parametrize("learner", ["offline", "off"])
 def test_learn_fit_takes_a_persons_sessions(arm, tmp_path, capsys, learner):
-    """Labelled by the live engine's stages (offline), or inferred (learner off)."""
+    """Labelled by the live engine's stages (offline, recognised after every command:
+    ``unfiltered``; the paper's filter leaves some commands to be inferred), or inferred
+    (learner off)."""
     import json
 
     from assistant.cli import main
@@ -347,9 +349,8 @@ def test_learn_fit_takes_a_persons_sessions(arm, tmp_path, capsys, learner):
 
     folder = tmp_path / "sessions"
     for n in range(2):
-        assistant = _session(
-            arm, tmp_path, "spoon", learner=learner, session_path=folder / f"s{n}.jsonl"
-        )
+        assistant = _session(arm, tmp_path, "spoon", learner=learner,
+                             learner_settings="unfiltered", session_path=folder / f"s{n}.jsonl")  # fmt: skip
         for line in SPOON:
             assistant.handle_text(line)
         assistant.finish()
