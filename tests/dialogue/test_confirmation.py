@@ -18,8 +18,14 @@ def arm():
 
 @pytest.fixture
 def session(arm, tmp_path):
-    assistant = build_assistant(object_name="spoon", user="ana", robot=arm, learner="off",
-                                session_path=tmp_path / "s.jsonl", users_dir=tmp_path / "u")  # fmt: skip
+    assistant = build_assistant(
+        object_name="spoon",
+        user="ana",
+        robot=arm,
+        learner="off",
+        session_path=tmp_path / "s.jsonl",
+        users_dir=tmp_path / "u",
+    )
     yield assistant
     assistant.finish()
 
