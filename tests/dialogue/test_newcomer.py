@@ -350,8 +350,9 @@ def test_learn_fit_takes_a_persons_sessions(arm, tmp_path, capsys, learner):
     folder = tmp_path / "sessions"
     for n in range(2):
         path = folder / f"s{n}.jsonl"
+        settings = "unfiltered"
         assistant = _session(
-            arm, tmp_path, "spoon", learner=learner, learner_settings="unfiltered", session_path=path
+            arm, tmp_path, "spoon", learner=learner, learner_settings=settings, session_path=path
         )
         for line in SPOON:
             assistant.handle_text(line)
