@@ -79,6 +79,7 @@ def build_assistant(
     simulated: bool = False,
     users_dir: Path | None = None,
     extra_start: dict[str, Any] | None = None,
+    intent: Any | None = None,
 ) -> Assistant:
     """Build a ready ``Assistant``: the arm reset with ``object_name`` as the target.
 
@@ -92,6 +93,9 @@ def build_assistant(
             (cleared for each session).
         simulated: a simulated user; the log's clock is then the simulation clock, so a seeded
             run reproduces its log byte for byte.
+        intent: an already built learner (e.g. the usability study's tables, fitted on other
+            users' sessions) to use instead of loading one; only with a ``learner`` other than
+            ``off``.
     """
     from assistant.language.parser import CommandParser
     from assistant.language.phrasebook import PhraseBook
@@ -107,8 +111,9 @@ def build_assistant(
     phrasebook = None if simulated else PhraseBook.load(user, users_dir or paths.USERS_DIR)
     parser = CommandParser(phrasebook=phrasebook)
 
-    intent = None
-    if learner != "off":
+    if intent is not None and learner == "off":
+        raise ValueError("an intent engine was given with learner='off'")
+    if learner != "off" and intent is None:
         from assistant.learning.intent import IntentEngine
 
         intent = IntentEngine.load(

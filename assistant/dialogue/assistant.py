@@ -300,6 +300,8 @@ def _as_intent(raw: Any) -> Intent:
         stage=getattr(raw, "stage", None),
         stage_probability=float(getattr(raw, "stage_probability", 0.0) or 0.0),
         approach=bool(getattr(raw, "approach", False)),
+        pitch_deg=getattr(raw, "pitch_deg", None),
+        roll_deg=getattr(raw, "roll_deg", None),
     )
 
 

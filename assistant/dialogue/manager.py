@@ -19,6 +19,7 @@ from assistant.dialogue.types import (
     Event,
     Execute,
     Finish,
+    Intent,
     IntentInferred,
     ObserveIntent,
     PendingMove,
@@ -29,6 +30,7 @@ from assistant.dialogue.types import (
     UtteranceHeard,
 )
 from assistant.language.types import Command, ParseResult
+from assistant.learning.orientation import roll_turn_deg
 from assistant.robot.motion import plan
 from assistant.robot.types import ActionResult, RobotAction, RobotState, Vec3
 
@@ -53,7 +55,7 @@ def _on_heard(config: DialogueConfig, state: DialogueState, event: UtteranceHear
     parse = event.parse
     if parse.kind == "meta" and parse.meta is not None and parse.meta.name == "stop":
         # Stop is honoured in every state, finished or not, before anything else.
-        state = replace(state, queued=(), pending=None)
+        state = replace(state, queued=(), pending=None, autonomous_rest=())
         return state, (StopMotion(), Record("meta", {"name": "stop"}), Say("stopped"))
     if state.finished:
         return state, (Say("finished"),)
@@ -134,9 +136,9 @@ def _on_meta(config: DialogueConfig, state: DialogueState, event: UtteranceHeard
         state = replace(state, pending=None)
         if meta.name == "no":
             return state, (_record_autonomous(pending, accepted=False), Say("declined"))
-        state = replace(state, in_flight=state.in_flight + 1)
+        state = replace(state, in_flight=state.in_flight + 1, autonomous_rest=pending.rest)
         return state, (
-            Say("announce_autonomous", _target_params(pending.action)),
+            Say("announce_autonomous", _target_params(pending.action, pending.rest)),
             Execute(pending.action, autonomous=True),
         )
     return state, (Say("help"),)
@@ -155,11 +157,13 @@ def _on_completed(
         effects.append(Record("command", _command_fields(state, event)))
         state = replace(state, commands_executed=state.commands_executed + 1, last_prediction=None)
     elif event.autonomous:
+        turning = event.action.kind == "rotate"
         effects.append(
             Record(
                 "autonomous_move",
                 {
-                    "reason": "approach_stage",
+                    "reason": "orientation" if turning else "approach_stage",
+                    "action": event.action.to_dict(),
                     "target_xyz": _list(event.action.target_xyz),
                     "announced": True,
                     "accepted": True,
@@ -171,7 +175,8 @@ def _on_completed(
                 },
             )
         )
-        state = replace(state, autonomous_moves=state.autonomous_moves + 1)
+        if not turning:
+            state = replace(state, autonomous_moves=state.autonomous_moves + 1)
     if result.ok and event.command is not None:
         inverse = _inverse(event.action, result)
         if inverse is not None:
@@ -189,6 +194,13 @@ def _on_completed(
         ]
         return state, tuple(effects)
 
+    if event.autonomous and state.autonomous_rest:
+        if result.reason == "stopped":
+            state = replace(state, autonomous_rest=())
+        else:  # a turn the wrist refused leaves the move to the endpoint still worth making
+            nxt, *rest = state.autonomous_rest
+            state = replace(state, autonomous_rest=tuple(rest), in_flight=state.in_flight + 1)
+            effects.append(Execute(nxt, autonomous=True))
     if event.command is not None:
         effects.append(ObserveIntent(event.command.primitive))
     if state.queued:
@@ -296,15 +308,47 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
     ):
         # Activated too late: the gripper is already at or past the endpoint (paper, IV-C).
         return state, tuple(effects)
-    action = RobotAction(kind="move_to", target_xyz=target)
-    params = {**_target_params(action), "stage_probability": round(intent.stage_probability, 3)}
+    move = RobotAction(kind="move_to", target_xyz=target)
+    first, *rest = (*_orientation_turns(event.robot, intent), move)
+    params = {
+        **_target_params(move, tuple(rest)),
+        "stage_probability": round(intent.stage_probability, 3),
+    }
     if config.confirm_autonomous:
-        state = replace(state, pending=PendingMove(action=action, reason="approach_stage"))
+        pending = PendingMove(action=first, reason="approach_stage", rest=tuple(rest))
+        state = replace(state, pending=pending)
         effects.append(Say("offer_autonomous", params))
         return state, tuple(effects)
-    state = replace(state, in_flight=state.in_flight + 1)
-    effects += [Say("announce_autonomous", params), Execute(action, autonomous=True)]
+    state = replace(state, in_flight=state.in_flight + 1, autonomous_rest=tuple(rest))
+    effects += [Say("announce_autonomous", params), Execute(first, autonomous=True)]
     return state, tuple(effects)
+
+
+ORIENT_TOLERANCE_DEG = 1.0
+"""A predicted orientation this close to the gripper's own is not worth a turn, degrees."""
+
+
+def _orientation_turns(robot: RobotState, intent: Intent) -> tuple[RobotAction, ...]:
+    """The wrist turns (roll, then pitch) to the predicted orientation, made before the move.
+
+    Turning first, while the gripper is still far from the object, keeps the turn's sweep of the
+    fingers away from it; the move to the endpoint then keeps the new orientation. No prediction
+    (the paper's system) gives no turns.
+
+    >>> r = RobotState((0, 0, 0, -45, 0), (0.3, 0, 0.16), -45.0, 0.0, 0.06)
+    >>> [(a.joint, a.delta_deg) for a in _orientation_turns(r, Intent(pitch_deg=-90, roll_deg=30))]
+    [('roll', 30.0), ('pitch', -45.0)]
+    """
+    turns = []
+    if intent.roll_deg is not None:
+        delta = roll_turn_deg(robot.roll_deg, intent.roll_deg)
+        if abs(delta) >= ORIENT_TOLERANCE_DEG:
+            turns.append(RobotAction(kind="rotate", joint="roll", delta_deg=round(delta, 4)))
+    if intent.pitch_deg is not None:
+        delta = intent.pitch_deg - robot.pitch_deg
+        if abs(delta) >= ORIENT_TOLERANCE_DEG:
+            turns.append(RobotAction(kind="rotate", joint="pitch", delta_deg=round(delta, 4)))
+    return tuple(turns)
 
 
 def endpoint(object_xyz: Vec3, offset_m: float = 0.023) -> Vec3:
@@ -322,7 +366,7 @@ def _record_autonomous(pending: PendingMove, *, accepted: bool) -> Record:
         "autonomous_move",
         {
             "reason": pending.reason,
-            "target_xyz": _list(pending.action.target_xyz),
+            "target_xyz": _target_params(pending.action, pending.rest)["target_xyz"],
             "announced": True,
             "accepted": accepted,
             "ok": False,
@@ -331,8 +375,11 @@ def _record_autonomous(pending: PendingMove, *, accepted: bool) -> Record:
     )
 
 
-def _target_params(action: RobotAction) -> dict[str, object]:
-    return {"target_xyz": _list(action.target_xyz)}
+def _target_params(action: RobotAction, rest: tuple[RobotAction, ...] = ()) -> dict[str, object]:
+    """The announcement's facts: where the move ends, and whether it turns the gripper first."""
+    moves = [a for a in (action, *rest) if a.kind == "move_to"]
+    turns = any(a.kind == "rotate" for a in (action, *rest))
+    return {"target_xyz": _list(moves[-1].target_xyz if moves else None), "turns": turns}
 
 
 def _list(xyz: Vec3 | None) -> list[float] | None:

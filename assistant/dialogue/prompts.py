@@ -126,6 +126,8 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
     if key == "halted":
         return "Stopped. The arm holds where it is."
     if key == "moved":
+        if p.get("autonomous") and p.get("action") == "rotate":
+            return "I turned the gripper the way this object is usually grasped."
         if p.get("autonomous"):
             return "I moved above the object. Carry on when you're ready."
         if p.get("primitive"):
@@ -136,7 +138,8 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
         return f"I think you'll say '{name}' next ({float(p.get('probability', 0)) * 100:.0f}%)."
     if key == "announce_autonomous":
         where = _fmt_xyz(p.get("target_xyz"))
-        return f"Heads up: I'm moving on my own to just above the object {where}. Say 'stop'."
+        turn = ", turning the gripper as this object is usually grasped" if p.get("turns") else ""
+        return f"Heads up: I'm moving on my own to just above the object {where}{turn}. Say 'stop'."
     if key == "offer_autonomous":
         return (
             "You seem to be approaching the object. Shall I move to just above it "

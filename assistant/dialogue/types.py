@@ -27,6 +27,10 @@ class Intent:
     stage_probability: float = 0.0
     approach: bool = False
     """True when the approach stage T is detected: the cue for an autonomous move."""
+    pitch_deg: float | None = None
+    """The pitch the autonomous move should turn the gripper to (a prediction); None keeps it."""
+    roll_deg: float | None = None
+    """The roll (modulo 180°) the autonomous move should turn the wrist to; None keeps it."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -35,6 +39,9 @@ class PendingMove:
 
     action: RobotAction
     reason: str
+    rest: tuple[RobotAction, ...] = ()
+    """The actions that follow ``action`` in the same autonomous move (the move to the endpoint
+    after turning the gripper)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -62,6 +69,9 @@ class DialogueState:
     pending: PendingMove | None = None
     queued: tuple[Command, ...] = ()
     """The rest of a compound command ("down and left"), planned one at a time."""
+    autonomous_rest: tuple[RobotAction, ...] = ()
+    """The rest of an autonomous move under way, carried out one action at a time (so a stop or
+    a refusal ends it)."""
     queued_stage: str | None = None
     queued_phrase: str | None = None
     """What was said for the queued commands (logged with each of them)."""

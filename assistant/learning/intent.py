@@ -9,6 +9,9 @@ After each primitive the user gives, :meth:`IntentEngine.observe` returns an :cl
 - ``approach``: True when that stage is T (approach/translate). The dialogue then moves the
   gripper to :func:`target_endpoint` — 2.3 cm above the object's geometric centre (paper III-B.3)
   — if the arm is farther than that and the pose is not singular; the engine never moves the arm.
+- ``pitch_deg`` / ``roll_deg``: with an ``orientation`` given (an
+  :class:`~assistant.learning.orientation.OrientationPrediction` for this user and object, beyond
+  the paper), the orientation the autonomous move should turn the gripper to; None otherwise.
 
 With ``filtered=True`` the stage is reported only after a command that Phase I had predicted
 with p >= threshold (the paper's filter, as the experiments read it); the default reports it
@@ -25,6 +28,7 @@ import logging
 from dataclasses import dataclass
 from pathlib import Path
 
+from assistant.learning.orientation import OrientationPrediction
 from assistant.learning.patterns import PatternTable
 from assistant.learning.predictors import PaperPredictor, Prediction
 from assistant.learning.stages import StageClassifier
@@ -62,6 +66,10 @@ class Intent:
     """P(stage | the last test_window commands)."""
     approach: bool
     """True when the approach stage T is detected: the target endpoint may be offered."""
+    pitch_deg: float | None = None
+    """With ``approach``: the pitch the autonomous move should end in (orientation prediction)."""
+    roll_deg: float | None = None
+    """With ``approach``: the roll (modulo 180°) the autonomous move should end in."""
 
 
 class IntentEngine:
@@ -74,6 +82,8 @@ class IntentEngine:
         test_window: how many recent commands Phase II classifies.
         mode: ``"offline"`` (keep and extend the table) or ``"online"`` (cleared per session).
         filtered: report the stage only after a confidently predicted command.
+        orientation: the predicted grasp orientation for this session's user and object
+            (``OrientationPredictor.predict``); None keeps the gripper's orientation.
     """
 
     def __init__(
@@ -85,6 +95,7 @@ class IntentEngine:
         test_window: int = 3,
         mode: str = "offline",
         filtered: bool = False,
+        orientation: OrientationPrediction | None = None,
     ):
         if mode not in MODES:
             raise ValueError(f"expected mode in {MODES}, actually: {mode!r}")
@@ -96,6 +107,7 @@ class IntentEngine:
         self.test_window = test_window
         self.mode = mode
         self.filtered = filtered
+        self.orientation = orientation
         self._table = patterns
         self._predictor = PaperPredictor(patterns, threshold=threshold, learn=True)
         self._observed: list[str] = []
@@ -149,12 +161,15 @@ class IntentEngine:
         if len(self._observed) >= self.test_window and (not self.filtered or was_predicted):
             stage, stage_probability = self.stages.classify(self._observed[-self.test_window :])
         pending = self._pending
+        hint = self.orientation if stage == "T" else None
         intent = Intent(
             next_command=None if pending is None else pending.command,
             next_probability=None if pending is None else pending.probability,
             stage=stage,
             stage_probability=stage_probability,
             approach=stage == "T",
+            pitch_deg=None if hint is None else hint.pitch_deg,
+            roll_deg=None if hint is None else hint.roll_deg,
         )
         _LOGGER.debug("observed %s -> %s", primitive, intent)
         return intent

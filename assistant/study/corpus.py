@@ -16,7 +16,7 @@ import importlib
 import json
 import logging
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -125,9 +125,16 @@ def _driver(
     participant: Participant,
     object_name: str,
     arm_seed: int,
+    learner: tuple[str, Any] = ("off", None),
+    extra_start: dict[str, Any] | None = None,
 ) -> SessionDriver:
-    extra = {"generator": "assistant.study.corpus", "generator_version": GENERATOR_VERSION}
+    extra = {
+        "generator": "assistant.study.corpus",
+        "generator_version": GENERATOR_VERSION,
+        **(extra_start or {}),
+    }
     if backend == "assistant":
+        mode, intent = learner
         return AssistantDriver(
             arm,
             path,
@@ -136,7 +143,11 @@ def _driver(
             object_name=object_name,
             seed=arm_seed,
             extra_start=extra,
+            learner=mode,
+            intent=intent,
         )
+    if learner[0] != "off":
+        raise ValueError("the direct backend has no learner; use backend='assistant'")
     arm.reset(seed=arm_seed, object_name=object_name)
     start = {
         "session_id": None if path is None else path.stem,
@@ -180,8 +191,14 @@ def run_participant(
     objects: Sequence[str] = OBJECTS,
     backend: str = "assistant",
     cap: int = COMMAND_CAP,
+    learner: Callable[[str], tuple[str, Any]] | None = None,
+    extra_start: dict[str, Any] | None = None,
 ) -> tuple[SessionSummary, list[SessionSummary]]:
     """The practice object, then each object in turn; returns the practice and kept summaries.
+
+    ``learner`` maps an object to the (learner mode, intent engine) its session runs with (the
+    usability study's learner-on conditions); the practice object always runs with it off.
+    ``extra_start`` adds fields to every written session's ``session_start``.
 
     Users carry what they learn (e.g. how far the wrist tilts) from object to object, so the
     objects always run in the study's order, up to the last one asked for; only the ones asked
@@ -203,7 +220,10 @@ def run_participant(
         wanted = object_name in objects
         path = out / f"{participant.user}-{object_name}.jsonl" if wanted and out else None
         arm_seed = _derived_seed(seed, 4, participant.number, k)
-        driver = _driver(backend, arm, parser, path, participant, object_name, arm_seed)
+        setting = ("off", None) if learner is None else learner(object_name)
+        driver = _driver(
+            backend, arm, parser, path, participant, object_name, arm_seed, setting, extra_start
+        )
         summary = run_session(user, arm, object_name, driver, cap=cap)
         if wanted:
             kept.append(summary)

@@ -215,13 +215,16 @@ class AssistantDriver:
     """Say the words to the real assistant (``build_assistant``), which executes and logs them.
 
     This is the path a person's typed session takes: the same parser, dialogue manager, arm
-    protocol and session log. The learner is off (the corpus is what the learner learns from).
+    protocol and session log. The learner is off by default (the corpus is what the learner
+    learns from); the usability study passes ``learner`` and a ready ``intent`` engine.
 
     Args:
         arm: the ``Robot``; ``build_assistant`` resets it with ``object_name`` and ``seed``.
         path: the session file, or None to record nothing (the practice object).
         user, group, object_name, seed: the session's identity.
         extra_start: more ``session_start`` fields (e.g. the generator version).
+        learner: ``off``, ``offline`` or ``online`` (``build_assistant``'s modes).
+        intent: the learner to use with ``learner`` on (else ``build_assistant`` loads one).
     """
 
     def __init__(
@@ -234,6 +237,8 @@ class AssistantDriver:
         object_name: str,
         seed: int,
         extra_start: dict[str, Any] | None = None,
+        learner: str = "off",
+        intent: Any | None = None,
     ) -> None:
         from assistant.app import build_assistant
 
@@ -245,10 +250,11 @@ class AssistantDriver:
             robot=arm,
             session_path=path,
             record=path is not None,
-            learner="off",
+            learner=learner,
             simulated=True,
             seed=seed,
             extra_start=extra_start,
+            intent=intent,
         )
 
     def say(self, utterance: Utterance) -> StepOutcome:

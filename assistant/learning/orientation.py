@@ -1,0 +1,156 @@
+"""Orientation prediction: the gripper pitch and roll a grasp of an object is likely to end in.
+
+Beyond the paper (IV-B expects it to bring most grasps to about ten commands): the autonomous
+move of Phase II brings the gripper above the object but keeps its orientation, so users spend
+commands re-orienting it. This predictor reads the final poses of earlier *successful* grasps
+of the same object — the user's own first, then everyone's — and proposes the pitch and roll to
+turn to during the autonomous move.
+
+- Pitch: the arithmetic mean of the past pitches (they lie in [−90, 90]°, no wrap-around).
+- Roll: a circular mean on the parallel gripper's half-turn symmetry (a roll of r and of r + 180°
+  put the two identical finger pads in the same places), i.e. the mean direction of 2·r halved,
+  returned in [−90, 90). A plain mean of 85° and −95° (the same grasp) would give a
+  perpendicular −5°; the axial mean gives 85°. The dialogue turns the wrist by the shortest
+  equivalent amount (:func:`roll_turn_deg`).
+
+The final pose of a session is ``pose_after`` of its last ``C`` (close) command before the grasp
+succeeded (a lift does not change the orientation), else of its last command.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+_LOGGER = logging.getLogger(__name__)
+
+MIN_OWN_GRASPS = 1
+"""How many of the user's own grasps of the object are enough to predict from them alone."""
+
+
+@dataclass(frozen=True, slots=True)
+class GraspPose:
+    """The gripper's orientation at the end of one successful grasp."""
+
+    user: str
+    object_name: str
+    pitch_deg: float
+    """Gripper pitch from horizontal; −90 points straight down."""
+    roll_deg: float
+    """Wrist roll (J5), degrees."""
+
+
+@dataclass(frozen=True, slots=True)
+class OrientationPrediction:
+    """The orientation the autonomous move should end in."""
+
+    pitch_deg: float
+    roll_deg: float
+    """In [−90, 90): the roll modulo the gripper's half-turn symmetry."""
+    source: str
+    """``own`` (the user's grasps of the object) or ``everyone`` (all users' grasps of it)."""
+    grasps: int
+    """How many past grasps the prediction comes from."""
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "pitch_deg": round(self.pitch_deg, 3),
+            "roll_deg": round(self.roll_deg, 3),
+            "source": self.source,
+            "grasps": self.grasps,
+        }
+
+
+def axial_mean_deg(angles: Sequence[float]) -> float:
+    """The circular mean of angles with a 180° period, in [−90, 90).
+
+    >>> round(axial_mean_deg([85.0, -95.0]), 6)
+    85.0
+    >>> round(axial_mean_deg([10.0, 30.0]), 6)
+    20.0
+
+    Raises:
+        ValueError: no angles, or angles spread so evenly that they have no mean direction.
+    """
+    if not angles:
+        raise ValueError("expected at least one angle, actually: none")
+    s = sum(math.sin(math.radians(2.0 * a)) for a in angles)
+    c = sum(math.cos(math.radians(2.0 * a)) for a in angles)
+    if math.hypot(s, c) < 1e-9 * len(angles):
+        raise ValueError(f"angles {list(angles)!r} have no mean direction")
+    mean = math.degrees(math.atan2(s, c)) / 2.0
+    return (mean + 90.0) % 180.0 - 90.0
+
+
+def roll_turn_deg(current_deg: float, target_deg: float) -> float:
+    """The shortest wrist turn from ``current_deg`` to any roll equivalent to ``target_deg``.
+
+    >>> roll_turn_deg(0.0, 85.0), roll_turn_deg(80.0, -95.0), roll_turn_deg(10.0, -80.0)
+    (85.0, 5.0, -90.0)
+    """
+    return (target_deg - current_deg + 90.0) % 180.0 - 90.0 or 0.0
+
+
+def final_pose(commands: Sequence[dict[str, Any]]) -> tuple[float, float] | None:
+    """(pitch, roll) of a grasped session's last close, else of its last command; None if none."""
+    closes = [c for c in commands if c.get("primitive") == "C" and c.get("pose_after")]
+    chosen = closes[-1] if closes else (commands[-1] if commands else None)
+    if chosen is None or not chosen.get("pose_after"):
+        return None
+    pose = chosen["pose_after"]
+    return float(pose["pitch_deg"]), float(pose["roll_deg"])
+
+
+def grasp_poses(sessions: Iterable[Any]) -> list[GraspPose]:
+    """The final pose of every successful session (``assistant.sessions.Session`` objects)."""
+    out = []
+    for s in sessions:
+        if not s.grasped:
+            continue
+        pose = final_pose(s.commands)
+        if pose is not None:
+            out.append(GraspPose(s.user, s.object_name, *pose))
+    return out
+
+
+class OrientationPredictor:
+    """Predicts a grasp's pitch and roll from the final poses of earlier grasps of the object.
+
+    Args:
+        min_own: the user's own grasps of the object needed to predict from them alone;
+            with fewer, everyone's grasps of it are used.
+    """
+
+    def __init__(self, *, min_own: int = MIN_OWN_GRASPS):
+        self.min_own = min_own
+
+    def fit(self, poses: Iterable[GraspPose]) -> OrientationPredictor:
+        """Remember the poses (the history); returns self."""
+        self.poses_: tuple[GraspPose, ...] = tuple(poses)
+        return self
+
+    def predict(self, user: str, object_name: str) -> OrientationPrediction | None:
+        """The orientation for ``user`` grasping ``object_name``; None when nobody grasped it.
+
+        Raises:
+            NotFittedError: before ``fit``.
+        """
+        from assistant.errors import NotFittedError
+
+        if not hasattr(self, "poses_"):
+            raise NotFittedError("OrientationPredictor is not fitted; call fit(poses) first")
+        same = [p for p in self.poses_ if p.object_name == object_name]
+        own = [p for p in same if p.user == user]
+        chosen, source = (own, "own") if len(own) >= max(1, self.min_own) else (same, "everyone")
+        if not chosen:
+            return None
+        try:
+            roll = axial_mean_deg([p.roll_deg for p in chosen])
+        except ValueError:
+            _LOGGER.info("the past rolls of %s have no mean direction; none predicted", object_name)
+            return None
+        pitch = sum(p.pitch_deg for p in chosen) / len(chosen)
+        return OrientationPrediction(pitch, roll, source, len(chosen))

@@ -1,0 +1,485 @@
+"""The paper's usability study (section IV-B) in simulation, and a third condition beyond it.
+
+Simulated users of the three groups grasp objects 2..5 (after the comb, for practice) through
+``build_assistant``'s ``Assistant`` on the PyBullet A255, in three conditions that differ only in
+the learner setting:
+
+- ``off`` — study 1: no learner (the seed corpus' path);
+- ``auto`` — study 2: the learner on as the paper's study ran it: the offline pattern table and
+  the stage classifier built from the learner-off sessions of the *other* users (leave one user
+  out), the same table at the start of every session (the paper did not update it between
+  experiments), Phase II as the paper chose it (train window 3, test window 2, filtered by Phase
+  I at t = 0.7), and an announced autonomous move to the target endpoint when T is detected;
+- ``auto_orient`` — as ``auto``, and the autonomous move also turns the gripper to the
+  orientation :class:`~assistant.learning.orientation.OrientationPredictor` predicts from the
+  other users' learner-off grasps of the object.
+
+Every session is written as a log, and every figure comes from the logs (:func:`runs_of`), the
+same way for a folder of recorded sessions of people (``--sessions``). Times come from
+``assistant.study.timing`` (whose constants were fixed from cited sources before any learner-on
+run). Several seeds of users; each seed is a new roster of fifteen users with new habits.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import statistics
+import tempfile
+import time
+from collections.abc import Iterable, Sequence
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+from assistant.study.timing import session_time
+
+_LOGGER = logging.getLogger(__name__)
+
+CONDITIONS: tuple[str, ...] = ("off", "auto", "auto_orient")
+"""The study's conditions, in order: study 1, study 2, study 2 with orientation prediction."""
+DEFAULT_SEEDS: tuple[int, ...] = (2010, 2011, 2012)
+"""The rosters of simulated users the study runs by default."""
+THRESHOLD = 0.7
+"""Phase I's threshold t, the paper's (also the filter of Phase II)."""
+TRAIN_WINDOW = 3
+"""Phase II's training window, the paper's choice (III-B)."""
+TEST_WINDOW = 2
+"""Phase II's test window, the paper's choice (III-B)."""
+UNDO_MARGIN_M = 0.01
+"""A translation right after an autonomous move that takes the tool this much farther from the
+object (or any rise) undoes the move, metres."""
+REDUCTIONS: tuple[str, ...] = (
+    "time_reduction",
+    "command_reduction",
+    "time_reduction_orient",
+    "command_reduction_orient",
+)
+TRANSLATIONS = frozenset({"L", "R", "F", "B", "U", "D"})
+
+PAPER: dict[str, Any] = {
+    "time_reduction": 0.38,
+    "commands": "about the same (p = 0.79 beginners, 0.47 non-beginners, 0.87 all)",
+    "p_time": {"beginner": 0.021, "nonbeginner": 0.00042, "all": 0.00022},
+    "p_commands": {"beginner": 0.79, "nonbeginner": 0.47, "all": 0.87},
+    "first_trigger_median": 7,
+    "satisfied": "21 of 32 runs (66 %)",
+    "expected_with_orientation": "most objects within about ten commands",
+}
+"""Ralph & Moussa 2010, section IV-B and IV-C (Table IV's numbers are not in the text)."""
+
+
+@dataclass(frozen=True, slots=True)
+class Run:
+    """One session of the study, as its log tells it."""
+
+    condition: str
+    seed: int | None
+    user: str
+    group: str
+    object_name: str
+    commands: int
+    grasped: bool
+    time_s: float
+    measured: bool
+    """True: a person's wall-clock time; False: the time model's."""
+    first_trigger: int | None
+    """How many commands the user had given when the learner first moved the arm; None: never."""
+    approaches: int
+    """Autonomous moves to the endpoint that were made."""
+    undone: int
+    """Of those, how many the user's next translation (or an undo) took back."""
+    source: str = ""
+
+
+@dataclass(slots=True)
+class StudyResult:
+    """The runs of every condition and seed."""
+
+    runs: list[Run] = field(default_factory=list)
+    seeds: list[int | None] = field(default_factory=list)
+    wall_s: float = 0.0
+    folder: str | None = None
+
+
+def _condition_of(start: dict[str, Any]) -> str:
+    """A log's condition: its ``study_condition``, else off/auto from its learner mode."""
+    condition = start.get("study_condition")
+    if condition:
+        return str(condition)
+    return "off" if start.get("learner_mode", "off") == "off" else "auto"
+
+
+def run_of(session: Any) -> Run:
+    """One session log (``assistant.sessions.Session``) as a ``Run``."""
+    start = session.start
+    object_xyz = start.get("object_xyz") or (0.0, 0.0, 0.0)
+    commands = 0
+    first: int | None = None
+    approaches = undone = 0
+    watching: tuple[float, float] | None = None  # (height, distance) after the last approach
+    for e in session.events:
+        kind = e.get("type")
+        if kind == "autonomous_move" and e.get("reason") == "approach_stage":
+            if e.get("accepted") and e.get("ok"):
+                approaches += 1
+                first = commands if first is None else first
+                tool = e["pose_after"]["tool_xyz"]
+                watching = (tool[2], math.dist(tool, object_xyz))
+        elif kind == "meta" and e.get("name") == "undo" and watching is not None:
+            undone += 1
+            watching = None
+        elif kind == "command":
+            commands += 1
+            if watching is not None and e.get("primitive") in TRANSLATIONS and e.get("ok"):
+                tool = e["pose_after"]["tool_xyz"]
+                rose = tool[2] > watching[0] + 1e-3
+                if rose or math.dist(tool, object_xyz) > watching[1] + UNDO_MARGIN_M:
+                    undone += 1
+                watching = None
+    seed = start.get("study_seed")
+    return Run(
+        condition=_condition_of(start),
+        seed=None if seed is None else int(seed),
+        user=session.user,
+        group=session.group or "unknown",
+        object_name=session.object_name,
+        commands=commands,
+        grasped=session.grasped,
+        time_s=session_time(session).total_s,
+        measured=not start.get("simulated"),
+        first_trigger=first,
+        approaches=approaches,
+        undone=undone,
+        source=session.path.name,
+    )
+
+
+def runs_of(folder: Path | str) -> list[Run]:
+    """Every session log under ``folder`` (practice objects left out) as runs.
+
+    Raises:
+        SessionFormatError: no such folder, or no session logs in it.
+    """
+    from assistant.sessions.store import load_session_folder
+    from assistant.study.experiments.study import PRACTICE_OBJECTS
+
+    return [run_of(s) for s in load_session_folder(folder) if s.object_name not in PRACTICE_OBJECTS]
+
+
+# --- running the study --------------------------------------------------------------------------
+
+
+def _tables(others: Sequence[Any]) -> tuple[Any, Any, Any]:
+    """Pattern table, stage classifier and orientation history from other users' sessions."""
+    from assistant.learning import PatternTable, StageClassifier, labelled_of, sequences_of
+    from assistant.learning.orientation import OrientationPredictor, grasp_poses
+
+    table = PatternTable().fit(sequences_of(others))
+    stages = StageClassifier(train_window=TRAIN_WINDOW).fit(labelled_of(others))
+    orient = OrientationPredictor().fit(grasp_poses(others))
+    return table, stages, orient
+
+
+def _learner(condition: str, user: str, tables: tuple[Any, Any, Any]):
+    """The per-object learner setting of a learner-on condition (a fresh engine per session)."""
+    from assistant.learning.intent import IntentEngine
+
+    table, stages, orient = tables
+
+    def setting(object_name: str) -> tuple[str, Any]:
+        hint = orient.predict(user, object_name) if condition == "auto_orient" else None
+        engine = IntentEngine(
+            table.copy(),
+            stages,
+            threshold=THRESHOLD,
+            test_window=TEST_WINDOW,
+            mode="offline",
+            filtered=True,
+            orientation=hint,
+        )
+        return "offline", engine
+
+    return setting
+
+
+def _run_condition(
+    condition: str,
+    seed: int,
+    people: Sequence[Any],
+    out: Path,
+    arm: Any,
+    voice: Any,
+    parser: Any,
+    objects: Sequence[str],
+    off_sessions: Sequence[Any],
+) -> None:
+    from assistant.study import corpus
+
+    out.mkdir(parents=True, exist_ok=True)
+    for participant in people:
+        learner = None
+        if condition != "off":
+            others = [s for s in off_sessions if s.user != participant.user]
+            if not others:
+                raise ValueError("the learner-on conditions need at least two users")
+            learner = _learner(condition, participant.user, _tables(others))
+        corpus.run_participant(
+            participant,
+            seed,
+            arm,
+            voice,
+            parser,
+            out,
+            objects=objects,
+            backend="assistant",
+            learner=learner,
+            extra_start={"study_condition": condition, "study_seed": seed},
+        )
+
+
+def run_study(
+    seeds: Iterable[int] = DEFAULT_SEEDS,
+    *,
+    users: Iterable[str] | None = None,
+    objects: Sequence[str] | None = None,
+    conditions: Sequence[str] = CONDITIONS,
+    out: Path | None = None,
+) -> StudyResult:
+    """Run the simulated study: every seed's roster in every condition; figures from the logs.
+
+    Args:
+        seeds: one roster of simulated users per seed (``corpus.roster``).
+        users: only these user ids of each roster (e.g. ``["u01", "u02", "u03"]``).
+        objects: which of objects 2..5 (default all four).
+        conditions: a subset of ``CONDITIONS``; ``off`` always runs (the tables come from it).
+        out: where the logs go (``<out>/seed-<seed>/<condition>/uNN-object.jsonl``); default a
+            temporary folder, removed afterwards.
+    """
+    from assistant.language.grammar import load_grammar
+    from assistant.language.parser import CommandParser
+    from assistant.robot.pybullet_arm import PyBulletArm
+    from assistant.sessions.store import load_session_folder
+    from assistant.study import corpus
+    from assistant.study.users import Voice
+
+    unknown = [c for c in conditions if c not in CONDITIONS]
+    if unknown:
+        raise ValueError(f"expected conditions from {CONDITIONS}, actually: {unknown!r}")
+    objects = list(objects or corpus.OBJECTS)
+    started = time.perf_counter()
+    grammar = load_grammar()
+    parser = CommandParser(grammar)
+    voice = Voice(grammar, parser)
+    result = StudyResult()
+    with tempfile.TemporaryDirectory() as scratch, PyBulletArm() as arm:
+        root = Path(scratch) if out is None else Path(out)
+        for seed in seeds:
+            people = corpus.roster(seed)
+            if users is not None:
+                wanted = set(users)
+                people = [p for p in people if p.user in wanted]
+            folder = root / f"seed-{seed}"
+            off_sessions: list[Any] = []
+            for condition in ("off", *[c for c in conditions if c != "off"]):
+                where = folder / condition
+                _run_condition(
+                    condition, seed, people, where, arm, voice, parser, objects, off_sessions
+                )
+                sessions = load_session_folder(where)
+                if condition == "off":
+                    off_sessions = sessions
+                if condition in conditions:
+                    result.runs += [run_of(s) for s in sessions]
+            result.seeds.append(seed)
+            _LOGGER.info("seed %d done after %.1f s", seed, time.perf_counter() - started)
+        result.folder = None if out is None else Path(out).as_posix()
+    result.wall_s = time.perf_counter() - started
+    return result
+
+
+# --- the figures --------------------------------------------------------------------------------
+
+
+def _mean(values: Sequence[float]) -> float | None:
+    return round(float(statistics.fmean(values)), 4) if values else None
+
+
+def _sd(values: Sequence[float]) -> float | None:
+    return round(float(statistics.stdev(values)), 4) if len(values) > 1 else None
+
+
+def _median(values: Sequence[float]) -> float | None:
+    return float(statistics.median(values)) if values else None
+
+
+def _reduction(base: float | None, other: float | None) -> float | None:
+    """1 − other/base: 0.38 is 38 % less than ``base``."""
+    if base is None or other is None or base == 0:
+        return None
+    return round(1.0 - other / base, 4)
+
+
+def _group_of(run: Run, split: str) -> bool:
+    """Whether a run belongs to a row of Table IV (a group, ``nonbeginner`` or ``all``)."""
+    if split == "all":
+        return True
+    if split == "nonbeginner":
+        return run.group != "beginner"
+    return run.group == split
+
+
+def condition_figures(runs: Sequence[Run]) -> dict[str, Any]:
+    """``runs``, ``grasped``, ``mean_commands``, ``mean_time_s``, ``first_trigger_median``."""
+    triggers = [r.first_trigger for r in runs if r.first_trigger is not None]
+    approaches = sum(r.approaches for r in runs)
+    undone = sum(r.undone for r in runs)
+    return {
+        "runs": len(runs),
+        "grasped": sum(r.grasped for r in runs),
+        "mean_commands": _mean([r.commands for r in runs]),
+        "mean_time_s": _mean([r.time_s for r in runs]),
+        "first_trigger_median": _median(triggers),
+        "sd_commands": _sd([r.commands for r in runs]),
+        "sd_time_s": _sd([r.time_s for r in runs]),
+        "triggered_runs": len(triggers),
+        "approaches": approaches,
+        "satisfied_share": None if not approaches else round(1 - undone / approaches, 4),
+        "within_ten_commands": sum(r.commands <= 10 for r in runs),
+    }
+
+
+def pairs(runs: Sequence[Run], a: str, b: str) -> list[tuple[Run, Run]]:
+    """Runs of conditions ``a`` and ``b`` paired by seed, user and object (both present)."""
+    key = {(r.seed, r.user, r.object_name): r for r in runs if r.condition == b}
+    out = []
+    for r in runs:
+        if r.condition == a and (r.seed, r.user, r.object_name) in key:
+            out.append((r, key[(r.seed, r.user, r.object_name)]))
+    return out
+
+
+def _p(pairs_: Sequence[tuple[Run, Run]], what: str) -> float | None:
+    from assistant.study.experiments.phase1 import paired_p
+
+    values = [(getattr(x, what), getattr(y, what)) for x, y in pairs_]
+    p = paired_p([v[0] for v in values], [v[1] for v in values])
+    return None if p is None else round(p, 6)
+
+
+def tests(runs: Sequence[Run], a: str = "off", b: str = "auto") -> dict[str, Any]:
+    """Tables V–VI: per row, mean/SD/SE of times in both conditions and the paired t-tests."""
+    rows = {}
+    for split in ("beginner", "intermediate", "advanced", "nonbeginner", "all"):
+        pp = [(x, y) for x, y in pairs(runs, a, b) if _group_of(x, split)]
+        if not pp:
+            continue
+        row: dict[str, Any] = {"pairs": len(pp)}
+        for name, side in ((a, 0), (b, 1)):
+            times = [p[side].time_s for p in pp]
+            sd = _sd(times)
+            row[name] = {
+                "mean_time_s": _mean(times),
+                "sd_time_s": sd,
+                "se_time_s": None if sd is None else round(sd / math.sqrt(len(times)), 4),
+                "mean_commands": _mean([p[side].commands for p in pp]),
+            }
+        row["p_time"] = _p(pp, "time_s")
+        row["p_commands"] = _p(pp, "commands")
+        rows[split] = row
+    return rows
+
+
+def table_iv(runs: Sequence[Run]) -> dict[str, dict[str, Any]]:
+    """Table IV: mean commands and time per group and condition."""
+    out: dict[str, dict[str, Any]] = {}
+    for split in ("beginner", "intermediate", "advanced", "nonbeginner", "all"):
+        row = {}
+        for condition in CONDITIONS:
+            chosen = [r for r in runs if r.condition == condition and _group_of(r, split)]
+            if chosen:
+                row[condition] = {
+                    "mean_commands": _mean([r.commands for r in chosen]),
+                    "mean_time_s": _mean([r.time_s for r in chosen]),
+                    "runs": len(chosen),
+                }
+        if row:
+            out[split] = row
+    return out
+
+
+def per_seed(runs: Sequence[Run]) -> dict[str, Any]:
+    """The headline reductions of each seed on its own, and their spread across seeds."""
+    seeds = sorted({r.seed for r in runs if r.seed is not None})
+    each = {}
+    for seed in seeds:
+        mine = [r for r in runs if r.seed == seed]
+        each[str(seed)] = _headline(mine)
+    spread = {}
+    for key in REDUCTIONS:
+        values = [v[key] for v in each.values() if v.get(key) is not None]
+        spread[key] = {
+            "mean": _mean(values),
+            "sd": _sd(values),
+            "min": min(values) if values else None,
+            "max": max(values) if values else None,
+        }
+    return {"seeds": each, "spread": spread}
+
+
+def _headline(runs: Sequence[Run]) -> dict[str, Any]:
+    """The ``--json`` figures of a set of runs."""
+    conditions = {
+        c: condition_figures([r for r in runs if r.condition == c])
+        for c in CONDITIONS
+        if any(r.condition == c for r in runs)
+    }
+
+    def of(c: str, key: str) -> float | None:
+        return conditions.get(c, {}).get(key)
+
+    on = pairs(runs, "off", "auto")
+    return {
+        "conditions": conditions,
+        "time_reduction": _reduction(of("off", "mean_time_s"), of("auto", "mean_time_s")),
+        "command_reduction": _reduction(of("off", "mean_commands"), of("auto", "mean_commands")),
+        "time_reduction_orient": _reduction(
+            of("off", "mean_time_s"), of("auto_orient", "mean_time_s")
+        ),
+        "command_reduction_orient": _reduction(
+            of("off", "mean_commands"), of("auto_orient", "mean_commands")
+        ),
+        "p_time": _p(on, "time_s"),
+        "p_commands": _p(on, "commands"),
+    }
+
+
+def figures(result: StudyResult) -> dict[str, Any]:
+    """Every figure: the ``--json`` keys first, then Table IV, Tables V–VI, seeds and the paper."""
+    runs = result.runs
+    return {
+        **_headline(runs),
+        "table_iv": table_iv(runs),
+        "tests_auto": tests(runs, "off", "auto"),
+        "tests_orient": tests(runs, "off", "auto_orient"),
+        "per_seed": per_seed(runs),
+        "seeds": result.seeds,
+        "measured": sorted({r.measured for r in runs}),
+        "wall_s": round(result.wall_s, 2),
+        "paper": PAPER,
+    }
+
+
+def json_figures(result: StudyResult) -> dict[str, Any]:
+    """Exactly the keys of ``--json`` (issue 18): conditions and the reductions and p-values."""
+    head = _headline(result.runs)
+    keys = ("runs", "grasped", "mean_commands", "mean_time_s", "first_trigger_median")
+    return {
+        "conditions": {c: {k: v[k] for k in keys} for c, v in head["conditions"].items()},
+        **{k: v for k, v in head.items() if k != "conditions"},
+    }
+
+
+def rows(result: StudyResult) -> list[dict[str, Any]]:
+    """One CSV row per run."""
+    return [asdict(r) for r in result.runs]

@@ -1,0 +1,135 @@
+"""The time a person would take for a session: thinking, speaking, recognition, the arm's motion.
+
+The simulator's clock counts arm motion only; a person's time to grasp (the paper's Table IV and
+Figs. 18–19, in minutes) also holds the pauses in which they decide and say each command. For a
+session log this module adds, per utterance:
+
+- **thinking** — the Keystroke-Level Model's mental-preparation operator M = 1.35 s (Card,
+  Moran & Newell, "The keystroke-level model for user performance time with interactive
+  systems", CACM 23(7), 1980), before every utterance. The model gives one M for everyone; no
+  cited source gives a beginner's or an advanced user's own value, and the paper's Table IV
+  (study-1 times per group) is not in the text we have, so every group gets the same M and the
+  groups' times differ through the commands they give;
+- **speaking** — the words said at 150 words a minute, the average conversational rate of US
+  English speakers (National Center for Voice and Speech);
+- **recognition** — the endpointer's closing silence (``EndpointerConfig.end_silence_ms``, 500 ms:
+  the wait after the last word before the utterance is known to have ended) plus the default
+  recognizer's measured live latency from the end of speech to the command (PocketSphinx, 4.2 ms
+  median; README "What we measured");
+
+and per autonomous move of the learner, its **announcement** (the sentence the assistant says
+before it moves, at the same speaking rate: the paper's operator said it aloud). The **arm's
+motion** is the simulation's own clock (the log's ``t`` from ``session_start`` to
+``session_end``), which paces every move at the A255's joint and linear speed limits. The parts
+follow one another: the user watches a move end, then thinks, then speaks.
+
+The constants were fixed from these sources before any learner-on run, and nothing is fitted to
+a learner-on result: the learner-on times are predictions of the model. For a recorded session
+of a person (not ``simulated``) the log's own clock is wall time, so its time is *measured*: the
+span from ``session_start`` to ``session_end``.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+_LOGGER = logging.getLogger(__name__)
+
+THINK_S: Mapping[str, float] = {"beginner": 1.35, "intermediate": 1.35, "advanced": 1.35}
+"""Thinking time before each utterance, by group, seconds (KLM's M; see the module docstring)."""
+THINK_DEFAULT_S = 1.35
+"""Thinking time for a user of no known group, seconds (KLM's M)."""
+SPEAKING_RATE_WPS = 150.0 / 60.0
+"""Words spoken per second (150 words a minute, NCVS)."""
+ENDPOINT_SILENCE_S = 0.5
+"""The endpointer's closing silence, seconds (``EndpointerConfig.end_silence_ms``)."""
+RECOGNIZER_LATENCY_S = 0.0042
+"""End of speech to the parsed command, live, PocketSphinx, median, seconds (README)."""
+
+
+@dataclass(frozen=True, slots=True)
+class SessionTime:
+    """How long one session took a person, and of what."""
+
+    total_s: float
+    think_s: float
+    speak_s: float
+    recognize_s: float
+    announce_s: float
+    motion_s: float
+    """The arm's motion (simulation clock); for a measured session, 0 (it is in ``total_s``)."""
+    utterances: int
+    measured: bool
+    """True: a person's session, ``total_s`` is its wall-clock span; False: modelled."""
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "total_s": round(self.total_s, 3),
+            "think_s": round(self.think_s, 3),
+            "speak_s": round(self.speak_s, 3),
+            "recognize_s": round(self.recognize_s, 3),
+            "announce_s": round(self.announce_s, 3),
+            "motion_s": round(self.motion_s, 3),
+            "utterances": self.utterances,
+            "measured": self.measured,
+        }
+
+
+def words(text: str) -> int:
+    """How many words a sentence has.
+
+    >>> words("move down a little"), words("")
+    (4, 0)
+    """
+    return len(str(text).split())
+
+
+def speaking_s(text: str) -> float:
+    """Seconds to say ``text`` at ``SPEAKING_RATE_WPS``.
+
+    >>> speaking_s("move down a little bit")
+    2.0
+    """
+    return words(text) / SPEAKING_RATE_WPS
+
+
+def announcement(event: dict[str, Any]) -> str:
+    """The sentence said before an autonomous move (its ``autonomous_move`` event)."""
+    from assistant.dialogue import prompts
+
+    return prompts.render("announce_autonomous", {"target_xyz": event.get("target_xyz")})
+
+
+def session_time(session: Any) -> SessionTime:
+    """The time of one session (an ``assistant.sessions.Session``).
+
+    Simulated sessions are modelled (see the module docstring); a person's are measured.
+    """
+    events = session.events
+    span = _span(events)
+    if not session.start.get("simulated"):
+        utterances = sum(1 for e in events if e.get("type") == "utterance")
+        return SessionTime(span, 0.0, 0.0, 0.0, 0.0, 0.0, utterances, True)
+    think_one = THINK_S.get(str(session.group), THINK_DEFAULT_S)
+    think = speak = recognize = announce = 0.0
+    utterances = 0
+    for e in events:
+        kind = e.get("type")
+        if kind == "utterance":
+            utterances += 1
+            think += think_one
+            speak += speaking_s(e.get("text") or "")
+            recognize += ENDPOINT_SILENCE_S + RECOGNIZER_LATENCY_S
+        elif kind == "autonomous_move" and e.get("reason") == "approach_stage":
+            announce += speaking_s(announcement(e))
+    total = think + speak + recognize + announce + span
+    return SessionTime(total, think, speak, recognize, announce, span, utterances, False)
+
+
+def _span(events: list[dict[str, Any]]) -> float:
+    """Seconds from the first event to the last (the log's clock)."""
+    times = [float(e["t"]) for e in events if isinstance(e.get("t"), int | float)]
+    return max(times) - min(times) if times else 0.0
