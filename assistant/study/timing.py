@@ -96,11 +96,15 @@ def speaking_s(text: str) -> float:
     return words(text) / SPEAKING_RATE_WPS
 
 
-def announcement(event: dict[str, Any]) -> str:
-    """The sentence said before an autonomous move (its ``autonomous_move`` event)."""
+def announcement(event: dict[str, Any], *, turns: bool = False) -> str:
+    """The sentence said before an autonomous move (its ``autonomous_move`` event).
+
+    ``turns``: the move began by turning the gripper (``orientation`` events before it).
+    """
     from assistant.dialogue import prompts
 
-    return prompts.render("announce_autonomous", {"target_xyz": event.get("target_xyz")})
+    params = {"target_xyz": event.get("target_xyz"), "turns": turns}
+    return prompts.render("announce_autonomous", params)
 
 
 def session_time(session: Any) -> SessionTime:
@@ -116,6 +120,7 @@ def session_time(session: Any) -> SessionTime:
     think_one = THINK_S.get(str(session.group), THINK_DEFAULT_S)
     think = speak = recognize = announce = 0.0
     utterances = 0
+    turning = False
     for e in events:
         kind = e.get("type")
         if kind == "utterance":
@@ -123,8 +128,11 @@ def session_time(session: Any) -> SessionTime:
             think += think_one
             speak += speaking_s(e.get("text") or "")
             recognize += ENDPOINT_SILENCE_S + RECOGNIZER_LATENCY_S
+        elif kind == "autonomous_move" and e.get("reason") == "orientation":
+            turning = True
         elif kind == "autonomous_move" and e.get("reason") == "approach_stage":
-            announce += speaking_s(announcement(e))
+            announce += speaking_s(announcement(e, turns=turning))
+            turning = False
     total = think + speak + recognize + announce + span
     return SessionTime(total, think, speak, recognize, announce, span, utterances, False)
 

@@ -1,4 +1,7 @@
-"""``grasp-assistant experiment phase1|phase2``: the paper's experiments on any session folder.
+"""``grasp-assistant experiment phase1|phase2|study``: the paper's experiments.
+
+``phase1`` and ``phase2`` run on any session folder; ``study`` runs the usability study (IV-B)
+with simulated users in three learner conditions, or analyses recorded sessions (``--sessions``).
 
 Each writes a report folder (CSV of every number, PNG plots, ``summary.md`` beside the paper's
 figures) and prints where; ``--json`` prints the figures instead.
@@ -12,7 +15,7 @@ import logging
 import time
 from pathlib import Path
 
-from assistant.errors import ConfigError
+from assistant.errors import ConfigError, SessionFormatError
 
 _LOGGER = logging.getLogger(__name__)
 
@@ -51,6 +54,54 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                 help="random train/test batches (default 10, as the paper)",
             )
         p.set_defaults(func=_phase1 if name == "phase1" else _phase2)
+    _register_study(sub)
+
+
+def _register_study(sub: argparse._SubParsersAction) -> None:
+    from assistant.study.experiments.usability import CONDITIONS, DEFAULT_SEEDS
+
+    text = (
+        "the usability study (IV-B): simulated users grasp objects 2..5 with the learner off, "
+        "on, and on with orientation prediction; times from the session time model"
+    )
+    p = sub.add_parser("study", help=text, description=text)
+    p.add_argument(
+        "--sessions",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="analyse these recorded sessions instead (their learner setting from the log)",
+    )
+    p.add_argument(
+        "--seeds",
+        default=",".join(str(s) for s in DEFAULT_SEEDS),
+        help=f"rosters of simulated users, comma-separated (default {DEFAULT_SEEDS})",
+    )
+    p.add_argument("--users", default=None, help="only these users of each roster (u01,u02,...)")
+    p.add_argument(
+        "--conditions",
+        default=",".join(CONDITIONS),
+        help=f"comma-separated, from {','.join(CONDITIONS)} (off always runs)",
+    )
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="report folder (default: reports/study)",
+    )
+    p.add_argument(
+        "--keep-sessions",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="also keep the simulated session logs in DIR",
+    )
+    p.add_argument(
+        "--jobs", type=int, default=None, help="seeds run in parallel (default: the CPUs)"
+    )
+    p.add_argument("--json", action="store_true", help="print the figures as JSON")
+    p.set_defaults(func=_study)
 
 
 def _folders(args: argparse.Namespace, name: str) -> tuple[Path, Path]:
@@ -122,3 +173,78 @@ def _phase2(args: argparse.Namespace) -> int:
 
 def _p(p: float | None) -> str:
     return "–" if p is None else f"{p:.2g}"
+
+
+def _ints(value: str, key: str) -> list[int]:
+    try:
+        return [int(v) for v in value.split(",") if v.strip()]
+    except ValueError:
+        raise ConfigError(
+            f"expected comma-separated integers, actually: {value!r}", key=key
+        ) from None
+
+
+def _study(args: argparse.Namespace) -> int:
+    from assistant.paths import REPO_ROOT
+    from assistant.study.experiments import usability
+    from assistant.study.experiments.usability_report import write_report
+
+    out = REPO_ROOT / "reports" / "study" if args.out is None else args.out
+    if args.sessions is not None:
+        try:
+            runs = usability.runs_of(args.sessions)
+        except SessionFormatError as e:
+            raise ConfigError(str(e), key="--sessions") from e
+        result = usability.StudyResult(runs=runs, folder=args.sessions.as_posix())
+        source = args.sessions.as_posix()
+    else:
+        seeds = _ints(args.seeds, "--seeds")
+        if not seeds:
+            raise ConfigError("expected at least one seed", key="--seeds")
+        conditions = [c.strip() for c in args.conditions.split(",") if c.strip()]
+        unknown = [c for c in conditions if c not in usability.CONDITIONS]
+        if unknown:
+            raise ConfigError(
+                f"unknown conditions {unknown!r}; choose from {','.join(usability.CONDITIONS)}",
+                key="--conditions",
+            )
+        users = None if args.users is None else [u.strip() for u in args.users.split(",")]
+        try:
+            result = usability.run_study(
+                seeds,
+                users=users,
+                conditions=conditions,
+                out=args.keep_sessions,
+                jobs=args.jobs,
+            )
+        except ValueError as e:
+            raise ConfigError(str(e), key="--users") from e
+        source = f"simulated (seeds {','.join(map(str, seeds))})"
+    summary = write_report(out, result, source)
+    if args.json:
+        print(json.dumps(usability.json_figures(result)))
+        return 0
+    figures = usability.figures(result)
+    print(f"usability study: {len(result.runs)} runs, {source}, in {result.wall_s:.1f} s")
+    for c, v in figures["conditions"].items():
+        print(
+            f"  {c:<12} {v['runs']:>4} runs, {v['grasped']:>4} grasped, "
+            f"{_num(v['mean_commands'])} commands, {_num(v['mean_time_s'])} s, "
+            f"first trigger {_num(v['first_trigger_median'])}"
+        )
+    print(
+        f"  time reduction {_pct(figures['time_reduction'])} (paper 38 %), commands "
+        f"{_pct(figures['command_reduction'])} (paper: about the same); with orientation "
+        f"{_pct(figures['time_reduction_orient'])} / {_pct(figures['command_reduction_orient'])}"
+    )
+    print(f"  p time {_p(figures['p_time'])}, p commands {_p(figures['p_commands'])}")
+    print(f"report: {summary}")
+    return 0
+
+
+def _num(value: float | None) -> str:
+    return "–" if value is None else f"{value:.1f}"
+
+
+def _pct(value: float | None) -> str:
+    return "–" if value is None else f"{100 * value:.1f} %"

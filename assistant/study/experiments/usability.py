@@ -238,6 +238,44 @@ def _run_condition(
         )
 
 
+def run_seed(
+    seed: int,
+    users: Sequence[str] | None,
+    objects: Sequence[str],
+    conditions: Sequence[str],
+    root: Path,
+) -> list[Run]:
+    """One roster of users in every condition (``off`` first: the tables come from it)."""
+    from assistant.language.grammar import load_grammar
+    from assistant.language.parser import CommandParser
+    from assistant.robot.pybullet_arm import PyBulletArm
+    from assistant.sessions.store import load_session_folder
+    from assistant.study import corpus
+    from assistant.study.users import Voice
+
+    grammar = load_grammar()
+    parser = CommandParser(grammar)
+    voice = Voice(grammar, parser)
+    people = corpus.roster(seed)
+    if users is not None:
+        wanted = set(users)
+        people = [p for p in people if p.user in wanted]
+    runs: list[Run] = []
+    off_sessions: list[Any] = []
+    with PyBulletArm(seed=seed) as arm:
+        for condition in ("off", *[c for c in conditions if c != "off"]):
+            where = Path(root) / f"seed-{seed}" / condition
+            _run_condition(
+                condition, seed, people, where, arm, voice, parser, objects, off_sessions
+            )
+            sessions = load_session_folder(where)
+            if condition == "off":
+                off_sessions = sessions
+            if condition in conditions:
+                runs += [run_of(s) for s in sessions]
+    return runs
+
+
 def run_study(
     seeds: Iterable[int] = DEFAULT_SEEDS,
     *,
@@ -245,6 +283,7 @@ def run_study(
     objects: Sequence[str] | None = None,
     conditions: Sequence[str] = CONDITIONS,
     out: Path | None = None,
+    jobs: int | None = None,
 ) -> StudyResult:
     """Run the simulated study: every seed's roster in every condition; figures from the logs.
 
@@ -255,46 +294,43 @@ def run_study(
         conditions: a subset of ``CONDITIONS``; ``off`` always runs (the tables come from it).
         out: where the logs go (``<out>/seed-<seed>/<condition>/uNN-object.jsonl``); default a
             temporary folder, removed afterwards.
-    """
-    from assistant.language.grammar import load_grammar
-    from assistant.language.parser import CommandParser
-    from assistant.robot.pybullet_arm import PyBulletArm
-    from assistant.sessions.store import load_session_folder
-    from assistant.study import corpus
-    from assistant.study.users import Voice
+        jobs: seeds run in parallel processes (default: as many as there are CPUs, at most one
+            per seed); each seed's runs are the same however many jobs there are.
 
+    Raises:
+        ValueError: an unknown condition or object, or fewer than two users with the learner on.
+    """
+    import os
+    from concurrent.futures import ProcessPoolExecutor
+    from multiprocessing import get_context
+
+    from assistant.study import corpus
+
+    seeds = list(seeds)
     unknown = [c for c in conditions if c not in CONDITIONS]
     if unknown:
         raise ValueError(f"expected conditions from {CONDITIONS}, actually: {unknown!r}")
     objects = list(objects or corpus.OBJECTS)
+    wrong = [o for o in objects if o not in corpus.OBJECTS]
+    if wrong:
+        raise ValueError(f"expected objects from {corpus.OBJECTS}, actually: {wrong!r}")
+    users = None if users is None else list(users)
+    jobs = max(1, min(len(seeds), jobs or os.cpu_count() or 1))
     started = time.perf_counter()
-    grammar = load_grammar()
-    parser = CommandParser(grammar)
-    voice = Voice(grammar, parser)
-    result = StudyResult()
-    with tempfile.TemporaryDirectory() as scratch, PyBulletArm() as arm:
+    result = StudyResult(seeds=list(seeds))
+    with tempfile.TemporaryDirectory() as scratch:
         root = Path(scratch) if out is None else Path(out)
-        for seed in seeds:
-            people = corpus.roster(seed)
-            if users is not None:
-                wanted = set(users)
-                people = [p for p in people if p.user in wanted]
-            folder = root / f"seed-{seed}"
-            off_sessions: list[Any] = []
-            for condition in ("off", *[c for c in conditions if c != "off"]):
-                where = folder / condition
-                _run_condition(
-                    condition, seed, people, where, arm, voice, parser, objects, off_sessions
-                )
-                sessions = load_session_folder(where)
-                if condition == "off":
-                    off_sessions = sessions
-                if condition in conditions:
-                    result.runs += [run_of(s) for s in sessions]
-            result.seeds.append(seed)
-            _LOGGER.info("seed %d done after %.1f s", seed, time.perf_counter() - started)
-        result.folder = None if out is None else Path(out).as_posix()
+        args = [(seed, users, objects, list(conditions), root) for seed in seeds]
+        if jobs == 1:
+            for a in args:
+                result.runs += run_seed(*a)
+        else:
+            with ProcessPoolExecutor(jobs, mp_context=get_context("spawn")) as pool:
+                for runs in pool.map(run_seed, *zip(*args, strict=True)):
+                    result.runs += runs
+    result.folder = None if out is None else Path(out).as_posix()
     result.wall_s = time.perf_counter() - started
+    _LOGGER.info("%d seeds in %.1f s (%d jobs)", len(seeds), result.wall_s, jobs)
     return result
 
 
@@ -320,7 +356,7 @@ def _reduction(base: float | None, other: float | None) -> float | None:
     return round(1.0 - other / base, 4)
 
 
-def _group_of(run: Run, split: str) -> bool:
+def in_row(run: Run, split: str) -> bool:
     """Whether a run belongs to a row of Table IV (a group, ``nonbeginner`` or ``all``)."""
     if split == "all":
         return True
@@ -371,7 +407,7 @@ def tests(runs: Sequence[Run], a: str = "off", b: str = "auto") -> dict[str, Any
     """Tables V–VI: per row, mean/SD/SE of times in both conditions and the paired t-tests."""
     rows = {}
     for split in ("beginner", "intermediate", "advanced", "nonbeginner", "all"):
-        pp = [(x, y) for x, y in pairs(runs, a, b) if _group_of(x, split)]
+        pp = [(x, y) for x, y in pairs(runs, a, b) if in_row(x, split)]
         if not pp:
             continue
         row: dict[str, Any] = {"pairs": len(pp)}
@@ -396,7 +432,7 @@ def table_iv(runs: Sequence[Run]) -> dict[str, dict[str, Any]]:
     for split in ("beginner", "intermediate", "advanced", "nonbeginner", "all"):
         row = {}
         for condition in CONDITIONS:
-            chosen = [r for r in runs if r.condition == condition and _group_of(r, split)]
+            chosen = [r for r in runs if r.condition == condition and in_row(r, split)]
             if chosen:
                 row[condition] = {
                     "mean_commands": _mean([r.commands for r in chosen]),

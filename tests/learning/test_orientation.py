@@ -1,0 +1,69 @@
+"""The orientation predictor on a hand-made history: own grasps first, then everyone's."""
+
+from __future__ import annotations
+
+import pytest
+
+from assistant.errors import NotFittedError
+from assistant.learning.orientation import (
+    GraspPose,
+    OrientationPredictor,
+    axial_mean_deg,
+    final_pose,
+    roll_turn_deg,
+)
+
+HISTORY = [
+    GraspPose("ann", "spoon", -88.0, 20.0),
+    GraspPose("ann", "spoon", -84.0, 30.0),
+    GraspPose("bob", "spoon", -60.0, -80.0),
+    GraspPose("bob", "key", -90.0, 85.0),
+    GraspPose("cy", "key", -80.0, -95.0),
+]
+
+
+def test_the_users_own_grasps_come_first():
+    p = OrientationPredictor().fit(HISTORY).predict("ann", "spoon")
+    assert p is not None and p.source == "own" and p.grasps == 2
+    assert p.pitch_deg == pytest.approx(-86.0)
+    assert p.roll_deg == pytest.approx(25.0)
+
+
+def test_everyones_grasps_when_the_user_has_none_of_the_object():
+    p = OrientationPredictor().fit(HISTORY).predict("dan", "key")
+    assert p is not None and p.source == "everyone" and p.grasps == 2
+    assert p.pitch_deg == pytest.approx(-85.0)
+    # 85° and −95° put the two pads in the same places: the mean is 85°, not a perpendicular −5°.
+    assert p.roll_deg == pytest.approx(85.0)
+
+
+def test_min_own_sets_how_many_own_grasps_are_enough():
+    p = OrientationPredictor(min_own=3).fit(HISTORY).predict("ann", "spoon")
+    assert p is not None and p.source == "everyone" and p.grasps == 3
+    assert p.pitch_deg == pytest.approx((-88 - 84 - 60) / 3)
+
+
+def test_no_grasp_of_the_object_no_prediction_and_unfitted_is_an_error():
+    assert OrientationPredictor().fit(HISTORY).predict("ann", "clip") is None
+    with pytest.raises(NotFittedError, match="fit"):
+        OrientationPredictor().predict("ann", "spoon")
+
+
+def test_axial_mean_and_the_shortest_turn():
+    assert axial_mean_deg([170.0, -170.0]) == pytest.approx(0.0)  # −10° and 10° modulo 180°
+    assert axial_mean_deg([80.0, -80.0]) == pytest.approx(-90.0)  # 80° and 100°: 90° ≡ −90°
+    with pytest.raises(ValueError, match="no mean direction"):
+        axial_mean_deg([0.0, 90.0])
+    assert roll_turn_deg(150.0, -20.0) == pytest.approx(10.0)  # to 160°, not −170° the long way
+
+
+def test_final_pose_is_the_last_close():
+    commands = [
+        {"primitive": "C", "pose_after": {"pitch_deg": -70.0, "roll_deg": 5.0}},
+        {"primitive": "O", "pose_after": {"pitch_deg": -70.0, "roll_deg": 5.0}},
+        {"primitive": "C", "pose_after": {"pitch_deg": -89.0, "roll_deg": 12.0}},
+        {"primitive": "U", "pose_after": {"pitch_deg": -89.5, "roll_deg": 12.0}},
+    ]
+    assert final_pose(commands) == (-89.0, 12.0)
+    assert final_pose(commands[3:]) == (-89.5, 12.0)
+    assert final_pose([]) is None

@@ -1,0 +1,51 @@
+"""The session time model: every part added up from a log, measured time for a person's log."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from assistant.sessions.store import Session
+from assistant.speech.endpoint import EndpointerConfig
+from assistant.study import timing
+
+
+def _session(simulated: bool, group: str = "beginner") -> Session:
+    events = [
+        {"type": "session_start", "t": 0.0, "user": "u", "group": group, "object": "spoon",
+         "simulated": simulated},
+        {"type": "utterance", "t": 0.0, "text": "move down a little"},
+        {"type": "command", "t": 1.5, "primitive": "D"},
+        {"type": "autonomous_move", "t": 1.5, "reason": "orientation"},
+        {"type": "autonomous_move", "t": 2.0, "reason": "approach_stage",
+         "target_xyz": [0.3, 0.0, 0.03]},
+        {"type": "utterance", "t": 2.0, "text": "close"},
+        {"type": "command", "t": 3.0, "primitive": "C"},
+        {"type": "session_end", "t": 3.25},
+    ]  # fmt: skip
+    return Session(path=Path("x.jsonl"), events=events)
+
+
+def test_a_simulated_session_is_thinking_speaking_recognition_announcement_and_motion():
+    t = timing.session_time(_session(True))
+    said = timing.announcement({"target_xyz": [0.3, 0.0, 0.03]}, turns=True)
+    assert "turning the gripper" in said
+    assert t.think_s == pytest.approx(2 * 1.35)
+    assert t.speak_s == pytest.approx(5 / 2.5)
+    assert t.recognize_s == pytest.approx(2 * (0.5 + 0.0042))
+    assert t.announce_s == pytest.approx(len(said.split()) / 2.5)
+    assert t.motion_s == pytest.approx(3.25)
+    assert t.total_s == pytest.approx(t.think_s + t.speak_s + t.recognize_s + t.announce_s + 3.25)
+    assert not t.measured and t.utterances == 2
+
+
+def test_a_persons_session_is_measured_by_its_own_clock():
+    t = timing.session_time(_session(False))
+    assert t.measured and t.total_s == pytest.approx(3.25) and t.think_s == 0.0
+
+
+def test_the_constants_follow_the_code_they_cite():
+    assert EndpointerConfig().end_silence_ms / 1000 == timing.ENDPOINT_SILENCE_S
+    assert set(timing.THINK_S) == {"beginner", "intermediate", "advanced"}
+    assert pytest.approx(150 / 60) == timing.SPEAKING_RATE_WPS

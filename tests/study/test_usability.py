@@ -1,0 +1,164 @@
+"""The usability study (issue 18): a small study end to end, on the real assistant and arm."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+import pytest
+from scipy import stats
+
+from assistant.errors import ConfigError
+from assistant.sessions.store import load_session_folder
+from assistant.study.experiments import cli, usability
+from assistant.study.experiments.usability import Run
+
+USERS = ["u01", "u02", "u03"]
+"""One user of each group of the 2010 roster."""
+
+
+@pytest.fixture(scope="module")
+def small(tmp_path_factory: pytest.TempPathFactory):
+    """Three users, the spoon only, one seed, all three conditions; which users built the tables."""
+    out = tmp_path_factory.mktemp("study")
+    built: list[tuple[str, list[str]]] = []
+    real = usability._tables
+
+    def spy(others):
+        built.append((others[0].start.get("study_condition"), sorted({s.user for s in others})))
+        return real(others)
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(usability, "_tables", spy)
+        mp.setattr(usability, "_run_condition", _recording(usability._run_condition, built))
+        result = usability.run_study([2010], users=USERS, objects=["spoon"], out=out, jobs=1)
+    return result, out, built
+
+
+def _recording(run_condition, built):
+    def wrapped(condition, seed, people, *rest):
+        for p in people:
+            built.append(("participant", condition, p.user))
+        return run_condition(condition, seed, people, *rest)
+
+    return wrapped
+
+
+def test_a_small_study_runs_end_to_end(small):
+    result, out, _ = small
+    assert {r.condition for r in result.runs} == set(usability.CONDITIONS)
+    for condition in usability.CONDITIONS:
+        runs = [r for r in result.runs if r.condition == condition]
+        assert sorted(r.user for r in runs) == USERS
+        assert all(r.object_name == "spoon" and r.commands > 0 and r.time_s > 0 for r in runs)
+        assert not any(r.measured for r in runs)
+    figures = usability.figures(result)
+    assert figures["conditions"]["off"]["runs"] == 3
+    assert set(figures["table_iv"]) >= {"beginner", "nonbeginner", "all"}
+    for condition in usability.CONDITIONS:
+        assert len(list((out / "seed-2010" / condition).glob("u0*-spoon.jsonl"))) == 3
+
+
+def test_the_conditions_differ_only_in_the_learner_setting(small):
+    _, out, _ = small
+    by_condition = {
+        c: {s.path.name: s for s in load_session_folder(out / "seed-2010" / c)}
+        for c in usability.CONDITIONS
+    }
+    for name, off in by_condition["off"].items():
+        for condition in ("auto", "auto_orient"):
+            on = by_condition[condition][name]
+            differ = {k for k in off.start | on.start if off.start.get(k) != on.start.get(k)}
+            assert differ == {"learner_mode", "study_condition"}
+            assert (off.start["learner_mode"], on.start["learner_mode"]) == ("off", "offline")
+            # Until the learner acts, the user says exactly the same commands.
+            moved = [i for i, e in enumerate(on.events) if e["type"] == "autonomous_move"]
+            before = len(
+                [e for e in on.events[: moved[0] if moved else None] if e["type"] == "command"]
+            )
+            assert on.primitives[:before] == off.primitives[:before]
+
+
+def test_the_users_of_the_study_did_not_build_its_tables(small):
+    _, _, built = small
+    tables = [b for b in built if b[0] != "participant"]
+    order = [b for b in built if b[0] == "participant" and b[1] != "off"]
+    assert len(tables) == len(order) == 2 * len(USERS)
+    for (_, _, user), (condition, table_users) in zip(order, tables, strict=True):
+        assert condition == "off"  # the tables are made of learner-off sessions
+        assert user not in table_users and sorted([*table_users, user]) == USERS
+
+
+def _run(seed, user, condition, commands, time_s) -> Run:
+    return Run(condition, seed, user, "beginner" if user < "u3" else "advanced", "spoon",
+               commands, True, time_s, False, None if condition == "off" else 5, 1, 0)  # fmt: skip
+
+
+def test_the_statistics_are_computed_from_the_runs():
+    off = [(20, 80.0), (18, 70.0), (25, 95.0), (15, 60.0)]
+    on = [(19, 60.0), (18, 52.0), (22, 70.0), (16, 41.0)]
+    runs = [_run(1, f"u{i}", "off", c, t) for i, (c, t) in enumerate(off)]
+    runs += [_run(1, f"u{i}", "auto", c, t) for i, (c, t) in enumerate(on)]
+    head = usability.json_figures(usability.StudyResult(runs=runs, seeds=[1]))
+    assert head["p_time"] == pytest.approx(
+        stats.ttest_rel([t for _, t in off], [t for _, t in on]).pvalue, abs=1e-6
+    )
+    assert head["p_commands"] == pytest.approx(
+        stats.ttest_rel([c for c, _ in off], [c for c, _ in on]).pvalue, abs=1e-6
+    )
+    mean_off, mean_on = sum(t for _, t in off) / 4, sum(t for _, t in on) / 4
+    assert head["time_reduction"] == pytest.approx(1 - mean_on / mean_off, abs=1e-4)
+    assert head["conditions"]["auto"]["first_trigger_median"] == 5
+    # Other runs, other figures: nothing is a constant.
+    slower = [r if r.condition == "off" else _run(1, r.user, "auto", r.commands, r.time_s + 30)
+              for r in runs]  # fmt: skip
+    again = usability.json_figures(usability.StudyResult(runs=slower, seeds=[1]))
+    assert again["time_reduction"] < 0 < head["time_reduction"]
+
+
+def test_json_has_exactly_the_issues_keys_and_sessions_reads_recorded_logs(small, tmp_path, capsys):
+    _, out, _ = small
+    parser = argparse.ArgumentParser()
+    cli.register(parser.add_subparsers())
+    argv = ["experiment", "study", "--sessions", str(out), "--out", str(tmp_path), "--json"]
+    args = parser.parse_args(argv)
+    assert args.func(args) == 0
+    figures = json.loads(capsys.readouterr().out)
+    assert set(figures) == {
+        "conditions", "time_reduction", "command_reduction", "time_reduction_orient",
+        "command_reduction_orient", "p_time", "p_commands",
+    }  # fmt: skip
+    assert set(figures["conditions"]) == set(usability.CONDITIONS)
+    for value in figures["conditions"].values():
+        assert set(value) == {
+            "runs", "grasped", "mean_commands", "mean_time_s", "first_trigger_median"
+        }  # fmt: skip
+        assert value["runs"] == 3
+    assert (tmp_path / "summary.md").exists() and (tmp_path / "runs.csv").exists()
+
+
+def test_a_persons_session_takes_its_condition_from_its_learner_mode(tmp_path):
+    events = [
+        {"type": "session_start", "v": 1, "t": 0.0, "user": "ann", "group": "beginner",
+         "object": "key", "learner_mode": "offline", "simulated": False},
+        {"type": "command", "v": 1, "t": 12.0, "primitive": "D", "ok": True},
+        {"type": "session_end", "v": 1, "t": 40.5, "reason": "quit"},
+    ]  # fmt: skip
+    path = tmp_path / "ann" / "s.jsonl"
+    path.parent.mkdir()
+    path.write_text("".join(json.dumps(e) + "\n" for e in events))
+    (run,) = usability.runs_of(tmp_path)
+    assert (run.condition, run.measured, run.time_s, run.commands) == ("auto", True, 40.5, 1)
+
+
+def test_a_missing_folder_is_a_message(tmp_path):
+    parser = argparse.ArgumentParser()
+    cli.register(parser.add_subparsers())
+    args = parser.parse_args(["experiment", "study", "--sessions", str(tmp_path / "none")])
+    with pytest.raises(ConfigError, match="none"):
+        args.func(args)
+
+
+def test_unknown_conditions_are_refused():
+    with pytest.raises(ValueError, match="conditions"):
+        usability.run_study([1], conditions=["sometimes"])
