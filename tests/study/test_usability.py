@@ -21,27 +21,20 @@ USERS = ["u01", "u02", "u03"]
 def small(tmp_path_factory: pytest.TempPathFactory):
     """Three users, the spoon only, one seed, all three conditions; which users built the tables."""
     out = tmp_path_factory.mktemp("study")
-    built: list[tuple[str, list[str]]] = []
+    built: list[tuple[str, list[str], list[str]]] = []
     real = usability._tables
 
-    def spy(others):
-        built.append((others[0].start.get("study_condition"), sorted({s.user for s in others})))
-        return real(others)
+    def spy(user, off_sessions):
+        tables = real(user, off_sessions)
+        others = [s for s in off_sessions if s.user != user]
+        conditions = sorted({s.start.get("study_condition") for s in others})
+        built.append((user, sorted({s.user for s in others}), conditions))
+        return tables
 
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(usability, "_tables", spy)
-        mp.setattr(usability, "_run_condition", _recording(usability._run_condition, built))
         result = usability.run_study([2010], users=USERS, objects=["spoon"], out=out, jobs=1)
     return result, out, built
-
-
-def _recording(run_condition, built):
-    def wrapped(condition, seed, people, *rest):
-        for p in people:
-            built.append(("participant", condition, p.user))
-        return run_condition(condition, seed, people, *rest)
-
-    return wrapped
 
 
 def test_a_small_study_runs_end_to_end(small):
@@ -81,12 +74,10 @@ def test_the_conditions_differ_only_in_the_learner_setting(small):
 
 def test_the_users_of_the_study_did_not_build_its_tables(small):
     _, _, built = small
-    tables = [b for b in built if b[0] != "participant"]
-    order = [b for b in built if b[0] == "participant" and b[1] != "off"]
-    assert len(tables) == len(order) == 2 * len(USERS)
-    for (_, _, user), (condition, table_users) in zip(order, tables, strict=True):
-        assert condition == "off"  # the tables are made of learner-off sessions
+    assert [b[0] for b in built] == USERS * 2  # each user, in each learner-on condition
+    for user, table_users, conditions in built:
         assert user not in table_users and sorted([*table_users, user]) == USERS
+        assert conditions == ["off"]  # the tables are made of learner-off sessions only
 
 
 def _run(seed, user, condition, commands, time_s) -> Run:

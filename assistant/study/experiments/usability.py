@@ -170,11 +170,18 @@ def runs_of(folder: Path | str) -> list[Run]:
 # --- running the study --------------------------------------------------------------------------
 
 
-def _tables(others: Sequence[Any]) -> tuple[Any, Any, Any]:
-    """Pattern table, stage classifier and orientation history from other users' sessions."""
+def _tables(user: str, off_sessions: Sequence[Any]) -> tuple[Any, Any, Any]:
+    """Pattern table, stage classifier and orientation history from the *other* users' sessions.
+
+    Raises:
+        ValueError: no other user's session to learn from.
+    """
     from assistant.learning import PatternTable, StageClassifier, labelled_of, sequences_of
     from assistant.learning.orientation import OrientationPredictor, grasp_poses
 
+    others = [s for s in off_sessions if s.user != user]
+    if not others:
+        raise ValueError("the learner-on conditions need at least two users (use --users)")
     table = PatternTable().fit(sequences_of(others))
     stages = StageClassifier(train_window=TRAIN_WINDOW).fit(labelled_of(others))
     orient = OrientationPredictor().fit(grasp_poses(others))
@@ -203,49 +210,25 @@ def _learner(condition: str, user: str, tables: tuple[Any, Any, Any]):
     return setting
 
 
-def _run_condition(
-    condition: str,
-    seed: int,
-    people: Sequence[Any],
-    out: Path,
-    arm: Any,
-    voice: Any,
-    parser: Any,
-    objects: Sequence[str],
-    off_sessions: Sequence[Any],
-) -> None:
-    from assistant.study import corpus
+@dataclass(frozen=True, slots=True)
+class _Task:
+    """One participant of one seed in one condition (a unit of work for a process)."""
 
-    out.mkdir(parents=True, exist_ok=True)
-    for participant in people:
-        learner = None
-        if condition != "off":
-            others = [s for s in off_sessions if s.user != participant.user]
-            if not others:
-                raise ValueError("the learner-on conditions need at least two users")
-            learner = _learner(condition, participant.user, _tables(others))
-        corpus.run_participant(
-            participant,
-            seed,
-            arm,
-            voice,
-            parser,
-            out,
-            objects=objects,
-            backend="assistant",
-            learner=learner,
-            extra_start={"study_condition": condition, "study_seed": seed},
-        )
+    seed: int
+    condition: str
+    user: str
+    objects: tuple[str, ...]
+    root: Path
+
+    def folder(self, condition: str | None = None) -> Path:
+        return self.root / f"seed-{self.seed}" / (condition or self.condition)
 
 
-def run_seed(
-    seed: int,
-    users: Sequence[str] | None,
-    objects: Sequence[str],
-    conditions: Sequence[str],
-    root: Path,
-) -> list[Run]:
-    """One roster of users in every condition (``off`` first: the tables come from it)."""
+def run_task(task: _Task) -> str:
+    """Run one participant (practice, then the objects) and write their logs; returns the user.
+
+    Learner-on tasks read the seed's learner-off logs, which must already be written.
+    """
     from assistant.language.grammar import load_grammar
     from assistant.language.parser import CommandParser
     from assistant.robot.pybullet_arm import PyBulletArm
@@ -253,27 +236,29 @@ def run_seed(
     from assistant.study import corpus
     from assistant.study.users import Voice
 
+    (participant,) = [p for p in corpus.roster(task.seed) if p.user == task.user]
+    learner = None
+    if task.condition != "off":
+        off = load_session_folder(task.folder("off"))
+        learner = _learner(task.condition, task.user, _tables(task.user, off))
     grammar = load_grammar()
     parser = CommandParser(grammar)
-    voice = Voice(grammar, parser)
-    people = corpus.roster(seed)
-    if users is not None:
-        wanted = set(users)
-        people = [p for p in people if p.user in wanted]
-    runs: list[Run] = []
-    off_sessions: list[Any] = []
-    with PyBulletArm(seed=seed) as arm:
-        for condition in ("off", *[c for c in conditions if c != "off"]):
-            where = Path(root) / f"seed-{seed}" / condition
-            _run_condition(
-                condition, seed, people, where, arm, voice, parser, objects, off_sessions
-            )
-            sessions = load_session_folder(where)
-            if condition == "off":
-                off_sessions = sessions
-            if condition in conditions:
-                runs += [run_of(s) for s in sessions]
-    return runs
+    out = task.folder()
+    out.mkdir(parents=True, exist_ok=True)
+    with PyBulletArm(seed=task.seed) as arm:
+        corpus.run_participant(
+            participant,
+            task.seed,
+            arm,
+            Voice(grammar, parser),
+            parser,
+            out,
+            objects=task.objects,
+            backend="assistant",
+            learner=learner,
+            extra_start={"study_condition": task.condition, "study_seed": task.seed},
+        )
+    return task.user
 
 
 def run_study(
@@ -287,6 +272,11 @@ def run_study(
 ) -> StudyResult:
     """Run the simulated study: every seed's roster in every condition; figures from the logs.
 
+    Every seed's learner-off sessions run first (the tables come from them), then every
+    learner-on session; each participant is one task, so ``jobs`` processes share the work
+    evenly. A session depends only on its seed, user, object and condition, so the logs are the
+    same however many jobs there are, in whatever order.
+
     Args:
         seeds: one roster of simulated users per seed (``corpus.roster``).
         users: only these user ids of each roster (e.g. ``["u01", "u02", "u03"]``).
@@ -294,40 +284,56 @@ def run_study(
         conditions: a subset of ``CONDITIONS``; ``off`` always runs (the tables come from it).
         out: where the logs go (``<out>/seed-<seed>/<condition>/uNN-object.jsonl``); default a
             temporary folder, removed afterwards.
-        jobs: seeds run in parallel processes (default: as many as there are CPUs, at most one
-            per seed); each seed's runs are the same however many jobs there are.
+        jobs: processes (default: the CPUs).
 
     Raises:
-        ValueError: an unknown condition or object, or fewer than two users with the learner on.
+        ValueError: an unknown condition, user or object, or fewer than two users with the
+            learner on.
     """
     import os
     from concurrent.futures import ProcessPoolExecutor
     from multiprocessing import get_context
 
+    from assistant.sessions.store import load_session_folder
     from assistant.study import corpus
 
     seeds = list(seeds)
     unknown = [c for c in conditions if c not in CONDITIONS]
     if unknown:
         raise ValueError(f"expected conditions from {CONDITIONS}, actually: {unknown!r}")
-    objects = list(objects or corpus.OBJECTS)
+    objects = tuple(objects or corpus.OBJECTS)
     wrong = [o for o in objects if o not in corpus.OBJECTS]
     if wrong:
         raise ValueError(f"expected objects from {corpus.OBJECTS}, actually: {wrong!r}")
-    users = None if users is None else list(users)
-    jobs = max(1, min(len(seeds), jobs or os.cpu_count() or 1))
     started = time.perf_counter()
     result = StudyResult(seeds=list(seeds))
+    on = [c for c in CONDITIONS if c in conditions and c != "off"]
     with tempfile.TemporaryDirectory() as scratch:
         root = Path(scratch) if out is None else Path(out)
-        args = [(seed, users, objects, list(conditions), root) for seed in seeds]
+        rounds: list[list[_Task]] = [[], []]
+        for seed in seeds:
+            roster = [p.user for p in corpus.roster(seed)]
+            chosen = roster if users is None else [u for u in roster if u in set(users)]
+            if users is not None and len(chosen) < len(set(users)):
+                missing = sorted(set(users) - set(roster))
+                raise ValueError(f"no such simulated users {missing!r}; use u01..u15")
+            if on and len(chosen) < 2:
+                raise ValueError("the learner-on conditions need at least two users (use --users)")
+            rounds[0] += [_Task(seed, "off", u, objects, root) for u in chosen]
+            rounds[1] += [_Task(seed, c, u, objects, root) for c in on for u in chosen]
+        jobs = max(1, min(len(rounds[0]), jobs or os.cpu_count() or 1))
         if jobs == 1:
-            for a in args:
-                result.runs += run_seed(*a)
+            for task in rounds[0] + rounds[1]:
+                run_task(task)
         else:
             with ProcessPoolExecutor(jobs, mp_context=get_context("spawn")) as pool:
-                for runs in pool.map(run_seed, *zip(*args, strict=True)):
-                    result.runs += runs
+                for tasks in rounds:
+                    list(pool.map(run_task, tasks))
+        for seed in seeds:
+            for condition in ("off", *on):
+                if condition in conditions:
+                    folder = root / f"seed-{seed}" / condition
+                    result.runs += [run_of(s) for s in load_session_folder(folder)]
     result.folder = None if out is None else Path(out).as_posix()
     result.wall_s = time.perf_counter() - started
     _LOGGER.info("%d seeds in %.1f s (%d jobs)", len(seeds), result.wall_s, jobs)
