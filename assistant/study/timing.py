@@ -17,11 +17,16 @@ session log this module adds, per utterance:
   recognizer's measured live latency from the end of speech to the command (PocketSphinx, 4.2 ms
   median; README "What we measured");
 
-and per autonomous move of the learner, its **announcement** (the sentence the assistant says
-before it moves, at the same speaking rate: the paper's operator said it aloud). The **arm's
-motion** is the simulation's own clock (the log's ``t`` from ``session_start`` to
-``session_end``), which paces every move at the A255's joint and linear speed limits. The parts
-follow one another: the user watches a move end, then thinks, then speaks.
+and per autonomous move of the learner, its **announcement**. The assistant shows the sentence
+("Heads up: I'm moving on my own ...") and starts the move at once, so by default (``shown``) the
+user reads it while the arm moves — 238 words a minute, the mean silent reading rate of English
+non-fiction (Brysbaert, "How many words do we read per minute?", J. Memory and Language 109,
+2019) — and only reading that outlasts the move adds time. ``spoken`` models the paper's study
+instead, where the operator said it aloud before the move: the whole sentence at the speaking
+rate, before the motion. The **arm's motion** is the simulation's own clock (the log's ``t``
+from ``session_start`` to ``session_end``), which paces every move at the A255's joint and
+linear speed limits. The parts follow one another: the user watches a move end, then thinks,
+then speaks.
 
 The constants were fixed from these sources before any learner-on run, and nothing is fitted to
 a learner-on result: the learner-on times are predictions of the model. For a recorded session
@@ -48,6 +53,10 @@ ENDPOINT_SILENCE_S = 0.5
 """The endpointer's closing silence, seconds (``EndpointerConfig.end_silence_ms``)."""
 RECOGNIZER_LATENCY_S = 0.0042
 """End of speech to the parsed command, live, PocketSphinx, median, seconds (README)."""
+READING_RATE_WPS = 238.0 / 60.0
+"""Words read per second (238 words a minute, Brysbaert 2019)."""
+ANNOUNCEMENTS: tuple[str, ...] = ("shown", "spoken")
+"""How an autonomous move's announcement reaches the user (see the module docstring)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -107,20 +116,25 @@ def announcement(event: dict[str, Any], *, turns: bool = False) -> str:
     return prompts.render("announce_autonomous", params)
 
 
-def session_time(session: Any) -> SessionTime:
+def session_time(session: Any, *, announce: str = "shown") -> SessionTime:
     """The time of one session (an ``assistant.sessions.Session``).
 
     Simulated sessions are modelled (see the module docstring); a person's are measured.
+    ``announce``: ``shown`` (read during the move, this assistant) or ``spoken`` (said before
+    it, the paper's operator).
     """
+    if announce not in ANNOUNCEMENTS:
+        raise ValueError(f"expected announce in {ANNOUNCEMENTS}, actually: {announce!r}")
     events = session.events
     span = _span(events)
     if not session.start.get("simulated"):
         utterances = sum(1 for e in events if e.get("type") == "utterance")
         return SessionTime(span, 0.0, 0.0, 0.0, 0.0, 0.0, utterances, True)
     think_one = THINK_S.get(str(session.group), THINK_DEFAULT_S)
-    think = speak = recognize = announce = 0.0
+    think = speak = recognize = announce_s = 0.0
     utterances = 0
     turning = False
+    moving = 0.0  # the autonomous move's motion so far (its turns, then the move itself)
     for e in events:
         kind = e.get("type")
         if kind == "utterance":
@@ -130,11 +144,24 @@ def session_time(session: Any) -> SessionTime:
             recognize += ENDPOINT_SILENCE_S + RECOGNIZER_LATENCY_S
         elif kind == "autonomous_move" and e.get("reason") == "orientation":
             turning = True
+            moving += _motion_s(e)
         elif kind == "autonomous_move" and e.get("reason") == "approach_stage":
-            announce += speaking_s(announcement(e, turns=turning))
-            turning = False
-    total = think + speak + recognize + announce + span
-    return SessionTime(total, think, speak, recognize, announce, span, utterances, False)
+            said = announcement(e, turns=turning)
+            if announce == "spoken":
+                announce_s += speaking_s(said)
+            else:
+                announce_s += max(0.0, words(said) / READING_RATE_WPS - moving - _motion_s(e))
+            turning, moving = False, 0.0
+    total = think + speak + recognize + announce_s + span
+    return SessionTime(total, think, speak, recognize, announce_s, span, utterances, False)
+
+
+def _motion_s(event: dict[str, Any]) -> float:
+    """Simulated seconds an autonomous move's action took (0 when refused)."""
+    try:
+        return max(0.0, event["pose_after"]["sim_time_s"] - event["pose_before"]["sim_time_s"])
+    except (KeyError, TypeError):
+        return 0.0
 
 
 def _span(events: list[dict[str, Any]]) -> float:

@@ -17,9 +17,11 @@ def _session(simulated: bool, group: str = "beginner") -> Session:
          "simulated": simulated},
         {"type": "utterance", "t": 0.0, "text": "move down a little"},
         {"type": "command", "t": 1.5, "primitive": "D"},
-        {"type": "autonomous_move", "t": 1.5, "reason": "orientation"},
+        {"type": "autonomous_move", "t": 1.5, "reason": "orientation",
+         "pose_before": {"sim_time_s": 1.5}, "pose_after": {"sim_time_s": 1.75}},
         {"type": "autonomous_move", "t": 2.0, "reason": "approach_stage",
-         "target_xyz": [0.3, 0.0, 0.03]},
+         "target_xyz": [0.3, 0.0, 0.03],
+         "pose_before": {"sim_time_s": 1.75}, "pose_after": {"sim_time_s": 2.0}},
         {"type": "utterance", "t": 2.0, "text": "close"},
         {"type": "command", "t": 3.0, "primitive": "C"},
         {"type": "session_end", "t": 3.25},
@@ -34,10 +36,15 @@ def test_a_simulated_session_is_thinking_speaking_recognition_announcement_and_m
     assert t.think_s == pytest.approx(2 * 1.35)
     assert t.speak_s == pytest.approx(5 / 2.5)
     assert t.recognize_s == pytest.approx(2 * (0.5 + 0.0042))
-    assert t.announce_s == pytest.approx(len(said.split()) / 2.5)
+    # Shown: read while the arm turns and moves (0.5 s of it); only the rest adds time.
+    assert t.announce_s == pytest.approx(len(said.split()) / (238 / 60) - 0.5)
     assert t.motion_s == pytest.approx(3.25)
     assert t.total_s == pytest.approx(t.think_s + t.speak_s + t.recognize_s + t.announce_s + 3.25)
     assert not t.measured and t.utterances == 2
+    spoken = timing.session_time(_session(True), announce="spoken")
+    assert spoken.announce_s == pytest.approx(len(said.split()) / 2.5)
+    with pytest.raises(ValueError, match="announce"):
+        timing.session_time(_session(True), announce="sung")
 
 
 def test_a_persons_session_is_measured_by_its_own_clock():

@@ -62,7 +62,7 @@ def test_the_conditions_differ_only_in_the_learner_setting(small):
         for condition in ("auto", "auto_orient"):
             on = by_condition[condition][name]
             differ = {k for k in off.start | on.start if off.start.get(k) != on.start.get(k)}
-            assert differ == {"learner_mode", "study_condition"}
+            assert differ == {"learner_mode", "study_condition", "study_phase2_filtered"}
             assert (off.start["learner_mode"], on.start["learner_mode"]) == ("off", "offline")
             # Until the learner acts, the user says exactly the same commands.
             moved = [i for i, e in enumerate(on.events) if e["type"] == "autonomous_move"]

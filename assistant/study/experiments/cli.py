@@ -98,7 +98,20 @@ def _register_study(sub: argparse._SubParsersAction) -> None:
         help="also keep the simulated session logs in DIR",
     )
     p.add_argument(
-        "--jobs", type=int, default=None, help="seeds run in parallel (default: the CPUs)"
+        "--jobs", type=int, default=None, help="processes sharing the work (default: the CPUs)"
+    )
+    p.add_argument(
+        "--unfiltered",
+        action="store_true",
+        help="Phase II classifies after every command, not only after one Phase I predicted "
+        "(a sensitivity check beyond the paper)",
+    )
+    p.add_argument(
+        "--announce",
+        choices=("shown", "spoken"),
+        default="shown",
+        help="time model: the announcement is read during the move (shown, this assistant) or "
+        "said before it (spoken, the paper's operator)",
     )
     p.add_argument("--json", action="store_true", help="print the figures as JSON")
     p.set_defaults(func=_study)
@@ -192,7 +205,7 @@ def _study(args: argparse.Namespace) -> int:
     out = REPO_ROOT / "reports" / "study" if args.out is None else args.out
     if args.sessions is not None:
         try:
-            runs = usability.runs_of(args.sessions)
+            runs = usability.runs_of(args.sessions, announce=args.announce)
         except SessionFormatError as e:
             raise ConfigError(str(e), key="--sessions") from e
         result = usability.StudyResult(runs=runs, folder=args.sessions.as_posix())
@@ -216,10 +229,13 @@ def _study(args: argparse.Namespace) -> int:
                 conditions=conditions,
                 out=args.keep_sessions,
                 jobs=args.jobs,
+                announce=args.announce,
+                filtered=not args.unfiltered,
             )
         except ValueError as e:
             raise ConfigError(str(e), key="--users") from e
-        source = f"simulated (seeds {','.join(map(str, seeds))})"
+        phase2 = "unfiltered" if args.unfiltered else "filtered"
+        source = f"simulated (seeds {','.join(map(str, seeds))}; Phase II {phase2})"
     summary = write_report(out, result, source)
     if args.json:
         print(json.dumps(usability.json_figures(result)))

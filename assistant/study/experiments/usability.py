@@ -110,8 +110,12 @@ def _condition_of(start: dict[str, Any]) -> str:
     return "off" if start.get("learner_mode", "off") == "off" else "auto"
 
 
-def run_of(session: Any) -> Run:
-    """One session log (``assistant.sessions.Session``) as a ``Run``."""
+def run_of(session: Any, *, announce: str = "shown") -> Run:
+    """One session log (``assistant.sessions.Session``) as a ``Run``.
+
+    ``announce``: how the time model counts an autonomous move's announcement
+    (``assistant.study.timing.session_time``).
+    """
     start = session.start
     object_xyz = start.get("object_xyz") or (0.0, 0.0, 0.0)
     commands = 0
@@ -146,7 +150,7 @@ def run_of(session: Any) -> Run:
         object_name=session.object_name,
         commands=commands,
         grasped=session.grasped,
-        time_s=session_time(session).total_s,
+        time_s=session_time(session, announce=announce).total_s,
         measured=not start.get("simulated"),
         first_trigger=first,
         approaches=approaches,
@@ -155,7 +159,7 @@ def run_of(session: Any) -> Run:
     )
 
 
-def runs_of(folder: Path | str) -> list[Run]:
+def runs_of(folder: Path | str, *, announce: str = "shown") -> list[Run]:
     """Every session log under ``folder`` (practice objects left out) as runs.
 
     Raises:
@@ -164,7 +168,8 @@ def runs_of(folder: Path | str) -> list[Run]:
     from assistant.sessions.store import load_session_folder
     from assistant.study.experiments.study import PRACTICE_OBJECTS
 
-    return [run_of(s) for s in load_session_folder(folder) if s.object_name not in PRACTICE_OBJECTS]
+    sessions = load_session_folder(folder)
+    return [run_of(s, announce=announce) for s in sessions if s.object_name not in PRACTICE_OBJECTS]
 
 
 # --- running the study --------------------------------------------------------------------------
@@ -188,7 +193,7 @@ def _tables(user: str, off_sessions: Sequence[Any]) -> tuple[Any, Any, Any]:
     return table, stages, orient
 
 
-def _learner(condition: str, user: str, tables: tuple[Any, Any, Any]):
+def _learner(condition: str, user: str, tables: tuple[Any, Any, Any], filtered: bool = True):
     """The per-object learner setting of a learner-on condition (a fresh engine per session)."""
     from assistant.learning.intent import IntentEngine
 
@@ -202,7 +207,7 @@ def _learner(condition: str, user: str, tables: tuple[Any, Any, Any]):
             threshold=THRESHOLD,
             test_window=TEST_WINDOW,
             mode="offline",
-            filtered=True,
+            filtered=filtered,
             orientation=hint,
         )
         return "offline", engine
@@ -219,6 +224,7 @@ class _Task:
     user: str
     objects: tuple[str, ...]
     root: Path
+    filtered: bool = True
 
     def folder(self, condition: str | None = None) -> Path:
         return self.root / f"seed-{self.seed}" / (condition or self.condition)
@@ -240,7 +246,8 @@ def run_task(task: _Task) -> str:
     learner = None
     if task.condition != "off":
         off = load_session_folder(task.folder("off"))
-        learner = _learner(task.condition, task.user, _tables(task.user, off))
+        tables = _tables(task.user, off)
+        learner = _learner(task.condition, task.user, tables, task.filtered)
     grammar = load_grammar()
     parser = CommandParser(grammar)
     out = task.folder()
@@ -256,7 +263,11 @@ def run_task(task: _Task) -> str:
             objects=task.objects,
             backend="assistant",
             learner=learner,
-            extra_start={"study_condition": task.condition, "study_seed": task.seed},
+            extra_start={
+                "study_condition": task.condition,
+                "study_seed": task.seed,
+                "study_phase2_filtered": task.filtered if task.condition != "off" else None,
+            },
         )
     return task.user
 
@@ -269,6 +280,8 @@ def run_study(
     conditions: Sequence[str] = CONDITIONS,
     out: Path | None = None,
     jobs: int | None = None,
+    announce: str = "shown",
+    filtered: bool = True,
 ) -> StudyResult:
     """Run the simulated study: every seed's roster in every condition; figures from the logs.
 
@@ -285,6 +298,9 @@ def run_study(
         out: where the logs go (``<out>/seed-<seed>/<condition>/uNN-object.jsonl``); default a
             temporary folder, removed afterwards.
         jobs: processes (default: the CPUs).
+        announce: how the time model counts announcements (``timing.ANNOUNCEMENTS``).
+        filtered: Phase II reports a stage only after a command Phase I predicted (the paper's
+            choice); False classifies after every command (a sensitivity check, not the paper).
 
     Raises:
         ValueError: an unknown condition, user or object, or fewer than two users with the
@@ -296,8 +312,11 @@ def run_study(
 
     from assistant.sessions.store import load_session_folder
     from assistant.study import corpus
+    from assistant.study.timing import ANNOUNCEMENTS
 
     seeds = list(seeds)
+    if announce not in ANNOUNCEMENTS:
+        raise ValueError(f"expected announce in {ANNOUNCEMENTS}, actually: {announce!r}")
     unknown = [c for c in conditions if c not in CONDITIONS]
     if unknown:
         raise ValueError(f"expected conditions from {CONDITIONS}, actually: {unknown!r}")
@@ -320,7 +339,7 @@ def run_study(
             if on and len(chosen) < 2:
                 raise ValueError("the learner-on conditions need at least two users (use --users)")
             rounds[0] += [_Task(seed, "off", u, objects, root) for u in chosen]
-            rounds[1] += [_Task(seed, c, u, objects, root) for c in on for u in chosen]
+            rounds[1] += [_Task(seed, c, u, objects, root, filtered) for c in on for u in chosen]
         jobs = max(1, min(len(rounds[0]), jobs or os.cpu_count() or 1))
         if jobs == 1:
             for task in rounds[0] + rounds[1]:
@@ -333,7 +352,8 @@ def run_study(
             for condition in ("off", *on):
                 if condition in conditions:
                     folder = root / f"seed-{seed}" / condition
-                    result.runs += [run_of(s) for s in load_session_folder(folder)]
+                    sessions = load_session_folder(folder)
+                    result.runs += [run_of(s, announce=announce) for s in sessions]
     result.folder = None if out is None else Path(out).as_posix()
     result.wall_s = time.perf_counter() - started
     _LOGGER.info("%d seeds in %.1f s (%d jobs)", len(seeds), result.wall_s, jobs)
