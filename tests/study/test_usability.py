@@ -81,8 +81,11 @@ def test_the_users_of_the_study_did_not_build_its_tables(small):
 
 
 def _run(seed, user, condition, commands, time_s) -> Run:
-    return Run(condition, seed, user, "beginner" if user < "u3" else "advanced", "spoon",
-               commands, True, time_s, False, None if condition == "off" else 5, 1, 0)  # fmt: skip
+    group = "beginner" if user < "u3" else "advanced"
+    trigger = None if condition == "off" else 5
+    return Run(
+        condition, seed, user, group, "spoon", commands, True, time_s, False, 5.0, trigger, 1, 0
+    )
 
 
 def test_the_statistics_are_computed_from_the_runs():

@@ -208,7 +208,8 @@ def _study(args: argparse.Namespace) -> int:
             runs = usability.runs_of(args.sessions, announce=args.announce)
         except SessionFormatError as e:
             raise ConfigError(str(e), key="--sessions") from e
-        result = usability.StudyResult(runs=runs, folder=args.sessions.as_posix())
+        seeds = sorted({r.seed for r in runs if r.seed is not None})
+        result = usability.StudyResult(runs=runs, seeds=seeds, folder=args.sessions.as_posix())
         source = args.sessions.as_posix()
     else:
         seeds = _ints(args.seeds, "--seeds")

@@ -83,6 +83,8 @@ class Run:
     time_s: float
     measured: bool
     """True: a person's wall-clock time; False: the time model's."""
+    motion_s: float
+    """Of ``time_s``, the arm's motion (simulation clock; 0 for a measured session)."""
     first_trigger: int | None
     """How many commands the user had given when the learner first moved the arm; None: never."""
     approaches: int
@@ -142,6 +144,7 @@ def run_of(session: Any, *, announce: str = "shown") -> Run:
                     undone += 1
                 watching = None
     seed = start.get("study_seed")
+    spent = session_time(session, announce=announce)
     return Run(
         condition=_condition_of(start),
         seed=None if seed is None else int(seed),
@@ -150,8 +153,9 @@ def run_of(session: Any, *, announce: str = "shown") -> Run:
         object_name=session.object_name,
         commands=commands,
         grasped=session.grasped,
-        time_s=session_time(session, announce=announce).total_s,
-        measured=not start.get("simulated"),
+        time_s=spent.total_s,
+        measured=spent.measured,
+        motion_s=spent.motion_s,
         first_trigger=first,
         approaches=approaches,
         undone=undone,
@@ -404,8 +408,10 @@ def condition_figures(runs: Sequence[Run]) -> dict[str, Any]:
         "first_trigger_median": _median(triggers),
         "sd_commands": _sd([r.commands for r in runs]),
         "sd_time_s": _sd([r.time_s for r in runs]),
+        "mean_motion_s": _mean([r.motion_s for r in runs]),
         "triggered_runs": len(triggers),
         "approaches": approaches,
+        "undone": undone,
         "satisfied_share": None if not approaches else round(1 - undone / approaches, 4),
         "within_ten_commands": sum(r.commands <= 10 for r in runs),
     }

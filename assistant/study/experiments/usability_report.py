@@ -100,11 +100,17 @@ def write_report(out: Path, result: usability.StudyResult, source: str) -> Path:
     for c in ("auto", "auto_orient"):
         if c in conds:
             v = conds[c]
+            moves = v["approaches"]
+            kept = f"{moves - v['undone']} of {moves} moves" if moves else "no moves"
             head += [
+                (f"runs in which the learner moved the arm ({c})",
+                 f"{v['triggered_runs']} of {v['runs']}", "-"),
                 (f"first trigger, median command ({c})", v["first_trigger_median"], 7),
-                (f"satisfaction proxy ({c})", v["satisfied_share"], paper["satisfied"]),
-                (f"runs within ten commands ({c})", v["within_ten_commands"], "-"),
-            ]
+                (f"satisfaction proxy: moves not undone ({c})", kept, paper["satisfied"]),
+                (f"runs within ten commands ({c})", f"{v['within_ten_commands']} of {v['runs']}",
+                 "most, expected"),
+            ]  # fmt: skip
+    head += [(f"mean arm motion per run, s ({c})", conds[c]["mean_motion_s"], "-") for c in conds]
     lines += [md_table(["figure", "ours", "paper"], [[a, fmt(b), c] for a, b, c in head]), ""]
     for name, key in (("learner on", "tests_auto"), ("with orientation", "tests_orient")):
         rows = figures[key]
