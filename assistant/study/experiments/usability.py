@@ -431,8 +431,7 @@ def _p(pairs_: Sequence[tuple[Run, Run]], what: str) -> float | None:
     from assistant.study.experiments.phase1 import paired_p
 
     values = [(getattr(x, what), getattr(y, what)) for x, y in pairs_]
-    p = paired_p([v[0] for v in values], [v[1] for v in values])
-    return None if p is None else round(p, 6)
+    return paired_p([v[0] for v in values], [v[1] for v in values])
 
 
 def tests(runs: Sequence[Run], a: str = "off", b: str = "auto") -> dict[str, Any]:

@@ -21,6 +21,8 @@ LABELS: dict[str, str] = {
     "auto_orient": "learner on + orientation",
 }
 """How each condition is named in plots and tables."""
+MEAN_MARK = {"marker": "D", "markerfacecolor": "none"}
+"""The mean as a hollow diamond; whiskers reach the minimum and maximum (as Figs. 18–19)."""
 
 
 def box_plots(out: Path, result: usability.StudyResult) -> list[Path]:
@@ -31,7 +33,7 @@ def box_plots(out: Path, result: usability.StudyResult) -> list[Path]:
     paths = []
     fig, ax = plt.subplots(figsize=(6, 4))
     data = [[r.time_s / 60 for r in runs if r.condition == c] for c in present]
-    ax.boxplot(data, showmeans=True, meanprops={"marker": "D", "markerfacecolor": "none"})
+    ax.boxplot(data, whis=(0, 100), showmeans=True, meanprops=MEAN_MARK)
     ax.set_xticks(range(1, len(present) + 1), [LABELS[c] for c in present], fontsize=8)
     ax.set_ylabel("time to grasp (minutes)")
     ax.set_title("Time per session (after Fig. 18)")
@@ -47,7 +49,7 @@ def box_plots(out: Path, result: usability.StudyResult) -> list[Path]:
             [r.time_s / 60 for r in runs if r.condition == c and usability.in_row(r, split)]
             for c in present
         ]
-        ax.boxplot(data, showmeans=True, meanprops={"marker": "D", "markerfacecolor": "none"})
+        ax.boxplot(data, whis=(0, 100), showmeans=True, meanprops=MEAN_MARK)
         ax.set_xticks(range(1, len(present) + 1), [c for c in present], fontsize=8)
         ax.set_title(split)
     axes[0].set_ylabel("time to grasp (minutes)")
