@@ -19,7 +19,10 @@ USERS = ["u01", "u02", "u03"]
 
 @pytest.fixture(scope="module")
 def small(tmp_path_factory: pytest.TempPathFactory):
-    """Three users, the spoon only, one seed, all three conditions; which users built the tables."""
+    """Three users, the spoon only, one seed, all three conditions; which users built the tables.
+
+    Phase II unfiltered, so that the learner acts even with tables from two other users.
+    """
     out = tmp_path_factory.mktemp("study")
     built: list[tuple[str, list[str], list[str]]] = []
     real = usability._tables
@@ -33,7 +36,9 @@ def small(tmp_path_factory: pytest.TempPathFactory):
 
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(usability, "_tables", spy)
-        result = usability.run_study([2010], users=USERS, objects=["spoon"], out=out, jobs=1)
+        result = usability.run_study(
+            [2010], users=USERS, objects=["spoon"], out=out, jobs=1, filtered=False
+        )
     return result, out, built
 
 
@@ -50,6 +55,18 @@ def test_a_small_study_runs_end_to_end(small):
     assert set(figures["table_iv"]) >= {"beginner", "nonbeginner", "all"}
     for condition in usability.CONDITIONS:
         assert len(list((out / "seed-2010" / condition).glob("u0*-spoon.jsonl"))) == 3
+
+
+def test_the_learner_moves_the_arm_announced_and_turns_it_with_orientation(small):
+    result, out, _ = small
+    auto = [r for r in result.runs if r.condition == "auto"]
+    assert any(r.approaches for r in auto) and all(r.first_trigger != 0 for r in auto)
+    oriented = load_session_folder(out / "seed-2010" / "auto_orient")
+    moves = [e for s in oriented for e in s.of_type("autonomous_move")]
+    assert {e["reason"] for e in moves} == {"orientation", "approach_stage"}
+    assert all(e["announced"] for e in moves)
+    plain = load_session_folder(out / "seed-2010" / "auto")
+    assert {e["reason"] for s in plain for e in s.of_type("autonomous_move")} == {"approach_stage"}
 
 
 def test_the_conditions_differ_only_in_the_learner_setting(small):
