@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import time
 
-from assistant.study.experiments import usability
+from assistant.study.experiments import usability, usability_stats
 
 
 def run(quick: bool = False) -> dict[str, object]:
@@ -18,7 +18,7 @@ def run(quick: bool = False) -> dict[str, object]:
     started = time.perf_counter()
     result = usability.run_study(seeds)
     wall = time.perf_counter() - started
-    head = usability.json_figures(result)
+    head = usability_stats.json_figures(result)
     figures: dict[str, object] = {
         "seeds": len(seeds),
         "runs": len(result.runs),
@@ -28,9 +28,9 @@ def run(quick: bool = False) -> dict[str, object]:
     for condition, values in head["conditions"].items():
         for key in ("grasped", "mean_commands", "mean_time_s", "first_trigger_median"):
             figures[f"{condition}_{key}"] = values[key]
-    for key in (*usability.REDUCTIONS, "p_time", "p_commands"):
+    for key in (*usability_stats.REDUCTIONS, "p_time", "p_commands"):
         figures[key] = head[key]
-    spread = usability.per_seed(result.runs)["spread"]
-    for key in usability.REDUCTIONS:
+    spread = usability_stats.per_seed(result.runs)["spread"]
+    for key in usability_stats.REDUCTIONS:
         figures[f"{key}_seed_sd"] = spread[key]["sd"]
     return figures

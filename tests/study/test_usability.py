@@ -10,7 +10,7 @@ from scipy import stats
 
 from assistant.errors import ConfigError
 from assistant.sessions.store import load_session_folder
-from assistant.study.experiments import cli, usability
+from assistant.study.experiments import cli, usability, usability_stats
 from assistant.study.experiments.usability import Run
 
 USERS = ["u01", "u02", "u03"]
@@ -50,7 +50,7 @@ def test_a_small_study_runs_end_to_end(small):
         assert sorted(r.user for r in runs) == USERS
         assert all(r.object_name == "spoon" and r.commands > 0 and r.time_s > 0 for r in runs)
         assert not any(r.measured for r in runs)
-    figures = usability.figures(result)
+    figures = usability_stats.figures(result)
     assert figures["conditions"]["off"]["runs"] == 3
     assert set(figures["table_iv"]) >= {"beginner", "nonbeginner", "all"}
     for condition in usability.CONDITIONS:
@@ -110,7 +110,7 @@ def test_the_statistics_are_computed_from_the_runs():
     on = [(19, 60.0), (18, 52.0), (22, 70.0), (16, 41.0)]
     runs = [_run(1, f"u{i}", "off", c, t) for i, (c, t) in enumerate(off)]
     runs += [_run(1, f"u{i}", "auto", c, t) for i, (c, t) in enumerate(on)]
-    head = usability.json_figures(usability.StudyResult(runs=runs, seeds=[1]))
+    head = usability_stats.json_figures(usability.StudyResult(runs=runs, seeds=[1]))
     assert head["p_time"] == pytest.approx(
         stats.ttest_rel([t for _, t in off], [t for _, t in on]).pvalue, abs=1e-6
     )
@@ -123,7 +123,7 @@ def test_the_statistics_are_computed_from_the_runs():
     # Other runs, other figures: nothing is a constant.
     slower = [r if r.condition == "off" else _run(1, r.user, "auto", r.commands, r.time_s + 30)
               for r in runs]  # fmt: skip
-    again = usability.json_figures(usability.StudyResult(runs=slower, seeds=[1]))
+    again = usability_stats.json_figures(usability.StudyResult(runs=slower, seeds=[1]))
     assert again["time_reduction"] < 0 < head["time_reduction"]
 
 

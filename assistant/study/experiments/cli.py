@@ -199,7 +199,7 @@ def _ints(value: str, key: str) -> list[int]:
 
 def _study(args: argparse.Namespace) -> int:
     from assistant.paths import REPO_ROOT
-    from assistant.study.experiments import usability
+    from assistant.study.experiments import usability, usability_stats
     from assistant.study.experiments.usability_report import write_report
 
     out = REPO_ROOT / "reports" / "study" if args.out is None else args.out
@@ -239,9 +239,9 @@ def _study(args: argparse.Namespace) -> int:
         source = f"simulated (seeds {','.join(map(str, seeds))}; Phase II {phase2})"
     summary = write_report(out, result, source)
     if args.json:
-        print(json.dumps(usability.json_figures(result)))
+        print(json.dumps(usability_stats.json_figures(result)))
         return 0
-    figures = usability.figures(result)
+    figures = usability_stats.figures(result)
     print(f"usability study: {len(result.runs)} runs, {source}, in {result.wall_s:.1f} s")
     for c, v in figures["conditions"].items():
         print(

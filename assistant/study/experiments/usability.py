@@ -14,21 +14,21 @@ the learner setting:
   orientation :class:`~assistant.learning.orientation.OrientationPredictor` predicts from the
   other users' learner-off grasps of the object.
 
-Every session is written as a log, and every figure comes from the logs (:func:`runs_of`), the
-same way for a folder of recorded sessions of people (``--sessions``). Times come from
-``assistant.study.timing`` (whose constants were fixed from cited sources before any learner-on
-run). Several seeds of users; each seed is a new roster of fifteen users with new habits.
+Every session is written as a log, and every figure comes from the logs (:func:`runs_of`, then
+``usability_stats``), the same way for a folder of recorded sessions of people (``--sessions``).
+Times come from ``assistant.study.timing`` (whose constants were fixed from cited sources before
+any learner-on run). Several seeds of users; each seed is a new roster of fifteen users with new
+habits.
 """
 
 from __future__ import annotations
 
 import logging
 import math
-import statistics
 import tempfile
 import time
 from collections.abc import Iterable, Sequence
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -49,24 +49,7 @@ TEST_WINDOW = 2
 UNDO_MARGIN_M = 0.01
 """A translation right after an autonomous move that takes the tool this much farther from the
 object (or any rise) undoes the move, metres."""
-REDUCTIONS: tuple[str, ...] = (
-    "time_reduction",
-    "command_reduction",
-    "time_reduction_orient",
-    "command_reduction_orient",
-)
 TRANSLATIONS = frozenset({"L", "R", "F", "B", "U", "D"})
-
-PAPER: dict[str, Any] = {
-    "time_reduction": 0.38,
-    "commands": "about the same (p = 0.79 beginners, 0.47 non-beginners, 0.87 all)",
-    "p_time": {"beginner": 0.021, "nonbeginner": 0.00042, "all": 0.00022},
-    "p_commands": {"beginner": 0.79, "nonbeginner": 0.47, "all": 0.87},
-    "first_trigger_median": 7,
-    "satisfied": "21 of 32 runs (66 %)",
-    "expected_with_orientation": "most objects within about ten commands",
-}
-"""Ralph & Moussa 2010, section IV-B and IV-C (Table IV's numbers are not in the text)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -362,191 +345,3 @@ def run_study(
     result.wall_s = time.perf_counter() - started
     _LOGGER.info("%d seeds in %.1f s (%d jobs)", len(seeds), result.wall_s, jobs)
     return result
-
-
-# --- the figures --------------------------------------------------------------------------------
-
-
-def _mean(values: Sequence[float]) -> float | None:
-    return round(float(statistics.fmean(values)), 4) if values else None
-
-
-def _sd(values: Sequence[float]) -> float | None:
-    return round(float(statistics.stdev(values)), 4) if len(values) > 1 else None
-
-
-def _median(values: Sequence[float]) -> float | None:
-    return float(statistics.median(values)) if values else None
-
-
-def _reduction(base: float | None, other: float | None) -> float | None:
-    """1 − other/base: 0.38 is 38 % less than ``base``."""
-    if base is None or other is None or base == 0:
-        return None
-    return round(1.0 - other / base, 4)
-
-
-def in_row(run: Run, split: str) -> bool:
-    """Whether a run belongs to a row of Table IV (a group, ``nonbeginner`` or ``all``)."""
-    if split == "all":
-        return True
-    if split == "nonbeginner":
-        return run.group != "beginner"
-    return run.group == split
-
-
-def condition_figures(runs: Sequence[Run]) -> dict[str, Any]:
-    """``runs``, ``grasped``, ``mean_commands``, ``mean_time_s``, ``first_trigger_median``."""
-    triggers = [r.first_trigger for r in runs if r.first_trigger is not None]
-    approaches = sum(r.approaches for r in runs)
-    undone = sum(r.undone for r in runs)
-    return {
-        "runs": len(runs),
-        "grasped": sum(r.grasped for r in runs),
-        "mean_commands": _mean([r.commands for r in runs]),
-        "mean_time_s": _mean([r.time_s for r in runs]),
-        "first_trigger_median": _median(triggers),
-        "sd_commands": _sd([r.commands for r in runs]),
-        "sd_time_s": _sd([r.time_s for r in runs]),
-        "mean_motion_s": _mean([r.motion_s for r in runs]),
-        "triggered_runs": len(triggers),
-        "approaches": approaches,
-        "undone": undone,
-        "satisfied_share": None if not approaches else round(1 - undone / approaches, 4),
-        "within_ten_commands": sum(r.commands <= 10 for r in runs),
-    }
-
-
-def pairs(runs: Sequence[Run], a: str, b: str) -> list[tuple[Run, Run]]:
-    """Runs of conditions ``a`` and ``b`` paired by seed, user and object (both present)."""
-    key = {(r.seed, r.user, r.object_name): r for r in runs if r.condition == b}
-    out = []
-    for r in runs:
-        if r.condition == a and (r.seed, r.user, r.object_name) in key:
-            out.append((r, key[(r.seed, r.user, r.object_name)]))
-    return out
-
-
-def _p(pairs_: Sequence[tuple[Run, Run]], what: str) -> float | None:
-    from assistant.study.experiments.phase1 import paired_p
-
-    values = [(getattr(x, what), getattr(y, what)) for x, y in pairs_]
-    return paired_p([v[0] for v in values], [v[1] for v in values])
-
-
-def tests(runs: Sequence[Run], a: str = "off", b: str = "auto") -> dict[str, Any]:
-    """Tables V–VI: per row, mean/SD/SE of times in both conditions and the paired t-tests."""
-    rows = {}
-    for split in ("beginner", "intermediate", "advanced", "nonbeginner", "all"):
-        pp = [(x, y) for x, y in pairs(runs, a, b) if in_row(x, split)]
-        if not pp:
-            continue
-        row: dict[str, Any] = {"pairs": len(pp)}
-        for name, side in ((a, 0), (b, 1)):
-            times = [p[side].time_s for p in pp]
-            sd = _sd(times)
-            row[name] = {
-                "mean_time_s": _mean(times),
-                "sd_time_s": sd,
-                "se_time_s": None if sd is None else round(sd / math.sqrt(len(times)), 4),
-                "mean_commands": _mean([p[side].commands for p in pp]),
-            }
-        row["p_time"] = _p(pp, "time_s")
-        row["p_commands"] = _p(pp, "commands")
-        rows[split] = row
-    return rows
-
-
-def table_iv(runs: Sequence[Run]) -> dict[str, dict[str, Any]]:
-    """Table IV: mean commands and time per group and condition."""
-    out: dict[str, dict[str, Any]] = {}
-    for split in ("beginner", "intermediate", "advanced", "nonbeginner", "all"):
-        row = {}
-        for condition in CONDITIONS:
-            chosen = [r for r in runs if r.condition == condition and in_row(r, split)]
-            if chosen:
-                row[condition] = {
-                    "mean_commands": _mean([r.commands for r in chosen]),
-                    "mean_time_s": _mean([r.time_s for r in chosen]),
-                    "runs": len(chosen),
-                }
-        if row:
-            out[split] = row
-    return out
-
-
-def per_seed(runs: Sequence[Run]) -> dict[str, Any]:
-    """The headline reductions of each seed on its own, and their spread across seeds."""
-    seeds = sorted({r.seed for r in runs if r.seed is not None})
-    each = {}
-    for seed in seeds:
-        mine = [r for r in runs if r.seed == seed]
-        each[str(seed)] = _headline(mine)
-    spread = {}
-    for key in REDUCTIONS:
-        values = [v[key] for v in each.values() if v.get(key) is not None]
-        spread[key] = {
-            "mean": _mean(values),
-            "sd": _sd(values),
-            "min": min(values) if values else None,
-            "max": max(values) if values else None,
-        }
-    return {"seeds": each, "spread": spread}
-
-
-def _headline(runs: Sequence[Run]) -> dict[str, Any]:
-    """The ``--json`` figures of a set of runs."""
-    conditions = {
-        c: condition_figures([r for r in runs if r.condition == c])
-        for c in CONDITIONS
-        if any(r.condition == c for r in runs)
-    }
-
-    def of(c: str, key: str) -> float | None:
-        return conditions.get(c, {}).get(key)
-
-    on = pairs(runs, "off", "auto")
-    return {
-        "conditions": conditions,
-        "time_reduction": _reduction(of("off", "mean_time_s"), of("auto", "mean_time_s")),
-        "command_reduction": _reduction(of("off", "mean_commands"), of("auto", "mean_commands")),
-        "time_reduction_orient": _reduction(
-            of("off", "mean_time_s"), of("auto_orient", "mean_time_s")
-        ),
-        "command_reduction_orient": _reduction(
-            of("off", "mean_commands"), of("auto_orient", "mean_commands")
-        ),
-        "p_time": _p(on, "time_s"),
-        "p_commands": _p(on, "commands"),
-    }
-
-
-def figures(result: StudyResult) -> dict[str, Any]:
-    """Every figure: the ``--json`` keys first, then Table IV, Tables V–VI, seeds and the paper."""
-    runs = result.runs
-    return {
-        **_headline(runs),
-        "table_iv": table_iv(runs),
-        "tests_auto": tests(runs, "off", "auto"),
-        "tests_orient": tests(runs, "off", "auto_orient"),
-        "per_seed": per_seed(runs),
-        "seeds": result.seeds,
-        "measured": sorted({r.measured for r in runs}),
-        "wall_s": round(result.wall_s, 2),
-        "paper": PAPER,
-    }
-
-
-def json_figures(result: StudyResult) -> dict[str, Any]:
-    """Exactly the keys of ``--json`` (issue 18): conditions and the reductions and p-values."""
-    head = _headline(result.runs)
-    keys = ("runs", "grasped", "mean_commands", "mean_time_s", "first_trigger_median")
-    return {
-        "conditions": {c: {k: v[k] for k in keys} for c, v in head["conditions"].items()},
-        **{k: v for k, v in head.items() if k != "conditions"},
-    }
-
-
-def rows(result: StudyResult) -> list[dict[str, Any]]:
-    """One CSV row per run."""
-    return [asdict(r) for r in result.runs]

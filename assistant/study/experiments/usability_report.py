@@ -1,7 +1,7 @@
 """The usability study's report folder: runs.csv, box plots after Figs. 18–19, summary.md.
 
-Every number comes from ``usability.figures`` (computed from the runs); the paper's figures are
-printed beside them for comparison, never in their place.
+Every number comes from ``usability_stats.figures`` (computed from the runs); the paper's figures
+are printed beside them for comparison, never in their place.
 """
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ import logging
 from pathlib import Path
 from typing import Any
 
-from assistant.study.experiments import usability
+from assistant.study.experiments import usability, usability_stats
 from assistant.study.experiments.report import _pyplot, fmt, md_table, write_csv
 
 _LOGGER = logging.getLogger(__name__)
@@ -46,7 +46,7 @@ def box_plots(out: Path, result: usability.StudyResult) -> list[Path]:
     fig, axes = plt.subplots(1, len(splits), figsize=(9, 4), sharey=True)
     for ax, split in zip(axes, splits, strict=True):
         data = [
-            [r.time_s / 60 for r in runs if r.condition == c and usability.in_row(r, split)]
+            [r.time_s / 60 for r in runs if r.condition == c and usability_stats.in_row(r, split)]
             for c in present
         ]
         ax.boxplot(data, whis=(0, 100), showmeans=True, meanprops=MEAN_MARK)
@@ -64,8 +64,8 @@ def box_plots(out: Path, result: usability.StudyResult) -> list[Path]:
 def write_report(out: Path, result: usability.StudyResult, source: str) -> Path:
     """Write runs.csv, the box plots and summary.md into ``out``; returns summary.md's path."""
     out.mkdir(parents=True, exist_ok=True)
-    write_csv(out / "runs.csv", usability.rows(result))
-    figures = usability.figures(result)
+    write_csv(out / "runs.csv", usability_stats.rows(result))
+    figures = usability_stats.figures(result)
     plots = box_plots(out, result) if result.runs else []
     lines = [
         "# Usability study (paper section IV-B)",
@@ -90,7 +90,7 @@ def write_report(out: Path, result: usability.StudyResult, source: str) -> Path:
     lines += [md_table(header, body), ""]
     lines += ["## Headline, beside the paper", ""]
     conds = figures["conditions"]
-    paper = usability.PAPER
+    paper = usability_stats.PAPER
     head = [
         ("time reduction, learner on", figures["time_reduction"], paper["time_reduction"]),
         ("command reduction, learner on", figures["command_reduction"], paper["commands"]),
