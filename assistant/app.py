@@ -8,25 +8,56 @@ from __future__ import annotations
 
 import logging
 import time
+from collections.abc import Iterable
+from dataclasses import replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from assistant import paths
-from assistant.dialogue.assistant import Assistant
+from assistant.dialogue import prompts
+from assistant.dialogue.assistant import Assistant, Message
 from assistant.dialogue.types import DialogueConfig
+from assistant.language.phrasebook import user_slug
 from assistant.robot.types import Robot
 from assistant.sessions.store import SessionWriter, new_session_id, user_sessions_dir
+
+if TYPE_CHECKING:
+    from assistant.speech.pipeline import SpeechPipeline
 
 _LOGGER = logging.getLogger(__name__)
 
 LEARNER_MODES = ("off", "offline", "online")
 
 
-def user_models_dir(user: str, users_dir: Path | None = None) -> Path:
-    """Where a user's own (extended) pattern table lives: ``recordings/users/<user>/``."""
-    from assistant.sessions.store import user_sessions_dir
+DAMAGED_SUFFIX = ".damaged"
+"""A damaged per-user file is kept beside itself under this suffix (plus a number if taken)."""
 
-    return user_sessions_dir(users_dir or paths.USERS_DIR, user)
+
+def users_root(users_dir: Path | None = None) -> Path:
+    """Where per-user data is kept: ``users_dir``, else ``$XDG_DATA_HOME/grasp-assistant/users``."""
+    return paths.default_users_dir() if users_dir is None else Path(users_dir)
+
+
+def sessions_root(sessions_dir: Path | None = None) -> Path:
+    """Where people's session logs go: ``sessions_dir``, else the user's data folder."""
+    return paths.default_sessions_dir() if sessions_dir is None else Path(sessions_dir)
+
+
+def user_models_dir(user: str, users_dir: Path | None = None) -> Path:
+    """Where a user's own (extended) pattern table lives: ``<users root>/<user>/``."""
+    return user_sessions_dir(users_root(users_dir), user)
+
+
+def legacy_users_dir(users_dir: Path | None = None) -> Path | None:
+    """The old place of per-user data (``recordings/users``), still read when no folder is
+    given and the user has nothing in the new place yet; None when ``users_dir`` is given."""
+    return None if users_dir is not None else paths.USERS_DIR
+
+
+def _has_tables(folder: Path) -> bool:
+    from assistant.learning.intent import PATTERNS_FILE, STAGES_FILE
+
+    return (folder / PATTERNS_FILE).exists() and (folder / STAGES_FILE).exists()
 
 
 def learner_models_dir(
@@ -39,17 +70,113 @@ def learner_models_dir(
     """The tables a session starts from: the user's own once they have one, else the seed's.
 
     An explicit ``models_dir`` always wins; simulated users never read or write personal tables.
+    The user's own tables are looked for in the new place, then in the old one.
     """
     if models_dir is not None:
         return models_dir
-    own = user_models_dir(user, users_dir)
-    if not simulated and (own / "patterns.json").exists() and (own / "stages.json").exists():
-        return own
+    if not simulated:
+        own = user_models_dir(user, users_dir)
+        if _has_tables(own):
+            return own
+        legacy = legacy_users_dir(users_dir)
+        if legacy is not None and _has_tables(user_sessions_dir(legacy, user)):
+            return user_sessions_dir(legacy, user)
     return paths.MODELS_DIR
 
 
+def keep_damaged(path: Path) -> Path:
+    """Move a damaged file aside, beside itself (``patterns.json.damaged``, ``.damaged-2``...),
+    so nothing of it is lost and the next save does not overwrite it."""
+    backup = path.with_name(path.name + DAMAGED_SUFFIX)
+    n = 2
+    while backup.exists():
+        backup = path.with_name(f"{path.name}{DAMAGED_SUFFIX}-{n}")
+        n += 1
+    path.replace(backup)
+    return backup
+
+
+def _load_learner(folder: Path, mode: str, notices: list[Message], *, personal: bool) -> Any:
+    """The intent engine from ``folder``; damaged ``personal`` tables (the user's own) are kept
+    aside, noticed, and the session starts from the shared tables instead."""
+    from assistant.errors import ModelMissing
+    from assistant.learning.intent import PATTERNS_FILE, STAGES_FILE, IntentEngine
+    from assistant.learning.patterns import PatternTable
+    from assistant.learning.stages import StageClassifier
+
+    try:
+        return IntentEngine.load(folder, mode=mode)
+    except ModelMissing:
+        if not personal:
+            raise
+    for name, kind in ((PATTERNS_FILE, PatternTable), (STAGES_FILE, StageClassifier)):
+        path = folder / name
+        try:
+            kind.load(path)
+        except ModelMissing as e:
+            backup = keep_damaged(path)
+            _LOGGER.warning("damaged learner table %s (%s); kept as %s", path, e, backup)
+            params = {"path": str(path), "backup": str(backup), "what": "learned habits"}
+            notices.append(Message("data_damaged", prompts.render("data_damaged", params), params))
+    return IntentEngine.load(paths.MODELS_DIR, mode=mode)
+
+
+def _load_phrasebook(user: str, users_dir: Path | None, notices: list[Message]) -> Any:
+    """The user's phrase book, from the new place or else the old one (saved to the new place);
+    a damaged one is kept aside and noticed, and the session starts with no taught phrases."""
+    from assistant.errors import ConfigError
+    from assistant.language.phrasebook import PhraseBook
+
+    root = users_root(users_dir)
+    try:
+        book = PhraseBook.load(user, users_dir)
+    except ConfigError as e:
+        path = Path(e.key) if getattr(e, "key", None) else root / user_slug(user) / "phrases.json"
+        backup = keep_damaged(path)
+        _LOGGER.warning("damaged phrase book %s (%s); kept as %s", path, e, backup)
+        params = {"path": str(path), "backup": str(backup), "what": "taught phrases"}
+        notices.append(Message("data_damaged", prompts.render("data_damaged", params), params))
+        book = PhraseBook(user, root / user_slug(user) / "phrases.json")
+    return book
+
+
+PAST_GRASPS_READ = 20
+"""How many of a user's most recent session logs are read for the pitch of their last grasp."""
+
+
+def past_grasp_pitch(user: str, object_name: str, sessions_dir: Path | None = None) -> float | None:
+    """The pitch at which this user last grasped this object (their latest grasped session's
+    close), for the autonomous approach to end in; None when they never have.
+
+    Reads at most ``PAST_GRASPS_READ`` recent logs; an unreadable one is skipped.
+    """
+    from assistant.errors import SessionFormatError
+    from assistant.sessions.store import load_session
+
+    folder = user_sessions_dir(sessions_root(sessions_dir), user)
+    if not folder.is_dir():
+        return None
+    for path in sorted(folder.glob("*.jsonl"), reverse=True)[:PAST_GRASPS_READ]:
+        try:
+            session = load_session(path)
+        except (OSError, ValueError, SessionFormatError):
+            continue
+        if session.object_name != object_name or not session.grasped:
+            continue
+        closes = [c for c in session.commands if c.get("primitive") == "C" and c.get("ok")]
+        if closes:
+            pitch = closes[-1].get("pose_before", {}).get("pitch_deg")
+            if isinstance(pitch, int | float):
+                return float(pitch)
+    return None
+
+
 def save_learned(assistant: Assistant, user: str, users_dir: Path | None = None) -> Path | None:
-    """After an offline-learner session, keep what it learned of this user (JSON, not pickle)."""
+    """Keep what an offline-learner session learned of this user (JSON, not pickle), atomically.
+
+    Called after every command (``Assistant.after_command``), so a crash loses at most the
+    command in flight, and once more at the end.
+    """
     intent = assistant.intent
     if intent is None or getattr(intent, "mode", None) != "offline":
         return None
@@ -79,7 +206,9 @@ def build_assistant(
     simulated: bool = False,
     users_dir: Path | None = None,
     extra_start: dict[str, Any] | None = None,
+    motion: str = "toward",
     intent: Any | None = None,
+    paper_approach: bool = False,
 ) -> Assistant:
     """Build a ready ``Assistant``: the arm reset with ``object_name`` as the target.
 
@@ -87,19 +216,27 @@ def build_assistant(
         robot: an arm to use; default a new ``PyBulletArm`` (DIRECT, or GUI with ``gui``);
             ``realtime`` paces it to the wall clock so a person can stop a move midway.
         sessions_dir: where the log goes (``<dir>/<user>/<session-id>.jsonl``); default
-            ``recordings/sessions``. ``session_path`` names the file exactly instead.
+            the user's data folder (``paths.default_sessions_dir``). ``session_path`` names the
+            file exactly instead.
+        users_dir: where taught phrases and learned habits are kept; default the user's data
+            folder (``paths.default_users_dir``), reading the old ``recordings/users`` too.
         record: False writes no log (``replay`` without ``--record``).
         learner: ``off``, ``offline`` (the saved tables, kept and extended) or ``online``
             (cleared for each session).
         simulated: a simulated user; the log's clock is then the simulation clock, so a seeded
             run reproduces its log byte for byte.
-        intent: an already built learner (e.g. the usability study's tables, fitted on other
-            users' sessions) to use instead of loading one; only with a ``learner`` other than
-            ``off``.
+        motion: how a translation's size is read, ``toward`` or ``paper``
+            (``assistant.robot.motion``); recorded in the log's ``session_start``.
+        intent: an already built learner (the usability study's, fitted on other users'
+            sessions) to use instead of loading one; only with a ``learner`` other than ``off``.
+        paper_approach: the autonomous approach keeps the gripper's pitch, as the paper's did
+            (the usability study's study 2), instead of ending pointing down.
     """
     from assistant.language.parser import CommandParser
-    from assistant.language.phrasebook import PhraseBook
+    from assistant.robot.motion import MOTION_MODES
 
+    if motion not in MOTION_MODES:
+        raise ValueError(f"expected motion in {MOTION_MODES}, actually: {motion!r}")
     if learner not in LEARNER_MODES:
         raise ValueError(f"expected learner in {LEARNER_MODES}, actually: {learner!r}")
     if robot is None:
@@ -108,24 +245,23 @@ def build_assistant(
         robot = PyBulletArm(gui=gui, seed=seed, realtime=realtime)
     robot.reset(seed=seed, object_name=object_name)
 
-    phrasebook = None if simulated else PhraseBook.load(user, users_dir or paths.USERS_DIR)
+    notices: list[Message] = []
+    phrasebook = None if simulated else _load_phrasebook(user, users_dir, notices)
     parser = CommandParser(phrasebook=phrasebook)
 
     if intent is not None and learner == "off":
         raise ValueError("an intent engine was given with learner='off'")
     if learner != "off" and intent is None:
-        from assistant.learning.intent import IntentEngine
-
-        intent = IntentEngine.load(
-            learner_models_dir(user, users_dir, models_dir, simulated=simulated), mode=learner
-        )
+        folder = learner_models_dir(user, users_dir, models_dir, simulated=simulated)
+        personal = models_dir is None and folder != paths.MODELS_DIR
+        intent = _load_learner(folder, learner, notices, personal=personal)
 
     writer = None
     session_id = None
     if record:
         if session_path is None:
             session_id = new_session_id(user, object_name)
-            session_path = user_sessions_dir(sessions_dir or paths.SESSIONS_DIR, user) / (
+            session_path = user_sessions_dir(sessions_root(sessions_dir), user) / (
                 f"{session_id}.jsonl"
             )
         else:
@@ -134,12 +270,22 @@ def build_assistant(
         clock = (lambda: arm.state().sim_time_s) if simulated else time.monotonic
         writer = SessionWriter(session_path, clock=clock)
 
+    approach_pitch = None if simulated else past_grasp_pitch(user, object_name, sessions_dir)
+    config = DialogueConfig(
+        object_name=object_name, confirm_autonomous=confirm_autonomous, motion=motion
+    )
+    if approach_pitch is not None:
+        config = replace(config, approach_pitch_deg=round(approach_pitch, 1))
+    if paper_approach:
+        config = replace(config, approach_pitch_deg=None)
     info: dict[str, Any] = {
         "session_id": session_id,
         "user": user,
         "group": group,
         "object": object_name,
         "learner_mode": learner,
+        "motion": motion,
+        **({"approach_pitch_deg": config.approach_pitch_deg} if learner != "off" else {}),
         "simulated": simulated,
         "seed": seed,
         "started_at": None if simulated else time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),
@@ -147,12 +293,60 @@ def build_assistant(
         "start_pose": robot.state().to_dict(),
         **(extra_start or {}),
     }
-    return Assistant(
+    assistant = Assistant(
         robot=robot,
         parser=parser,
-        config=DialogueConfig(object_name=object_name, confirm_autonomous=confirm_autonomous),
+        config=config,
         writer=writer,
         intent=intent,
         phrasebook=phrasebook,
         session_info=info,
+        notices=tuple(notices),
     )
+    if intent is not None and learner == "offline" and not simulated:
+        assistant.after_command = lambda: save_learned(assistant, user, users_dir)
+    return assistant
+
+
+def build_speech_pipeline(
+    engine: str = "auto",
+    *,
+    parser: Any = None,
+    extra_phrases: Iterable[str] = (),
+    vosk_model: Path | None = None,
+    whisper_model: Path | None = None,
+    push_to_talk: bool = False,
+    denoise: bool = True,
+) -> SpeechPipeline:
+    """The speech pipeline for ``engine`` (``speech.pipeline``), held to the grammar's phrases.
+
+    Args:
+        parser: the command parser to decide with (default: the grammar's, no taught phrases).
+        extra_phrases: phrases the user taught, which the recognizer must be able to hear.
+        push_to_talk: utterances are cut by press and release, not by the voice detector.
+        denoise: let RNNoise clean the utterances of an engine that needs it (PocketSphinx);
+            Whisper always hears the audio as it is (RNNoise's output made it worse).
+
+    Raises:
+        ModelMissing, ConfigError: from ``make_recognizer`` (the message says what to do).
+    """
+    from assistant.speech.endpoint import EndpointerConfig
+    from assistant.speech.engines import make_recognizer
+    from assistant.speech.pipeline import SpeechPipeline
+
+    if parser is None:
+        from assistant.language.parser import CommandParser
+
+        parser = CommandParser()
+    from assistant.speech.hear import meaning
+
+    recognizer = make_recognizer(
+        engine,
+        extra_phrases=extra_phrases,
+        vosk_model=vosk_model,
+        whisper_model=whisper_model,
+        meaning=lambda phrase: meaning(parser.parse(phrase)),
+    )
+    config = EndpointerConfig(mode="push" if push_to_talk else "continuous")
+    cleaned = denoise and recognizer.name == "pocketsphinx"
+    return SpeechPipeline(recognizer, parser, config=config, denoise=cleaned)

@@ -27,6 +27,7 @@ from assistant.dialogue.types import (
     Say,
     StopMotion,
     Teach,
+    UndoStep,
     UtteranceHeard,
 )
 from assistant.language.types import Command, ParseResult
@@ -59,8 +60,19 @@ def _on_heard(config: DialogueConfig, state: DialogueState, event: UtteranceHear
         return state, (StopMotion(), Record("meta", {"name": "stop"}), Say("stopped"))
     if state.finished:
         return state, (Say("finished"),)
+    answer = parse.meta.name if parse.kind == "meta" and parse.meta is not None else None
+    if state.unconfirmed is not None and answer in ("yes", "no"):
+        return _on_confirmation(config, state, event)
+    if state.unconfirmed is not None:  # anything else said instead: that was a no
+        state = replace(state, unconfirmed=None)
     if parse.kind == "rejected":
         return state, (_say_rejected(parse),)
+    if event.ask:
+        state = replace(state, unconfirmed=parse)
+        return state, (
+            Record("confirmation", {"text": parse.text, "confirmed": None}),
+            Say("did_you_say", {"phrase": parse.text}),
+        )
     if parse.kind == "meta" and parse.meta is not None:
         return _on_meta(config, state, event)
     if not parse.commands:  # a "command" parse always has commands; be safe anyway
@@ -71,7 +83,7 @@ def _on_heard(config: DialogueConfig, state: DialogueState, event: UtteranceHear
     effects: list[Effect] = []
     if state.pending is not None:
         effects.append(_record_autonomous(state.pending, accepted=False))
-        state = replace(state, pending=None)
+        state = _declined(state)
     first, *rest = parse.commands
     state = replace(
         state,
@@ -81,18 +93,40 @@ def _on_heard(config: DialogueConfig, state: DialogueState, event: UtteranceHear
         last_commands=parse.commands,
         in_flight=state.in_flight + 1,
     )
-    effects.append(_execute(first, event.robot, event.object_xyz, event.stage, parse.text))
+    effects.append(_execute(config, first, event.robot, event.object_xyz, event.stage, parse.text))
     return state, tuple(effects)
 
 
+def _on_confirmation(
+    config: DialogueConfig, state: DialogueState, event: UtteranceHeard
+) -> Transition:
+    """Yes or no to "did you say ...?": act on what was asked about, or wait for it again."""
+    assert state.unconfirmed is not None and event.parse.meta is not None
+    asked, state = state.unconfirmed, replace(state, unconfirmed=None)
+    yes = event.parse.meta.name == "yes"
+    record = Record("confirmation", {"text": asked.text, "confirmed": yes})
+    if not yes:
+        return state, (record, Say("say_again"))
+    new_state, effects = _on_heard(config, state, replace(event, parse=asked, ask=False))
+    return new_state, (record, *effects)
+
+
 def _say_rejected(parse: ParseResult) -> Say:
-    return Say("rejected", {"suggestions": list(parse.suggestions), "reason": parse.reason})
+    params = {"suggestions": list(parse.suggestions), "reason": parse.reason}
+    if parse.subject is not None:
+        params["subject"] = parse.subject
+    return Say("rejected", params)
 
 
 def _execute(
-    command: Command, robot: RobotState, object_xyz: Vec3, stage: str | None, phrase: str | None
+    config: DialogueConfig,
+    command: Command,
+    robot: RobotState,
+    object_xyz: Vec3,
+    stage: str | None,
+    phrase: str | None,
 ) -> Execute:
-    action = plan(command, robot, object_xyz)
+    action = plan(command, robot, object_xyz, motion=config.motion)
     return Execute(action, command=command, stage=stage, phrase=phrase)
 
 
@@ -112,9 +146,10 @@ def _on_meta(config: DialogueConfig, state: DialogueState, event: UtteranceHeard
     if meta.name == "undo":
         if not state.undo_stack:
             return state, (Say("nothing_to_undo"),)
-        *rest, inverse = state.undo_stack
+        *rest, step = state.undo_stack
         state = replace(state, undo_stack=tuple(rest), in_flight=state.in_flight + 1)
-        return state, (record, Say("undoing"), Execute(inverse))
+        said = Say("undoing", {"primitive": step.primitive, "autonomous": step.primitive is None})
+        return state, (record, said, Execute(step.action))
     if meta.name == "repeat":
         if not state.last_commands:
             return state, (Say("nothing_to_repeat"),)
@@ -133,9 +168,10 @@ def _on_meta(config: DialogueConfig, state: DialogueState, event: UtteranceHeard
         if state.pending is None:
             return state, (Say("nothing_to_confirm"),)
         pending = state.pending
-        state = replace(state, pending=None)
         if meta.name == "no":
+            state = _declined(state)
             return state, (_record_autonomous(pending, accepted=False), Say("declined"))
+        state = replace(state, pending=None)
         state = replace(state, in_flight=state.in_flight + 1, autonomous_rest=pending.rest)
         return state, (
             Say("announce_autonomous", _target_params(pending.action, pending.rest)),
@@ -177,12 +213,13 @@ def _on_completed(
         )
         if not turning:
             state = replace(state, autonomous_moves=state.autonomous_moves + 1)
-    if result.ok and event.command is not None:
+    if result.ok and (event.command is not None or event.autonomous):
         inverse = _inverse(event.action, result)
         if inverse is not None:
-            stack = (*state.undo_stack, inverse)[-config.max_undo :]
+            primitive = None if event.command is None else event.command.primitive
+            stack = (*state.undo_stack, UndoStep(inverse, primitive))[-config.max_undo :]
             state = replace(state, undo_stack=stack)
-    effects.append(_say_result(event))
+    effects.append(_say_result(config, event))
 
     holding = result.after.holding
     if holding is not None and holding == config.object_name:
@@ -197,7 +234,7 @@ def _on_completed(
     if event.autonomous and state.autonomous_rest:
         if result.reason == "stopped":
             state = replace(state, autonomous_rest=())
-        else:  # a turn the wrist refused leaves the move to the endpoint still worth making
+        else:  # a turn the wrist refused leaves the approach still worth making
             nxt, *rest = state.autonomous_rest
             state = replace(state, autonomous_rest=tuple(rest), in_flight=state.in_flight + 1)
             effects.append(Execute(nxt, autonomous=True))
@@ -209,7 +246,12 @@ def _on_completed(
             state = replace(state, queued=tuple(rest), in_flight=state.in_flight + 1)
             effects.append(
                 _execute(
-                    nxt, result.after, event.object_xyz, state.queued_stage, state.queued_phrase
+                    config,
+                    nxt,
+                    result.after,
+                    event.object_xyz,
+                    state.queued_stage,
+                    state.queued_phrase,
                 )
             )
         else:
@@ -222,6 +264,11 @@ def _command_fields(state: DialogueState, event: ActionCompleted) -> dict[str, o
     command = event.command
     assert command is not None
     result = event.result
+    found: dict[str, object] = {}  # what the arm found out: a refusal's cause, a grasp check
+    if not result.ok and "cause" in result.extra:
+        found = {"cause": result.extra["cause"], "possible": result.extra.get("possible")}
+    if "grasp" in result.extra:
+        found = {"grasp": result.extra["grasp"]}
     return {
         "index": state.commands_executed,
         "primitive": command.primitive,
@@ -233,6 +280,7 @@ def _command_fields(state: DialogueState, event: ActionCompleted) -> dict[str, o
         "ok": result.ok,
         "reason": result.reason,
         "detail": result.detail,
+        **found,
         "duration_s": round(result.duration_s, 4),
         "pose_before": result.before.to_dict(),
         "pose_after": result.after.to_dict(),
@@ -242,7 +290,7 @@ def _command_fields(state: DialogueState, event: ActionCompleted) -> dict[str, o
     }
 
 
-def _say_result(event: ActionCompleted) -> Say:
+def _say_result(config: DialogueConfig, event: ActionCompleted) -> Say:
     result = event.result
     params = {
         "action": event.action.kind,
@@ -250,6 +298,10 @@ def _say_result(event: ActionCompleted) -> Say:
         "reason": result.reason,
         "detail": result.detail,
         "autonomous": event.autonomous,
+        "cause": result.extra.get("cause"),
+        "possible": result.extra.get("possible"),
+        "grasp": result.extra.get("grasp"),
+        "object": config.object_name,
     }
     if result.ok:
         return Say("moved", params)
@@ -262,7 +314,8 @@ def _inverse(action: RobotAction, result: ActionResult) -> RobotAction | None:
     """The action that undoes ``action`` as it was actually executed."""
     before, after = result.before, result.after
     if action.kind in ("translate", "move_to"):
-        return RobotAction(kind="move_to", target_xyz=before.tool_xyz)
+        pitch = None if action.pitch_deg is None else before.pitch_deg
+        return RobotAction(kind="move_to", target_xyz=before.tool_xyz, pitch_deg=pitch)
     if action.kind == "rotate":
         if action.joint == "roll":
             return RobotAction(
@@ -283,11 +336,30 @@ def _inverse(action: RobotAction, result: ActionResult) -> RobotAction | None:
 
 def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferred) -> Transition:
     intent = event.intent
-    effects: list[Effect] = []
-    if intent.next_command is not None:
+    shown = intent.next_command is not None and event.prediction_refusal is None
+    effects: list[Effect] = [
+        Record(
+            "intent",
+            {
+                "index": state.commands_executed - 1,
+                "stage": intent.stage,
+                "stage_probability": round(intent.stage_probability, 4),
+                "approach": intent.approach,
+                "next_command": intent.next_command,
+                "next_probability": round(intent.next_probability, 4),
+                "next_seen": intent.next_seen,
+                "next_total": intent.next_total,
+                "shown": shown,
+                "withheld": None if shown else event.prediction_refusal,
+            },
+        )
+    ]
+    if shown:
+        # Never shown when the arm would refuse it from here ("tilt down" when pointing down).
         prediction = {
             "command": intent.next_command,
-            "probability": round(intent.next_probability, 4),
+            "probability": round(shown_probability(intent), 4),
+            **({"seen": intent.next_seen} if intent.next_total else {}),
         }
         state = replace(state, last_prediction=prediction)
         effects.append(Say("prediction", dict(prediction)))
@@ -300,7 +372,9 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
         or event.robot.holding is not None
     ):
         return state, tuple(effects)
-    target = endpoint(event.object_xyz, config.endpoint_offset_m)
+    action = approach_action(config, event.object_xyz, intent)
+    target = action.target_xyz
+    assert target is not None
     to_object = _dist(event.robot.tool_xyz, event.object_xyz)
     if (
         _dist(event.robot.tool_xyz, target) <= config.trigger_margin_m
@@ -308,14 +382,34 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
     ):
         # Activated too late: the gripper is already at or past the endpoint (paper, IV-C).
         return state, tuple(effects)
-    move = RobotAction(kind="move_to", target_xyz=target)
-    first, *rest = (*_orientation_turns(event.robot, intent), move)
+    if event.approach_refusal is not None:
+        # Checked whole before anything is said: a move the arm would refuse is not offered.
+        effects.append(
+            Record(
+                "autonomous_move",
+                {
+                    "reason": "approach_stage",
+                    "target_xyz": _list(target),
+                    "announced": False,
+                    "accepted": False,
+                    "ok": False,
+                    "stopped": False,
+                    "refusal": event.approach_refusal,
+                },
+            )
+        )
+        return state, tuple(effects)
+    first, *rest = (*_roll_turns(event.robot, intent), action)
     params = {
-        **_target_params(move, tuple(rest)),
+        **_target_params(first, tuple(rest)),
         "stage_probability": round(intent.stage_probability, 3),
     }
     if config.confirm_autonomous:
-        pending = PendingMove(action=first, reason="approach_stage", rest=tuple(rest))
+        if _backing_off(config, state, intent.stage):
+            return state, tuple(effects)
+        pending = PendingMove(
+            action=first, reason="approach_stage", stage=intent.stage, rest=tuple(rest)
+        )
         state = replace(state, pending=pending)
         effects.append(Say("offer_autonomous", params))
         return state, tuple(effects)
@@ -325,30 +419,73 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
 
 
 ORIENT_TOLERANCE_DEG = 1.0
-"""A predicted orientation this close to the gripper's own is not worth a turn, degrees."""
+"""A predicted roll this close to the wrist's own is not worth a turn, degrees."""
 
 
-def _orientation_turns(robot: RobotState, intent: Intent) -> tuple[RobotAction, ...]:
-    """The wrist turns (roll, then pitch) to the predicted orientation, made before the move.
+def _roll_turns(robot: RobotState, intent: Intent) -> tuple[RobotAction, ...]:
+    """The wrist turn to a predicted roll, made before the approach (none without a prediction).
 
-    Turning first, while the gripper is still far from the object, keeps the turn's sweep of the
-    fingers away from it; the move to the endpoint then keeps the new orientation. No prediction
-    (the paper's system) gives no turns.
+    Turning first, while the gripper is still far from the object, keeps the fingers' sweep away
+    from it; the roll does not move the tool point, so the approach checked from here still holds.
 
-    >>> r = RobotState((0, 0, 0, -45, 0), (0.3, 0, 0.16), -45.0, 0.0, 0.06)
-    >>> [(a.joint, a.delta_deg) for a in _orientation_turns(r, Intent(pitch_deg=-90, roll_deg=30))]
-    [('roll', 30.0), ('pitch', -45.0)]
+    >>> r = RobotState((0, 0, 0, -45, 10), (0.3, 0, 0.16), -45.0, 10.0, 0.06)
+    >>> [(a.joint, a.delta_deg) for a in _roll_turns(r, Intent(roll_deg=-150.0))]
+    [('roll', 20.0)]
     """
-    turns = []
-    if intent.roll_deg is not None:
-        delta = roll_turn_deg(robot.roll_deg, intent.roll_deg)
-        if abs(delta) >= ORIENT_TOLERANCE_DEG:
-            turns.append(RobotAction(kind="rotate", joint="roll", delta_deg=round(delta, 4)))
-    if intent.pitch_deg is not None:
-        delta = intent.pitch_deg - robot.pitch_deg
-        if abs(delta) >= ORIENT_TOLERANCE_DEG:
-            turns.append(RobotAction(kind="rotate", joint="pitch", delta_deg=round(delta, 4)))
-    return tuple(turns)
+    if intent.roll_deg is None:
+        return ()
+    delta = roll_turn_deg(robot.roll_deg, intent.roll_deg)
+    if abs(delta) < ORIENT_TOLERANCE_DEG:
+        return ()
+    return (RobotAction(kind="rotate", joint="roll", delta_deg=round(delta, 4)),)
+
+
+def shown_probability(intent: Intent) -> float:
+    """The prediction's probability as shown: Laplace's rule of succession on the pattern's
+    counts, (seen + 1) / (total + 2), so one observation shows 67 %, not 100 %; the learner's
+    own estimate (seen / total, which decides whether to predict) when no counts are known.
+
+    >>> shown_probability(Intent("D", 1.0, next_seen=1, next_total=1))
+    0.6666666666666666
+    """
+    if intent.next_total <= 0:
+        return intent.next_probability
+    return (intent.next_seen + 1) / (intent.next_total + 2)
+
+
+def approach_action(
+    config: DialogueConfig, object_xyz: Vec3, intent: Intent | None = None
+) -> RobotAction:
+    """The autonomous approach: to the endpoint above the object, pointing down (by default).
+
+    The runner checks it whole on the arm before the manager may announce it. An orientation
+    prediction in ``intent`` (``pitch_deg``) sets the pitch it ends in instead.
+
+    >>> approach_action(DialogueConfig("spoon"), (0.4, 0.0, 0.01)).pitch_deg
+    -90.0
+    >>> approach_action(DialogueConfig("spoon"), (0.4, 0.0, 0.01), Intent(pitch_deg=-80)).pitch_deg
+    -80
+    """
+    target = endpoint(object_xyz, config.endpoint_offset_m)
+    pitch = config.approach_pitch_deg
+    if intent is not None and intent.pitch_deg is not None:
+        pitch = intent.pitch_deg
+    return RobotAction(kind="move_to", target_xyz=target, pitch_deg=pitch)
+
+
+def _declined(state: DialogueState) -> DialogueState:
+    """The user said no (or carried on) to an offered move: remember when, to back off."""
+    stage = state.pending.stage if state.pending is not None else None
+    return replace(state, pending=None, declined=(state.commands_executed, stage))
+
+
+def _backing_off(config: DialogueConfig, state: DialogueState, stage: str | None) -> bool:
+    """True while a declined offer should not be repeated: same stage, few commands since."""
+    if state.declined is None:
+        return False
+    at, declined_stage = state.declined
+    recent = state.commands_executed - at < config.offer_backoff_commands
+    return recent and stage == declined_stage
 
 
 def endpoint(object_xyz: Vec3, offset_m: float = 0.023) -> Vec3:
@@ -376,7 +513,7 @@ def _record_autonomous(pending: PendingMove, *, accepted: bool) -> Record:
 
 
 def _target_params(action: RobotAction, rest: tuple[RobotAction, ...] = ()) -> dict[str, object]:
-    """The announcement's facts: where the move ends, and whether it turns the gripper first."""
+    """The announcement's facts: where the move ends, and whether it turns the wrist first."""
     moves = [a for a in (action, *rest) if a.kind == "move_to"]
     turns = any(a.kind == "rotate" for a in (action, *rest))
     return {"target_xyz": _list(moves[-1].target_xyz if moves else None), "turns": turns}

@@ -22,15 +22,20 @@ class Intent:
     next_command: str | None = None
     """The predicted next primitive, when its probability reaches the threshold."""
     next_probability: float = 0.0
+    next_seen: int = 0
+    """How many times the pattern behind the prediction was followed by it (0: not known)."""
+    next_total: int = 0
+    """How many times that pattern was followed by any command (0: not known)."""
     stage: str | None = None
     """R, T, G or M, when a window is long enough to classify."""
     stage_probability: float = 0.0
     approach: bool = False
     """True when the approach stage T is detected: the cue for an autonomous move."""
     pitch_deg: float | None = None
-    """The pitch the autonomous move should turn the gripper to (a prediction); None keeps it."""
+    """The pitch the autonomous approach should end in (an orientation prediction); None: the
+    dialogue's own ``approach_pitch_deg``."""
     roll_deg: float | None = None
-    """The roll (modulo 180°) the autonomous move should turn the wrist to; None keeps it."""
+    """The roll (modulo 180°) to turn the wrist to before the approach; None keeps it."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -39,9 +44,20 @@ class PendingMove:
 
     action: RobotAction
     reason: str
+    stage: str | None = None
+    """The stage the learner saw when it offered the move."""
     rest: tuple[RobotAction, ...] = ()
-    """The actions that follow ``action`` in the same autonomous move (the move to the endpoint
-    after turning the gripper)."""
+    """The actions that follow ``action`` in the same autonomous move (the approach after
+    turning the wrist to a predicted roll)."""
+
+
+@dataclass(frozen=True, slots=True)
+class UndoStep:
+    """One executed move that "undo" can take back: the inverse action and what it undoes."""
+
+    action: RobotAction
+    primitive: str | None = None
+    """The user's command it undoes; None for an autonomous move."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -56,6 +72,15 @@ class DialogueConfig:
     trigger_margin_m: float = 0.015
     """An autonomous move is only worth making when the tool is this much farther away."""
     max_undo: int = 50
+    approach_pitch_deg: float | None = -90.0
+    """The pitch an autonomous approach ends with: pointing down, from which "move down" and
+    "close" finish the grasp, or the pitch of this user's last grasp of this object (``app``);
+    None keeps the user's pitch, as the paper's move did."""
+    offer_backoff_commands: int = 3
+    """After a "no" to an offered move, offer again only once the stage changes or this many
+    commands have passed."""
+    motion: str = "toward"
+    """How a translation's size is read: ``toward`` or ``paper`` (``robot.motion.MOTION_MODES``)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -64,9 +89,11 @@ class DialogueState:
 
     last_commands: tuple[Command, ...] = ()
     """The last executed command group, for "repeat"."""
-    undo_stack: tuple[RobotAction, ...] = ()
-    """Executed actions, newest last, for "undo"."""
+    undo_stack: tuple[UndoStep, ...] = ()
+    """Executed moves, newest last, for "undo"."""
     pending: PendingMove | None = None
+    unconfirmed: ParseResult | None = None
+    """What the user may have said, asked about ("did you say ...?") and awaiting yes or no."""
     queued: tuple[Command, ...] = ()
     """The rest of a compound command ("down and left"), planned one at a time."""
     autonomous_rest: tuple[RobotAction, ...] = ()
@@ -81,6 +108,8 @@ class DialogueState:
     """What the learner last showed ({"command", "probability"}), logged with the next command."""
     commands_executed: int = 0
     autonomous_moves: int = 0
+    declined: tuple[int, str | None] | None = None
+    """When the user last said no to an offered move: (commands executed then, the stage)."""
     finished: bool = False
 
 
@@ -96,6 +125,8 @@ class UtteranceHeard:
     object_xyz: Vec3
     stage: str | None = None
     """The stage label when the speaker knows it (simulated users); None for people."""
+    ask: bool = False
+    """The recognizer was not sure: confirm ("did you say ...?") before acting on it."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -120,6 +151,10 @@ class IntentInferred:
     intent: Intent
     robot: RobotState
     object_xyz: Vec3
+    prediction_refusal: str | None = None
+    """Why the arm would refuse the predicted command now (a reason code), if it would."""
+    approach_refusal: str | None = None
+    """Why the arm would refuse the autonomous approach now, if it would (checked whole)."""
 
 
 Event = UtteranceHeard | ActionCompleted | IntentInferred

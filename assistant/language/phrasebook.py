@@ -1,6 +1,7 @@
 """A user's own phrases ("when I say scoot, I mean move left"), kept per user across restarts.
 
-Each user's phrases live in ``<folder>/<user-slug>/phrases.json`` (``{"v": 1, "user": ...,
+Each user's phrases live in ``<folder>/<user-slug>/phrases.json`` (by default in the user's data
+folder, ``$XDG_DATA_HOME/grasp-assistant/users``) (``{"v": 1, "user": ...,
 "phrases": {phrase: meaning}}``), rewritten atomically on every change (a temporary file, then
 ``os.replace``), so a crash leaves the old book or the new one, never half of either. A taught
 phrase is checked against the grammar before it is kept: its meaning must parse to a command or
@@ -34,6 +35,7 @@ TEACH_REFUSALS: dict[str, str] = {
     "teach_not_words": "the phrase holds digits or symbols, which cannot be said",
     "teach_reserved": "the phrase is or contains a stop word; stop always means stop",
     "teach_known": "the phrase already means something in the grammar",
+    "teach_builtin": "the phrase holds a word of the built-in grammar, which it would hijack",
     "teach_meaning_unknown": "the meaning is not a command or meta command",
 }
 """Reason codes of a refused ``teach``, with a gloss for logs (words live in the dialogue)."""
@@ -44,6 +46,8 @@ _WORD_RE = re.compile(r"^[a-z']+$")
 
 class _Parser(Protocol):
     def parse(self, text: str | bytes, *, use_phrasebook: bool = True) -> ParseResult: ...
+
+    def command_words(self, phrase: str) -> list[str]: ...
 
 
 def user_slug(user: str) -> str:
@@ -72,16 +76,28 @@ class PhraseBook:
         """Bumped on every change, so a parser knows to re-read the book."""
 
     @classmethod
-    def load(cls, user: str, folder: Path = paths.USERS_DIR) -> PhraseBook:
+    def load(cls, user: str, folder: Path | None = None) -> PhraseBook:
         """The phrase book of ``user`` under ``folder``; empty if the user has taught nothing.
+
+        ``folder`` None is the user's data folder (``paths.default_users_dir``); a user who has
+        no book there yet but one in the old place (``recordings/users``) gets that one's
+        phrases, kept from then on in the new place.
 
         Raises:
             ValueError: for a user name with no letters or digits.
             ConfigError: the file exists but is not a phrase book (it is left untouched).
         """
-        path = Path(folder) / user_slug(user) / "phrases.json"
-        if not path.exists():
-            return cls(user, path)
+        root = paths.default_users_dir() if folder is None else Path(folder)
+        path = root / user_slug(user) / "phrases.json"
+        if path.exists():
+            return cls(user, path, cls._read(user, path))
+        legacy = paths.USERS_DIR / user_slug(user) / "phrases.json"
+        if folder is None and legacy.exists():
+            return cls(user, path, cls._read(user, legacy))
+        return cls(user, path)
+
+    @staticmethod
+    def _read(user: str, path: Path) -> dict[str, str]:
         try:
             data = json.loads(path.read_text(encoding="utf-8"))
         except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
@@ -97,7 +113,7 @@ class PhraseBook:
                 key=str(path),
             )
         _LOGGER.info("loaded %d taught phrases for %r from %s", len(phrases), user, path)
-        return cls(user, path, {spoken(k): v for k, v in phrases.items() if spoken(k)})
+        return {spoken(k): v for k, v in phrases.items() if spoken(k)}
 
     def phrases(self) -> dict[str, str]:
         """Taught phrase → its meaning, both in spoken lower-case words."""
@@ -160,6 +176,8 @@ class PhraseBook:
             return "teach_reserved"
         if known.accepted:
             return "teach_known"
+        if parser.command_words(" ".join(said)):
+            return "teach_builtin"
         return None
 
     def _save(self) -> None:

@@ -70,6 +70,10 @@ class Intent:
     """With ``approach``: the pitch the autonomous move should end in (orientation prediction)."""
     roll_deg: float | None = None
     """With ``approach``: the roll (modulo 180°) the autonomous move should end in."""
+    next_seen: int = 0
+    """How many times the pattern C was followed by ``next_command`` in the table."""
+    next_total: int = 0
+    """How many times C was followed by any command (``next_probability`` is seen / total)."""
 
 
 class IntentEngine:
@@ -162,6 +166,7 @@ class IntentEngine:
             stage, stage_probability = self.stages.classify(self._observed[-self.test_window :])
         pending = self._pending
         hint = self.orientation if stage == "T" else None
+        counts = {} if pending is None else self._table.next_counts(self._predictor.pattern)
         intent = Intent(
             next_command=None if pending is None else pending.command,
             next_probability=None if pending is None else pending.probability,
@@ -170,6 +175,8 @@ class IntentEngine:
             approach=stage == "T",
             pitch_deg=None if hint is None else hint.pitch_deg,
             roll_deg=None if hint is None else hint.roll_deg,
+            next_seen=0 if pending is None else counts.get(pending.command, 0),
+            next_total=sum(counts.values()),
         )
         _LOGGER.debug("observed %s -> %s", primitive, intent)
         return intent

@@ -29,6 +29,9 @@ _LOGGER = logging.getLogger(__name__)
 
 MIN_OWN_GRASPS = 1
 """How many of the user's own grasps of the object are enough to predict from them alone."""
+RESOLUTION_DEG = 0.1
+"""Predictions are rounded to this: a logged pitch of −90.0003° (the arm's reading, a hair
+past the wrist's −90° limit) must not ask for a pose the arm refuses."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -153,4 +156,9 @@ class OrientationPredictor:
             _LOGGER.info("the past rolls of %s have no mean direction; none predicted", object_name)
             return None
         pitch = sum(p.pitch_deg for p in chosen) / len(chosen)
-        return OrientationPrediction(pitch, roll, source, len(chosen))
+        return OrientationPrediction(_rounded(pitch), _rounded(roll), source, len(chosen))
+
+
+def _rounded(angle_deg: float) -> float:
+    """``angle_deg`` to ``RESOLUTION_DEG``, without a negative zero."""
+    return round(round(angle_deg / RESOLUTION_DEG) * RESOLUTION_DEG, 6) + 0.0

@@ -13,9 +13,17 @@ Event types (DESIGN.md, "Sessions"):
   ``pose_after``, ``stage`` (R/T/G/M or null), ``prediction`` (what the learner showed, or null).
 - ``autonomous_move``: ``reason``, ``target_xyz``, ``announced`` (bool), ``accepted`` (bool),
   ``ok``, ``stopped`` (bool).
+- ``intent``: what the live learner made of command ``index``: ``stage`` (R/T/G/M or null) and
+  ``stage_probability``, ``approach`` (bool), ``next_command``, ``next_probability``,
+  ``next_seen``, ``shown`` (bool: the prediction was shown) and ``withheld`` (why the arm would
+  refuse the prediction, when it was not shown). ``learn fit --sessions`` takes its stage labels
+  from here when a command has none.
 - ``meta``: ``name`` and ``argument`` (stop, undo, teach...).
+- ``confirmation``: ``text`` (what the recognizer was not sure of) and ``confirmed`` (null when
+  "did you say ...?" is asked, then true or false with the answer).
 - ``grasp``: ``success``, ``object``, ``both_fingers``, ``lifted_m``.
-- ``session_end``: ``reason`` (grasped | quit | gave_up | error), ``commands``, ``grasped``.
+- ``session_end``: ``reason`` (grasped | quit | interrupted, by Ctrl-C twice | gave_up | error),
+  ``commands``, ``grasped``.
 
 Every event also has ``t``: seconds since the session started, from the injected clock (the
 simulation clock for simulated sessions, so a corpus regenerates byte for byte).
@@ -29,7 +37,17 @@ SCHEMA_VERSION = 1
 """Bumped when an event's fields change meaning; loaders accept this version and older."""
 
 EVENT_TYPES: frozenset[str] = frozenset(
-    {"session_start", "utterance", "command", "autonomous_move", "meta", "grasp", "session_end"}
+    {
+        "session_start",
+        "utterance",
+        "command",
+        "intent",
+        "autonomous_move",
+        "meta",
+        "confirmation",
+        "grasp",
+        "session_end",
+    }
 )
 
 STAGES: tuple[str, ...] = ("R", "T", "G", "M")

@@ -125,7 +125,7 @@ def _driver(
     participant: Participant,
     object_name: str,
     arm_seed: int,
-    learner: tuple[str, Any] = ("off", None),
+    learner: dict[str, Any] | None = None,
     extra_start: dict[str, Any] | None = None,
 ) -> SessionDriver:
     extra = {
@@ -134,7 +134,6 @@ def _driver(
         **(extra_start or {}),
     }
     if backend == "assistant":
-        mode, intent = learner
         return AssistantDriver(
             arm,
             path,
@@ -143,10 +142,9 @@ def _driver(
             object_name=object_name,
             seed=arm_seed,
             extra_start=extra,
-            learner=mode,
-            intent=intent,
+            learner=learner,
         )
-    if learner[0] != "off":
+    if learner and learner.get("learner", "off") != "off":
         raise ValueError("the direct backend has no learner; use backend='assistant'")
     arm.reset(seed=arm_seed, object_name=object_name)
     start = {
@@ -191,13 +189,13 @@ def run_participant(
     objects: Sequence[str] = OBJECTS,
     backend: str = "assistant",
     cap: int = COMMAND_CAP,
-    learner: Callable[[str], tuple[str, Any]] | None = None,
+    learner: Callable[[str], dict[str, Any]] | None = None,
     extra_start: dict[str, Any] | None = None,
 ) -> tuple[SessionSummary, list[SessionSummary]]:
     """The practice object, then each object in turn; returns the practice and kept summaries.
 
-    ``learner`` maps an object to the (learner mode, intent engine) its session runs with (the
-    usability study's learner-on conditions); the practice object always runs with it off.
+    ``learner`` maps an object to the learner options its session runs with (``AssistantDriver``'s
+    ``learner``: the usability study's learner-on conditions); the practice always runs it off.
     ``extra_start`` adds fields to every written session's ``session_start``.
 
     Users carry what they learn (e.g. how far the wrist tilts) from object to object, so the
@@ -220,7 +218,7 @@ def run_participant(
         wanted = object_name in objects
         path = out / f"{participant.user}-{object_name}.jsonl" if wanted and out else None
         arm_seed = _derived_seed(seed, 4, participant.number, k)
-        setting = ("off", None) if learner is None else learner(object_name)
+        setting = None if learner is None else learner(object_name)
         driver = _driver(
             backend, arm, parser, path, participant, object_name, arm_seed, setting, extra_start
         )

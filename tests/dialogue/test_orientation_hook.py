@@ -37,25 +37,24 @@ def executes(effects) -> list[RobotAction]:
     return [e.action for e in effects if isinstance(e, Execute)]
 
 
-def test_turns_then_moves_one_action_at_a_time_after_the_announcement():
+def test_turns_the_wrist_then_approaches_at_the_predicted_pitch_after_the_announcement():
     state, effects = transition(
         CONFIG,
         DialogueState(),
-        IntentInferred(approach(pitch_deg=-90.0, roll_deg=40.0), ROBOT, OBJECT),
+        IntentInferred(approach(pitch_deg=-80.0, roll_deg=40.0), ROBOT, OBJECT),
     )
-    assert [type(e).__name__ for e in effects] == ["Say", "Execute"]
-    assert effects[0].key == "announce_autonomous" and effects[0].params["turns"] is True
-    assert effects[0].params["target_xyz"] == list(endpoint(OBJECT))
-    roll = effects[1].action
+    assert [type(e).__name__ for e in effects if not isinstance(e, Record)] == ["Say", "Execute"]
+    say = next(e for e in effects if isinstance(e, Say))
+    assert say.key == "announce_autonomous" and say.params["turns"] is True
+    assert say.params["target_xyz"] == list(endpoint(OBJECT))
+    (roll,) = executes(effects)
     assert (roll.kind, roll.joint, roll.delta_deg) == ("rotate", "roll", 30.0)
     state, effects = transition(CONFIG, state, done(roll))
-    (pitch,) = executes(effects)
-    assert (pitch.joint, pitch.delta_deg) == ("pitch", -60.0)
-    records = [e for e in effects if isinstance(e, Record)]
-    assert records[0].fields["reason"] == "orientation" and state.autonomous_moves == 0
-    state, effects = transition(CONFIG, state, done(pitch))
     (move,) = executes(effects)
     assert move.kind == "move_to" and move.target_xyz == endpoint(OBJECT)
+    assert move.pitch_deg == -80.0  # the prediction's, not the default pointing down
+    records = [e for e in effects if isinstance(e, Record) and e.event_type == "autonomous_move"]
+    assert records[0].fields["reason"] == "orientation" and state.autonomous_moves == 0
     state, effects = transition(CONFIG, state, done(move))
     assert not executes(effects) and state.autonomous_moves == 1 and state.in_flight == 0
 
@@ -69,16 +68,19 @@ def test_a_stop_during_a_turn_ends_the_whole_move():
     stop = ParseResult(text="stop", kind="meta", meta=Meta("stop", None), confidence=1.0)
     stopped, _ = transition(CONFIG, state, UtteranceHeard(stop, ROBOT, OBJECT))
     assert stopped.autonomous_rest == ()
-    _, effects = transition(CONFIG, state, done(effects[1].action, reason="stopped"))
+    _, effects = transition(CONFIG, state, done(executes(effects)[0], reason="stopped"))
     assert not executes(effects)
 
 
-def test_no_prediction_is_the_papers_move_and_a_close_one_needs_no_turn():
-    for intent in (approach(), approach(pitch_deg=-30.4, roll_deg=-169.5)):
+def test_no_prediction_is_the_default_approach_and_a_close_roll_needs_no_turn():
+    for intent, pitch in ((approach(), -90.0), (approach(roll_deg=-169.5), -90.0)):
         state, effects = transition(CONFIG, DialogueState(), IntentInferred(intent, ROBOT, OBJECT))
         (move,) = executes(effects)
-        assert move.kind == "move_to" and state.autonomous_rest == ()
-        assert effects[0].params["turns"] is False
+        assert move.kind == "move_to" and move.pitch_deg == pitch and state.autonomous_rest == ()
+        assert next(e for e in effects if isinstance(e, Say)).params["turns"] is False
+    paper = replace(CONFIG, approach_pitch_deg=None)  # the paper's move keeps the pitch
+    _, effects = transition(paper, DialogueState(), IntentInferred(approach(), ROBOT, OBJECT))
+    assert executes(effects)[0].pitch_deg is None
 
 
 def test_confirm_mode_keeps_the_turns_for_the_yes():

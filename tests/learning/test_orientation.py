@@ -37,10 +37,16 @@ def test_everyones_grasps_when_the_user_has_none_of_the_object():
     assert p.roll_deg == pytest.approx(85.0)
 
 
+def test_a_pitch_read_a_hair_past_the_limit_is_not_predicted_past_it():
+    history = [GraspPose("a", "key", -90.0003, 12.04), GraspPose("b", "key", -90.0001, 12.16)]
+    p = OrientationPredictor().fit(history).predict("c", "key")
+    assert p is not None and (p.pitch_deg, p.roll_deg) == (-90.0, 12.1)
+
+
 def test_min_own_sets_how_many_own_grasps_are_enough():
     p = OrientationPredictor(min_own=3).fit(HISTORY).predict("ann", "spoon")
     assert p is not None and p.source == "everyone" and p.grasps == 3
-    assert p.pitch_deg == pytest.approx((-88 - 84 - 60) / 3)
+    assert p.pitch_deg == pytest.approx((-88 - 84 - 60) / 3, abs=0.05)
 
 
 def test_no_grasp_of_the_object_no_prediction_and_unfitted_is_an_error():

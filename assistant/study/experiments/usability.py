@@ -186,7 +186,7 @@ def _learner(condition: str, user: str, tables: tuple[Any, Any, Any], filtered: 
 
     table, stages, orient = tables
 
-    def setting(object_name: str) -> tuple[str, Any]:
+    def setting(object_name: str) -> dict[str, Any]:
         hint = orient.predict(user, object_name) if condition == "auto_orient" else None
         engine = IntentEngine(
             table.copy(),
@@ -197,7 +197,8 @@ def _learner(condition: str, user: str, tables: tuple[Any, Any, Any], filtered: 
             filtered=filtered,
             orientation=hint,
         )
-        return "offline", engine
+        # Study 2 is the paper's move (the pitch kept); with orientation, the predicted pose.
+        return {"learner": "offline", "intent": engine, "paper_approach": condition == "auto"}
 
     return setting
 

@@ -23,6 +23,9 @@ from assistant.study.users.voice import Utterance
 
 _LOGGER = logging.getLogger(__name__)
 
+CORPUS_MOTION = "paper"
+"""The simulated users judge their moves by eq. 1 read literally (``policy.py``), as the paper's
+wizard moved the arm, so their sessions use the ``paper`` reading, not the interactive default."""
 COMMAND_CAP = 45
 """A simulated user gives up after this many commands on one object (recorded as gave_up)."""
 
@@ -155,7 +158,7 @@ class DirectDriver:
         self._writer = (
             None if path is None else SessionWriter(path, clock=lambda: arm.state().sim_time_s)
         )
-        self._write("session_start", **start)
+        self._write("session_start", **{"motion": CORPUS_MOTION, **start})
 
     def _write(self, event_type: str, **fields: Any) -> None:
         if self._writer is not None:
@@ -176,7 +179,9 @@ class DirectDriver:
         )
         command = parse.commands[0]
         state = self._arm.state()
-        action = self._plan(command, state, self._arm.object_position(self._object))
+        action = self._plan(
+            command, state, self._arm.object_position(self._object), motion=CORPUS_MOTION
+        )
         result: ActionResult = self._arm.execute(action)
         self._write(
             "command",
@@ -216,15 +221,15 @@ class AssistantDriver:
 
     This is the path a person's typed session takes: the same parser, dialogue manager, arm
     protocol and session log. The learner is off by default (the corpus is what the learner
-    learns from); the usability study passes ``learner`` and a ready ``intent`` engine.
+    learns from); the usability study passes ``learner`` options.
 
     Args:
         arm: the ``Robot``; ``build_assistant`` resets it with ``object_name`` and ``seed``.
         path: the session file, or None to record nothing (the practice object).
         user, group, object_name, seed: the session's identity.
         extra_start: more ``session_start`` fields (e.g. the generator version).
-        learner: ``off``, ``offline`` or ``online`` (``build_assistant``'s modes).
-        intent: the learner to use with ``learner`` on (else ``build_assistant`` loads one).
+        learner: more ``build_assistant`` options for the learner (``learner``, ``intent``,
+            ``paper_approach``); default the learner off.
     """
 
     def __init__(
@@ -237,8 +242,7 @@ class AssistantDriver:
         object_name: str,
         seed: int,
         extra_start: dict[str, Any] | None = None,
-        learner: str = "off",
-        intent: Any | None = None,
+        learner: dict[str, Any] | None = None,
     ) -> None:
         from assistant.app import build_assistant
 
@@ -250,11 +254,11 @@ class AssistantDriver:
             robot=arm,
             session_path=path,
             record=path is not None,
-            learner=learner,
             simulated=True,
             seed=seed,
             extra_start=extra_start,
-            intent=intent,
+            motion=CORPUS_MOTION,
+            **{"learner": "off", **(learner or {})},
         )
 
     def say(self, utterance: Utterance) -> StepOutcome:
