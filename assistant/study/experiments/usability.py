@@ -9,10 +9,12 @@ the learner setting:
   the stage classifier built from the learner-off sessions of the *other* users (leave one user
   out), the same table at the start of every session (the paper did not update it between
   experiments), Phase II as the paper chose it (train window 3, test window 2, filtered by Phase
-  I at t = 0.7), and an announced autonomous move to the target endpoint when T is detected;
-- ``auto_orient`` — as ``auto``, and the autonomous move also turns the gripper to the
-  orientation :class:`~assistant.learning.orientation.OrientationPredictor` predicts from the
-  other users' learner-off grasps of the object.
+  I at t = 0.7), and an announced autonomous move to the target endpoint when T is detected,
+  keeping the gripper's pitch as the paper's move did (``build_assistant(paper_approach=True)``);
+- ``auto_orient`` — as ``auto``, but the move turns the gripper to the orientation
+  :class:`~assistant.learning.orientation.OrientationPredictor` predicts from the other users'
+  learner-off grasps of the object: the wrist turns to the predicted roll, then the approach
+  ends at the predicted pitch.
 
 Every session is written as a log, and every figure comes from the logs (:func:`runs_of`, then
 ``usability_stats``), the same way for a folder of recorded sessions of people (``--sessions``).
