@@ -75,7 +75,7 @@ def _register_study(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--seeds",
         default=",".join(str(s) for s in DEFAULT_SEEDS),
-        help=f"rosters of simulated users, comma-separated (default {','.join(map(str, DEFAULT_SEEDS))})",
+        help="rosters of simulated users, comma-separated (default %(default)s)",
     )
     p.add_argument("--users", default=None, help="only these users of each roster (u01,u02,...)")
     p.add_argument(
