@@ -3,7 +3,7 @@
 - ``learn evaluate [--json] --sequences FILE``: any command stream (one sequence per line,
   tokens separated by spaces), predicted online token by token (see
   ``assistant.learning.evaluate``): the paper's algorithm at t = 0.3..0.8, the frequency
-  baseline and the back-off predictor.
+  baseline, IPAM and the back-off predictor; ``--per-line`` learns each line on its own.
 - ``learn fit [--sessions DIR] [--out DIR]``: the pattern table and the stage classifier from
   session logs, written as ``patterns.json`` and ``stages.json``.
 """
@@ -30,9 +30,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "evaluate",
         help="predict each next token of a command stream, then learn it",
         description="Evaluate the predictors online on FILE: one sequence per line, tokens "
-        "separated by spaces (any tokens, not only the twelve primitives).",
+        "separated by spaces (any tokens, not only the twelve primitives): the paper's "
+        "algorithm at t = 0.3..0.8, the frequency baseline, IPAM (Davison & Hirsh 1998) and "
+        "the back-off predictor. By default one table is carried across the lines (each line "
+        "a session of the same user or users); --per-line learns each line (a user) alone.",
     )
     ev.add_argument("--sequences", required=True, type=Path, metavar="FILE")
+    ev.add_argument(
+        "--per-line",
+        action="store_true",
+        help="learn each line (user) separately, starting empty; default: one table carried "
+        "across all lines",
+    )
     ev.add_argument("--json", action="store_true", help="one JSON object per line per predictor")
     ev.set_defaults(func=_evaluate)
 
@@ -65,6 +74,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         metavar="N",
         help="Phase II training window (default 3, the paper's recommendation)",
     )
+    fit.add_argument(
+        "--label",
+        choices=("within", "last"),
+        default="within",
+        help="Phase II training windows: within (default, the paper's reading): only windows "
+        "inside one stage; last: every window, labelled by its last command's stage",
+    )
     fit.add_argument("--json", action="store_true", help="print what was written as JSON")
     fit.set_defaults(func=_fit)
 
@@ -84,7 +100,7 @@ def _evaluate(args: argparse.Namespace) -> int:
         raise ConfigError(f"{str(args.sequences)!r} is not UTF-8 text", key="--sequences") from e
     if not sequences:
         raise ConfigError(f"{str(args.sequences)!r} holds no sequence", key="--sequences")
-    scores = evaluate_all(sequences)
+    scores = evaluate_all(sequences, per_line=args.per_line)
     if args.json:
         for score in scores:
             print(json.dumps(score.to_dict()))
@@ -148,10 +164,19 @@ def _fit(args: argparse.Namespace) -> int:
             "the sessions carry no stage labels and there is no fitted models/stages.json to "
             "infer them; fit the seed corpus first ('grasp-assistant learn fit')"
         )
+    label = args.label
     try:
-        stages = StageClassifier(train_window=args.train_window).fit(labelled)
+        stages = StageClassifier(train_window=args.train_window, label=label).fit(labelled)
     except ValueError as e:
-        raise ConfigError(str(e), key="--train-window") from e
+        if label == "last":
+            raise ConfigError(str(e), key="--train-window") from e
+        # A few short sessions may hold no window inside one stage: label windows by their
+        # last command instead, rather than refuse to learn from them.
+        label = "last"
+        try:
+            stages = StageClassifier(train_window=args.train_window, label=label).fit(labelled)
+        except ValueError as again:
+            raise ConfigError(str(again), key="--train-window") from again
     patterns_path = table.save(out / PATTERNS_FILE)
     stages_path = stages.save(out / STAGES_FILE)
     summary = {
@@ -161,6 +186,7 @@ def _fit(args: argparse.Namespace) -> int:
         "patterns_by_length": table.length_histogram(),
         "stages": stages.classes_,
         "inferred_labels": inferred,
+        "label": label,
         "patterns_file": str(patterns_path),
         "stages_file": str(stages_path),
     }
@@ -173,6 +199,9 @@ def _fit(args: argparse.Namespace) -> int:
         )
         if inferred:
             print(f"{inferred} commands had no stage label; inferred them with {MODELS_DIR}")
+        if label != args.label:
+            print(f"no window of {args.train_window} commands lies inside one stage in these "
+                  "sessions; windows are labelled by their last command instead")  # fmt: skip
         print(f"wrote {patterns_path}")
         print(
             f"wrote {stages_path} (stages {', '.join(stages.classes_)}, "

@@ -17,12 +17,15 @@ command equals one fitted on the finished sequences. ``fit`` is ``partial_fit`` 
 Ties between equally frequent next commands go to the command the table saw first.
 
 Speed and size: a pattern is keyed by one Python ``int`` (each command a ``bits_``-bit symbol,
-the most recent in the low bits; ``bits_`` grows, and the keys are re-coded, when the vocabulary
-outgrows it), so the live stream rolls its suffix keys with one shift-or per length instead of
-slicing tuples; a pattern seen with one successor stores that successor as a bare ``int`` and
-becomes a ``{successor: count}`` dict only on its second successor occurrence. ``fit`` counts
-with numpy when the keys fit in 64 bits (the twelve primitives do) and gives exactly the table
-that command-by-command learning gives.
+the most recent in the low bits; ``fit`` and ``load`` choose ``bits_`` for the vocabulary they
+know, a table that starts empty and learns command by command takes ``STREAM_BITS``, and only a
+vocabulary outgrowing the width re-codes every key, to at least ``STREAM_BITS``), so the live
+stream rolls its suffix keys with one shift-or per length instead of slicing tuples; a pattern
+seen with one successor stores that successor as a bare ``int`` and becomes a ``{successor:
+count}`` dict only on its second successor occurrence, and a looked-up pattern's best successor
+is cached and kept up to date, so no lookup scans a long successor dict. ``fit`` counts with
+numpy when the keys fit in 64 bits (the twelve primitives do) and gives exactly the table that
+command-by-command learning gives.
 """
 
 from __future__ import annotations
@@ -38,7 +41,10 @@ from assistant.learning.model_files import model_error, read_model, write_model
 _LOGGER = logging.getLogger(__name__)
 
 MIN_BITS = 4
-"""Bits per command in a pattern key at first (14 distinct commands); grows as needed."""
+"""Fewest bits per command in a pattern key (14 distinct commands: the twelve primitives fit)."""
+STREAM_BITS = 16
+"""Bits per command of a table that starts empty and learns as it goes (65 534 commands), so a
+growing vocabulary never makes it re-code every key it holds."""
 MAX_BITS = 24
 """A table holds at most 2**24 - 2 distinct commands."""
 
@@ -46,6 +52,15 @@ MAX_BITS = 24
 def _sentinel(bits: int) -> int:
     """The symbol of a command the table has never seen (a frozen stream does not add it)."""
     return (1 << bits) - 1
+
+
+def _bits_for(n_tokens: int) -> int:
+    """Bits per command for ``n_tokens`` distinct commands plus the unknown symbol.
+
+    >>> _bits_for(12), _bits_for(15), _bits_for(1000)
+    (4, 5, 10)
+    """
+    return max(MIN_BITS, (n_tokens + 1).bit_length())
 
 
 def _recode(key: int, old_bits: int, new_bits: int) -> int:
@@ -98,19 +113,26 @@ class PatternTable:
         if self.min_count < 1:
             raise ValueError(f"expected min_count >= 1, actually: {self.min_count!r}")
 
-    def _initialise(self) -> None:
+    def _initialise(self, bits: int = STREAM_BITS) -> None:
         self._validate()
         self.vocabulary_: dict[str, int] = {}
         self.tokens_: list[str] = [""]
-        self.bits_ = MIN_BITS
+        self.bits_ = bits
         self.n_sequences_ = 0
         self.n_commands_ = 0
         self._occ: dict[int, int] = {}
         self._next: dict[int, int | dict[int, int]] = {}
+        self._top: dict[int, list[int]] = {}
+        """Cache: key -> [best successor, its count, all successor counts], kept up to date by
+        learning once a lookup has filled it, so a lookup never scans a long successor dict."""
+        self._pending: dict[int, tuple[TableStream, int, int]] = {}
+        """The shortest pattern seen once at a position -> (its stream, position, length): the
+        longer patterns ending there are written only if it recurs (see ``TableStream``)."""
 
     def copy(self) -> PatternTable:
         """An independent copy (same parameters and counts) that can learn on its own."""
         self._check_fitted()
+        self._complete()
         other = PatternTable(
             min_length=self.min_length, max_length=self.max_length, min_count=self.min_count
         )
@@ -121,6 +143,8 @@ class PatternTable:
         other.n_commands_ = self.n_commands_
         other._occ = dict(self._occ)
         other._next = {k: v if type(v) is int else dict(v) for k, v in self._next.items()}
+        other._top = {}
+        other._pending = {}
         return other
 
     def clear(self) -> PatternTable:
@@ -130,8 +154,8 @@ class PatternTable:
 
     def fit(self, sequences: Iterable[Sequence[str]]) -> PatternTable:
         """Learn the table from scratch from ``sequences`` (each a list of commands)."""
-        self._initialise()
         sequences = [list(s) for s in sequences]
+        self._initialise(_bits_for(len({t for s in sequences for t in s})))
         for sequence in sequences:
             for token in sequence:
                 self._symbol(token, learn=True)
@@ -182,16 +206,54 @@ class PatternTable:
                     f"a pattern table holds at most {_sentinel(MAX_BITS) - 1} distinct "
                     f"commands; {token!r} would be one more"
                 )
-            self._rekey(self.bits_ + 1)
+            self._rekey(min(max(2 * self.bits_, STREAM_BITS), MAX_BITS))
         self.vocabulary_[token] = symbol
         self.tokens_.append(token)
         return symbol
 
+    def _complete(self) -> None:
+        """Write every pattern still held back (see ``TableStream``): the table becomes exact."""
+        pending = self._pending
+        while pending:
+            _, item = pending.popitem()
+            self._materialise(*item)
+
+    def _materialise(self, stream: TableStream, position: int, length: int) -> None:
+        """Write the patterns longer than ``length`` that end at ``position`` of ``stream``.
+
+        Each occurred once (there), and is followed by the stream's next command if it has one.
+        """
+        history = stream.history
+        bits = self.bits_
+        key = stream.key_at(position, length, bits)
+        occ = self._occ
+        following = history[position + 1] if position + 1 < len(history) else None
+        for n in range(length + 1, min(self.max_length, position + 1) + 1):
+            key |= history[position - n + 1] << (bits * (n - 1))
+            occ[key] = occ.get(key, 0) + 1
+            if following is not None:
+                self._add_successor(key, following)
+        if following is None:
+            stream._stored = len(stream.keys)  # its next command follows all of them
+
+    def _add_successor(self, key: int, symbol: int) -> None:
+        successors = self._next
+        value = successors.get(key)
+        if value is None:
+            successors[key] = symbol
+        elif type(value) is int:
+            successors[key] = {symbol: 2} if value == symbol else {value: 1, symbol: 1}
+        else:
+            value[symbol] = value.get(symbol, 0) + 1
+            self._top.pop(key, None)
+
     def _rekey(self, bits: int) -> None:
         """Re-code every key with ``bits`` per symbol (the vocabulary outgrew the old width)."""
+        self._complete()
         old = self.bits_
         self._occ = {_recode(k, old, bits): n for k, n in self._occ.items()}
         self._next = {_recode(k, old, bits): v for k, v in self._next.items()}
+        self._top = {}
         self.bits_ = bits
         _LOGGER.debug("pattern keys re-coded from %d to %d bits per command", old, bits)
 
@@ -219,6 +281,7 @@ class PatternTable:
     def occurrences(self, pattern: Sequence[str]) -> int:
         """How many times ``pattern`` occurred in what was learned (0 if never)."""
         self._check_fitted()
+        self._complete()
         key = self._key(pattern)
         return 0 if key is None else self._occ.get(key, 0)
 
@@ -263,6 +326,8 @@ class PatternTable:
     def patterns(self, *, recurring: bool = True) -> Iterator[tuple[tuple[str, ...], int]]:
         """(pattern, occurrences) pairs; only the recurring ones unless ``recurring=False``."""
         self._check_fitted()
+        if not recurring:
+            self._complete()
         threshold = self.min_count if recurring else 1
         for key, n in self._occ.items():
             if n >= threshold:
@@ -280,6 +345,7 @@ class PatternTable:
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready form holding every observed pattern (so learning can continue exactly)."""
         self._check_fitted()
+        self._complete()
         rows = []
         for key, n in self._occ.items():
             counts = self._counts_of(key)
@@ -307,7 +373,7 @@ class PatternTable:
         if int(data.get("version", 0)) > FORMAT_VERSION:
             raise ValueError(f"pattern table version {data.get('version')!r} is newer than ours")
         table = cls(**data["params"])
-        table._initialise()
+        table._initialise(_bits_for(len(data["tokens"])))
         for token in data["tokens"]:
             table._symbol(str(token), learn=True)
         table.n_sequences_ = int(data.get("n_sequences", 0))
@@ -352,10 +418,16 @@ class TableStream:
 
     ``keys[i]`` is the key of the pattern formed by the last ``i + 1`` commands. When learning,
     :meth:`push` counts the new command as the successor of every pattern ending just before it
-    and counts the occurrence of every pattern ending at it.
+    and counts the occurrence of every pattern ending at it — with one saving that keeps the
+    table small when most long patterns occur only once (a large vocabulary): once a pattern
+    ending at the new command has never been seen, neither has any longer one ending there, so
+    only that shortest new one is written, and the longer ones are written (with their next
+    command) when it recurs, or when the table is saved, copied or asked for every pattern. A
+    pattern that recurs is therefore always written, with every count exact; only patterns seen
+    once may be held back. (Not with ``min_count=1``, where one occurrence already counts.)
     """
 
-    __slots__ = ("_bits", "_learn", "_table", "keys", "length")
+    __slots__ = ("_bits", "_learn", "_stored", "_table", "history", "keys", "length")
 
     def __init__(self, table: PatternTable, *, learn: bool):
         self._table = table
@@ -363,33 +435,75 @@ class TableStream:
         self._bits = table.bits_
         self.keys: list[int] = []
         self.length = 0
+        self.history: list[int] = []
+        """The symbols of this sequence (learning streams only)."""
+        self._stored = 0
+        """How many of ``keys`` (shortest first) the table holds: the patterns ending at the
+        last command that the next one must be counted after."""
+
+    def key_at(self, position: int, length: int, bits: int) -> int:
+        """The key of the ``length`` commands of :attr:`history` ending at ``position``."""
+        key = 0
+        for symbol in self.history[position - length + 1 : position + 1]:
+            key = (key << bits) | symbol
+        return key
 
     def push(self, token: str) -> None:
         table = self._table
-        symbol = table._symbol(token, self._learn)
+        symbol = table.vocabulary_.get(token)
+        if symbol is None:
+            symbol = table._symbol(token, self._learn)
         bits = table.bits_
         old = self.keys
         if bits != self._bits:  # the table re-coded its keys: follow it
             old = [_recode(k, self._bits, bits) for k in old]
             self._bits = bits
-        max_length = table.max_length
-        new = [symbol]
-        new.extend([(k << bits) | symbol for k in old[: max_length - 1]])
+        keep = table.max_length - 1
+        new = [symbol, *[(k << bits) | symbol for k in (old[:keep] if len(old) > keep else old)]]
         if self._learn:
+            history = self.history
+            history.append(symbol)
+            skip = table.min_length - 1
             successors = table._next
-            for key in old[table.min_length - 1 :]:
-                value = successors.get(key)
+            get = successors.get
+            tops = table._top
+            for key in old[skip : self._stored]:
+                value = get(key)
                 if value is None:
                     successors[key] = symbol
-                elif type(value) is int:
+                elif value.__class__ is int:
                     successors[key] = {symbol: 2} if value == symbol else {value: 1, symbol: 1}
                 else:
-                    value[symbol] = value.get(symbol, 0) + 1
+                    n = value.get(symbol, 0) + 1
+                    value[symbol] = n
+                    top = tops.get(key)
+                    if top is not None:
+                        top[2] += 1
+                        if n > top[1] or (n == top[1] and symbol < top[0]):
+                            top[0] = symbol
+                            top[1] = n
             if not old:
                 table.n_sequences_ += 1
             occ = table._occ
-            for key in new[table.min_length - 1 :]:
-                occ[key] = occ.get(key, 0) + 1
+            count = occ.get
+            stored = len(new)
+            if table.min_count > 1:
+                pending = table._pending
+                for i in range(skip, stored):
+                    key = new[i]
+                    n = count(key, 0)
+                    if n == 0:
+                        occ[key] = 1
+                        pending[key] = (self, len(history) - 1, i + 1)
+                        stored = i + 1
+                        break
+                    if n == 1 and key in pending:
+                        table._materialise(*pending.pop(key))
+                    occ[key] = n + 1
+            else:
+                for key in new[skip:]:
+                    occ[key] = count(key, 0) + 1
+            self._stored = stored
             table.n_commands_ += 1
         self.keys = new
         self.length += 1
@@ -407,13 +521,17 @@ class TableStream:
             return None
         if type(value) is int:
             return self._table.tokens_[value], 1.0
-        top_symbol, top = 0, 0
-        total = 0
-        for s, n in value.items():
-            total += n
-            if n > top or (n == top and s < top_symbol):
-                top_symbol, top = s, n
-        return self._table.tokens_[top_symbol], top / total
+        key = self.keys[length - 1]
+        cached = self._table._top.get(key)
+        if cached is None:
+            top_symbol, top = 0, 0
+            total = 0
+            for s, n in value.items():
+                total += n
+                if n > top or (n == top and s < top_symbol):
+                    top_symbol, top = s, n
+            cached = self._table._top[key] = [top_symbol, top, total]
+        return self._table.tokens_[cached[0]], cached[1] / cached[2]
 
     def ranked(self, length: int, k: int) -> list[tuple[str, float]]:
         """The ``k`` most probable next commands after the last ``length`` commands."""

@@ -37,7 +37,7 @@ def small(tmp_path_factory: pytest.TempPathFactory):
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(usability, "_tables", spy)
         result = usability.run_study(
-            [2010], users=USERS, objects=["spoon"], out=out, jobs=1, filtered=False
+            [2010], users=USERS, objects=["spoon"], out=out, jobs=1, settings="unfiltered"
         )
     return result, out, built
 
@@ -79,7 +79,7 @@ def test_the_conditions_differ_only_in_the_learner_setting(small):
         for condition in ("auto", "auto_orient"):
             on = by_condition[condition][name]
             differ = {k for k in off.start | on.start if off.start.get(k) != on.start.get(k)}
-            learner = {"learner_mode", "study_condition", "study_phase2_filtered"}
+            learner = {"learner_mode", "study_condition", "study_learner_settings"}
             assert differ - {"approach_pitch_deg"} == learner  # the approach's pitch, if set
             assert (off.start["learner_mode"], on.start["learner_mode"]) == ("off", "offline")
             # Until the learner acts, the user says exactly the same commands.

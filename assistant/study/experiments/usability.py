@@ -8,9 +8,10 @@ the learner setting:
 - ``auto`` — study 2: the learner on as the paper's study ran it: the offline pattern table and
   the stage classifier built from the learner-off sessions of the *other* users (leave one user
   out), the same table at the start of every session (the paper did not update it between
-  experiments), Phase II as the paper chose it (train window 3, test window 2, filtered by Phase
-  I at t = 0.7), and an announced autonomous move to the target endpoint when T is detected,
-  keeping the gripper's pitch as the paper's move did (``build_assistant(paper_approach=True)``);
+  experiments), the live engine as the paper configured it (``intent.SETTINGS["paper"]``: train
+  window 3, test window 2, filtered by Phase I at p > 0.7), and an announced autonomous move to
+  the target endpoint when T is detected, keeping the gripper's pitch as the paper's move did
+  (``build_assistant(paper_approach=True)``);
 - ``auto_orient`` — as ``auto``, but the move turns the gripper to the orientation
   :class:`~assistant.learning.orientation.OrientationPredictor` predicts from the other users'
   learner-off grasps of the object: the wrist turns to the predicted roll, then the approach
@@ -42,12 +43,10 @@ CONDITIONS: tuple[str, ...] = ("off", "auto", "auto_orient")
 """The study's conditions, in order: study 1, study 2, study 2 with orientation prediction."""
 DEFAULT_SEEDS: tuple[int, ...] = (2010, 2011, 2012)
 """The rosters of simulated users the study runs by default."""
-THRESHOLD = 0.7
-"""Phase I's threshold t, the paper's (also the filter of Phase II)."""
 TRAIN_WINDOW = 3
 """Phase II's training window, the paper's choice (III-B)."""
-TEST_WINDOW = 2
-"""Phase II's test window, the paper's choice (III-B)."""
+LEARNER_SETTINGS: tuple[str, ...] = ("paper", "unfiltered")
+"""The engine configurations the study can run (``assistant.learning.intent.SETTINGS``)."""
 UNDO_MARGIN_M = 0.01
 """A translation right after an autonomous move that takes the tool this much farther from the
 object (or any rise) undoes the move, metres."""
@@ -182,9 +181,9 @@ def _tables(user: str, off_sessions: Sequence[Any]) -> tuple[Any, Any, Any]:
     return table, stages, orient
 
 
-def _learner(condition: str, user: str, tables: tuple[Any, Any, Any], filtered: bool = True):
+def _learner(condition: str, user: str, tables: tuple[Any, Any, Any], settings: str = "paper"):
     """The per-object learner setting of a learner-on condition (a fresh engine per session)."""
-    from assistant.learning.intent import IntentEngine
+    from assistant.learning.intent import SETTINGS, IntentEngine
 
     table, stages, orient = tables
 
@@ -193,11 +192,9 @@ def _learner(condition: str, user: str, tables: tuple[Any, Any, Any], filtered: 
         engine = IntentEngine(
             table.copy(),
             stages,
-            threshold=THRESHOLD,
-            test_window=TEST_WINDOW,
             mode="offline",
-            filtered=filtered,
             orientation=hint,
+            **SETTINGS[settings],  # type: ignore[arg-type]
         )
         # Study 2 is the paper's move (the pitch kept); with orientation, the predicted pose.
         return {"learner": "offline", "intent": engine, "paper_approach": condition == "auto"}
@@ -214,7 +211,7 @@ class _Task:
     user: str
     objects: tuple[str, ...]
     root: Path
-    filtered: bool = True
+    settings: str = "paper"
 
     def folder(self, condition: str | None = None) -> Path:
         return self.root / f"seed-{self.seed}" / (condition or self.condition)
@@ -237,7 +234,7 @@ def run_task(task: _Task) -> str:
     if task.condition != "off":
         off = load_session_folder(task.folder("off"))
         tables = _tables(task.user, off)
-        learner = _learner(task.condition, task.user, tables, task.filtered)
+        learner = _learner(task.condition, task.user, tables, task.settings)
     grammar = load_grammar()
     parser = CommandParser(grammar)
     out = task.folder()
@@ -256,7 +253,7 @@ def run_task(task: _Task) -> str:
             extra_start={
                 "study_condition": task.condition,
                 "study_seed": task.seed,
-                "study_phase2_filtered": task.filtered if task.condition != "off" else None,
+                "study_learner_settings": task.settings if task.condition != "off" else None,
             },
         )
     return task.user
@@ -271,7 +268,7 @@ def run_study(
     out: Path | None = None,
     jobs: int | None = None,
     announce: str = "shown",
-    filtered: bool = True,
+    settings: str = "paper",
 ) -> StudyResult:
     """Run the simulated study: every seed's roster in every condition; figures from the logs.
 
@@ -289,8 +286,9 @@ def run_study(
             temporary folder, removed afterwards.
         jobs: processes (default: the CPUs).
         announce: how the time model counts announcements (``timing.ANNOUNCEMENTS``).
-        filtered: Phase II reports a stage only after a command Phase I predicted (the paper's
-            choice); False classifies after every command (a sensitivity check, not the paper).
+        settings: the engine's configuration: ``paper`` (Phase II reports a stage only after a
+            command Phase I predicted right with p > 0.7, test window 2) or ``unfiltered`` (a
+            stage after every command, test window 3, p >= 0.7: a sensitivity check).
 
     Raises:
         ValueError: an unknown condition, user or object, or fewer than two users with the
@@ -307,6 +305,8 @@ def run_study(
     seeds = list(seeds)
     if announce not in ANNOUNCEMENTS:
         raise ValueError(f"expected announce in {ANNOUNCEMENTS}, actually: {announce!r}")
+    if settings not in LEARNER_SETTINGS:
+        raise ValueError(f"expected settings in {LEARNER_SETTINGS}, actually: {settings!r}")
     unknown = [c for c in conditions if c not in CONDITIONS]
     if unknown:
         raise ValueError(f"expected conditions from {CONDITIONS}, actually: {unknown!r}")
@@ -329,7 +329,7 @@ def run_study(
             if on and len(chosen) < 2:
                 raise ValueError("the learner-on conditions need at least two users (use --users)")
             rounds[0] += [_Task(seed, "off", u, objects, root) for u in chosen]
-            rounds[1] += [_Task(seed, c, u, objects, root, filtered) for c in on for u in chosen]
+            rounds[1] += [_Task(seed, c, u, objects, root, settings) for c in on for u in chosen]
         jobs = max(1, min(len(rounds[0]), jobs or os.cpu_count() or 1))
         if jobs == 1:
             for task in rounds[0] + rounds[1]:
