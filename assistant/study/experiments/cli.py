@@ -283,6 +283,7 @@ def _study(args: argparse.Namespace) -> int:
                 key="--conditions",
             )
         users = None if args.users is None else [u.strip() for u in args.users.split(",")]
+        settings = "unfiltered" if args.unfiltered else "paper"
         try:
             result = usability.run_study(
                 seeds,
@@ -291,12 +292,11 @@ def _study(args: argparse.Namespace) -> int:
                 out=args.keep_sessions,
                 jobs=args.jobs,
                 announce=args.announce,
-                settings="unfiltered" if args.unfiltered else "paper",
+                settings=settings,
             )
         except ValueError as e:
             raise ConfigError(str(e), key="--users") from e
-        phase2 = "unfiltered" if args.unfiltered else "filtered"
-        source = f"simulated (seeds {','.join(map(str, seeds))}; Phase II {phase2})"
+        source = f"simulated (seeds {','.join(map(str, seeds))}; learner settings {settings})"
     summary = write_report(out, result, source)
     if args.json:
         print(json.dumps(usability_stats.json_figures(result)))
