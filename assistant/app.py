@@ -211,6 +211,8 @@ def build_assistant(
     users_dir: Path | None = None,
     extra_start: dict[str, Any] | None = None,
     motion: str = "toward",
+    intent: Any | None = None,
+    paper_approach: bool = False,
 ) -> Assistant:
     """Build a ready ``Assistant``: the arm reset with ``object_name`` as the target.
 
@@ -231,6 +233,10 @@ def build_assistant(
             run reproduces its log byte for byte.
         motion: how a translation's size is read, ``toward`` or ``paper``
             (``assistant.robot.motion``); recorded in the log's ``session_start``.
+        intent: an already built learner (the usability study's, fitted on other users'
+            sessions) to use instead of loading one; only with a ``learner`` other than ``off``.
+        paper_approach: the autonomous approach keeps the gripper's pitch, as the paper's did
+            (the usability study's study 2), instead of ending pointing down.
     """
     from assistant.language.parser import CommandParser
     from assistant.robot.motion import MOTION_MODES
@@ -249,8 +255,9 @@ def build_assistant(
     phrasebook = None if simulated else _load_phrasebook(user, users_dir, notices)
     parser = CommandParser(phrasebook=phrasebook)
 
-    intent = None
-    if learner != "off":
+    if intent is not None and learner == "off":
+        raise ValueError("an intent engine was given with learner='off'")
+    if learner != "off" and intent is None:
         from assistant.learning.intent import SETTINGS
 
         folder = learner_models_dir(user, users_dir, models_dir, simulated=simulated)
@@ -279,6 +286,8 @@ def build_assistant(
     )
     if approach_pitch is not None:
         config = replace(config, approach_pitch_deg=round(approach_pitch, 1))
+    if paper_approach:
+        config = replace(config, approach_pitch_deg=None)
     info: dict[str, Any] = {
         "session_id": session_id,
         "user": user,

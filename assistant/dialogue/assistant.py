@@ -283,7 +283,7 @@ class Assistant:
                 robot=robot,
                 object_xyz=object_xyz,
                 prediction_refusal=self._refusal_of_prediction(intent, robot, object_xyz),
-                approach_refusal=self._refusal_of(approach_action(self.config, object_xyz))
+                approach_refusal=self._refusal_of(approach_action(self.config, object_xyz, intent))
                 if intent.approach
                 else None,
             )
@@ -347,6 +347,8 @@ def _as_intent(raw: Any) -> Intent:
         stage=getattr(raw, "stage", None),
         stage_probability=float(getattr(raw, "stage_probability", 0.0) or 0.0),
         approach=bool(getattr(raw, "approach", False)),
+        pitch_deg=getattr(raw, "pitch_deg", None),
+        roll_deg=getattr(raw, "roll_deg", None),
     )
 
 

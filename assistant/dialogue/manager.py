@@ -31,6 +31,7 @@ from assistant.dialogue.types import (
     UtteranceHeard,
 )
 from assistant.language.types import Command, ParseResult
+from assistant.learning.orientation import roll_turn_deg
 from assistant.robot.motion import plan
 from assistant.robot.types import ActionResult, RobotAction, RobotState, Vec3
 
@@ -55,7 +56,7 @@ def _on_heard(config: DialogueConfig, state: DialogueState, event: UtteranceHear
     parse = event.parse
     if parse.kind == "meta" and parse.meta is not None and parse.meta.name == "stop":
         # Stop is honoured in every state, finished or not, before anything else.
-        state = replace(state, queued=(), pending=None)
+        state = replace(state, queued=(), pending=None, autonomous_rest=())
         return state, (StopMotion(), Record("meta", {"name": "stop"}), Say("stopped"))
     if state.finished:
         return state, (Say("finished"),)
@@ -171,9 +172,9 @@ def _on_meta(config: DialogueConfig, state: DialogueState, event: UtteranceHeard
             state = _declined(state)
             return state, (_record_autonomous(pending, accepted=False), Say("declined"))
         state = replace(state, pending=None)
-        state = replace(state, in_flight=state.in_flight + 1)
+        state = replace(state, in_flight=state.in_flight + 1, autonomous_rest=pending.rest)
         return state, (
-            Say("announce_autonomous", _target_params(pending.action)),
+            Say("announce_autonomous", _target_params(pending.action, pending.rest)),
             Execute(pending.action, autonomous=True),
         )
     return state, (Say("help"),)
@@ -192,11 +193,13 @@ def _on_completed(
         effects.append(Record("command", _command_fields(state, event)))
         state = replace(state, commands_executed=state.commands_executed + 1, last_prediction=None)
     elif event.autonomous:
+        turning = event.action.kind == "rotate"
         effects.append(
             Record(
                 "autonomous_move",
                 {
-                    "reason": "approach_stage",
+                    "reason": "orientation" if turning else "approach_stage",
+                    "action": event.action.to_dict(),
                     "target_xyz": _list(event.action.target_xyz),
                     "announced": True,
                     "accepted": True,
@@ -208,7 +211,8 @@ def _on_completed(
                 },
             )
         )
-        state = replace(state, autonomous_moves=state.autonomous_moves + 1)
+        if not turning:
+            state = replace(state, autonomous_moves=state.autonomous_moves + 1)
     if result.ok and (event.command is not None or event.autonomous):
         inverse = _inverse(event.action, result)
         if inverse is not None:
@@ -227,6 +231,13 @@ def _on_completed(
         ]
         return state, tuple(effects)
 
+    if event.autonomous and state.autonomous_rest:
+        if result.reason == "stopped":
+            state = replace(state, autonomous_rest=())
+        else:  # a turn the wrist refused leaves the approach still worth making
+            nxt, *rest = state.autonomous_rest
+            state = replace(state, autonomous_rest=tuple(rest), in_flight=state.in_flight + 1)
+            effects.append(Execute(nxt, autonomous=True))
     if event.command is not None:
         effects.append(ObserveIntent(event.command.primitive))
     if state.queued:
@@ -361,7 +372,7 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
         or event.robot.holding is not None
     ):
         return state, tuple(effects)
-    action = approach_action(config, event.object_xyz)
+    action = approach_action(config, event.object_xyz, intent)
     target = action.target_xyz
     assert target is not None
     to_object = _dist(event.robot.tool_xyz, event.object_xyz)
@@ -388,18 +399,45 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
             )
         )
         return state, tuple(effects)
-    params = {**_target_params(action), "stage_probability": round(intent.stage_probability, 3)}
+    first, *rest = (*_roll_turns(event.robot, intent), action)
+    params = {
+        **_target_params(first, tuple(rest)),
+        "stage_probability": round(intent.stage_probability, 3),
+    }
     if config.confirm_autonomous:
         if _backing_off(config, state, intent.stage):
             return state, tuple(effects)
-        state = replace(
-            state, pending=PendingMove(action=action, reason="approach_stage", stage=intent.stage)
+        pending = PendingMove(
+            action=first, reason="approach_stage", stage=intent.stage, rest=tuple(rest)
         )
+        state = replace(state, pending=pending)
         effects.append(Say("offer_autonomous", params))
         return state, tuple(effects)
-    state = replace(state, in_flight=state.in_flight + 1)
-    effects += [Say("announce_autonomous", params), Execute(action, autonomous=True)]
+    state = replace(state, in_flight=state.in_flight + 1, autonomous_rest=tuple(rest))
+    effects += [Say("announce_autonomous", params), Execute(first, autonomous=True)]
     return state, tuple(effects)
+
+
+ORIENT_TOLERANCE_DEG = 1.0
+"""A predicted roll this close to the wrist's own is not worth a turn, degrees."""
+
+
+def _roll_turns(robot: RobotState, intent: Intent) -> tuple[RobotAction, ...]:
+    """The wrist turn to a predicted roll, made before the approach (none without a prediction).
+
+    Turning first, while the gripper is still far from the object, keeps the fingers' sweep away
+    from it; the roll does not move the tool point, so the approach checked from here still holds.
+
+    >>> r = RobotState((0, 0, 0, -45, 10), (0.3, 0, 0.16), -45.0, 10.0, 0.06)
+    >>> [(a.joint, a.delta_deg) for a in _roll_turns(r, Intent(roll_deg=-150.0))]
+    [('roll', 20.0)]
+    """
+    if intent.roll_deg is None:
+        return ()
+    delta = roll_turn_deg(robot.roll_deg, intent.roll_deg)
+    if abs(delta) < ORIENT_TOLERANCE_DEG:
+        return ()
+    return (RobotAction(kind="rotate", joint="roll", delta_deg=round(delta, 4)),)
 
 
 def shown_probability(intent: Intent) -> float:
@@ -415,16 +453,24 @@ def shown_probability(intent: Intent) -> float:
     return (intent.next_seen + 1) / (intent.next_total + 2)
 
 
-def approach_action(config: DialogueConfig, object_xyz: Vec3) -> RobotAction:
+def approach_action(
+    config: DialogueConfig, object_xyz: Vec3, intent: Intent | None = None
+) -> RobotAction:
     """The autonomous approach: to the endpoint above the object, pointing down (by default).
 
-    The runner checks it whole on the arm before the manager may announce it.
+    The runner checks it whole on the arm before the manager may announce it. An orientation
+    prediction in ``intent`` (``pitch_deg``) sets the pitch it ends in instead.
 
     >>> approach_action(DialogueConfig("spoon"), (0.4, 0.0, 0.01)).pitch_deg
     -90.0
+    >>> approach_action(DialogueConfig("spoon"), (0.4, 0.0, 0.01), Intent(pitch_deg=-80)).pitch_deg
+    -80
     """
     target = endpoint(object_xyz, config.endpoint_offset_m)
-    return RobotAction(kind="move_to", target_xyz=target, pitch_deg=config.approach_pitch_deg)
+    pitch = config.approach_pitch_deg
+    if intent is not None and intent.pitch_deg is not None:
+        pitch = intent.pitch_deg
+    return RobotAction(kind="move_to", target_xyz=target, pitch_deg=pitch)
 
 
 def _declined(state: DialogueState) -> DialogueState:
@@ -457,7 +503,7 @@ def _record_autonomous(pending: PendingMove, *, accepted: bool) -> Record:
         "autonomous_move",
         {
             "reason": pending.reason,
-            "target_xyz": _list(pending.action.target_xyz),
+            "target_xyz": _target_params(pending.action, pending.rest)["target_xyz"],
             "announced": True,
             "accepted": accepted,
             "ok": False,
@@ -466,8 +512,11 @@ def _record_autonomous(pending: PendingMove, *, accepted: bool) -> Record:
     )
 
 
-def _target_params(action: RobotAction) -> dict[str, object]:
-    return {"target_xyz": _list(action.target_xyz)}
+def _target_params(action: RobotAction, rest: tuple[RobotAction, ...] = ()) -> dict[str, object]:
+    """The announcement's facts: where the move ends, and whether it turns the wrist first."""
+    moves = [a for a in (action, *rest) if a.kind == "move_to"]
+    turns = any(a.kind == "rotate" for a in (action, *rest))
+    return {"target_xyz": _list(moves[-1].target_xyz if moves else None), "turns": turns}
 
 
 def _list(xyz: Vec3 | None) -> list[float] | None:

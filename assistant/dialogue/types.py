@@ -31,6 +31,11 @@ class Intent:
     stage_probability: float = 0.0
     approach: bool = False
     """True when the approach stage T is detected: the cue for an autonomous move."""
+    pitch_deg: float | None = None
+    """The pitch the autonomous approach should end in (an orientation prediction); None: the
+    dialogue's own ``approach_pitch_deg``."""
+    roll_deg: float | None = None
+    """The roll (modulo 180°) to turn the wrist to before the approach; None keeps it."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -41,6 +46,9 @@ class PendingMove:
     reason: str
     stage: str | None = None
     """The stage the learner saw when it offered the move."""
+    rest: tuple[RobotAction, ...] = ()
+    """The actions that follow ``action`` in the same autonomous move (the approach after
+    turning the wrist to a predicted roll)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -88,6 +96,9 @@ class DialogueState:
     """What the user may have said, asked about ("did you say ...?") and awaiting yes or no."""
     queued: tuple[Command, ...] = ()
     """The rest of a compound command ("down and left"), planned one at a time."""
+    autonomous_rest: tuple[RobotAction, ...] = ()
+    """The rest of an autonomous move under way, carried out one action at a time (so a stop or
+    a refusal ends it)."""
     queued_stage: str | None = None
     queued_phrase: str | None = None
     """What was said for the queued commands (logged with each of them)."""

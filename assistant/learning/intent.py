@@ -9,6 +9,9 @@ After each primitive the user gives, :meth:`IntentEngine.observe` returns an :cl
 - ``approach``: True when that stage is T (approach/translate). The dialogue then moves the
   gripper to :func:`target_endpoint` — 2.3 cm above the object's geometric centre (paper III-B.3)
   — if the arm is farther than that and the pose is not singular; the engine never moves the arm.
+- ``pitch_deg`` / ``roll_deg``: with an ``orientation`` given (an
+  :class:`~assistant.learning.orientation.OrientationPrediction` for this user and object, beyond
+  the paper), the orientation the autonomous move should turn the gripper to; None otherwise.
 
 The defaults are the paper's configuration (III-B.5: "a testing window size of two or three
 commands coupled with a training window of three commands and the filtered method", the filter
@@ -29,6 +32,7 @@ import logging
 from dataclasses import dataclass
 from pathlib import Path
 
+from assistant.learning.orientation import OrientationPrediction
 from assistant.learning.patterns import PatternTable
 from assistant.learning.predictors import PaperPredictor, Prediction
 from assistant.learning.stages import StageClassifier
@@ -71,6 +75,10 @@ class Intent:
     """P(stage | the last test_window commands)."""
     approach: bool
     """True when the approach stage T is detected: the target endpoint may be offered."""
+    pitch_deg: float | None = None
+    """With ``approach``: the pitch the autonomous move should end in (orientation prediction)."""
+    roll_deg: float | None = None
+    """With ``approach``: the roll (modulo 180°) the autonomous move should end in."""
     next_seen: int = 0
     """How many times the pattern C was followed by ``next_command`` in the table."""
     next_total: int = 0
@@ -88,6 +96,8 @@ class IntentEngine:
         mode: ``"offline"`` (keep and extend the table) or ``"online"`` (cleared per session).
         filtered: report the stage only after a command Phase I predicted right (the paper's).
         strict: predict only when p > threshold (the paper's "greater than"); else p >= it.
+        orientation: the predicted grasp orientation for this session's user and object
+            (``OrientationPredictor.predict``); None keeps the gripper's orientation.
     """
 
     def __init__(
@@ -100,6 +110,7 @@ class IntentEngine:
         mode: str = "offline",
         filtered: bool = True,
         strict: bool = True,
+        orientation: OrientationPrediction | None = None,
     ):
         if mode not in MODES:
             raise ValueError(f"expected mode in {MODES}, actually: {mode!r}")
@@ -111,6 +122,7 @@ class IntentEngine:
         self.test_window = test_window
         self.mode = mode
         self.filtered = filtered
+        self.orientation = orientation
         self.strict = strict
         self._table = patterns
         self._predictor = self._new_predictor(patterns)
@@ -168,6 +180,7 @@ class IntentEngine:
         if len(self._observed) >= self.test_window and (not self.filtered or was_predicted):
             stage, stage_probability = self.stages.classify(self._observed[-self.test_window :])
         pending = self._pending
+        hint = self.orientation if stage == "T" else None
         counts = {} if pending is None else self._table.next_counts(self._predictor.pattern)
         intent = Intent(
             next_command=None if pending is None else pending.command,
@@ -175,6 +188,8 @@ class IntentEngine:
             stage=stage,
             stage_probability=stage_probability,
             approach=stage == "T",
+            pitch_deg=None if hint is None else hint.pitch_deg,
+            roll_deg=None if hint is None else hint.roll_deg,
             next_seen=0 if pending is None else counts.get(pending.command, 0),
             next_total=sum(counts.values()),
         )

@@ -1,4 +1,7 @@
-"""``grasp-assistant experiment phase1|phase2``: the paper's experiments on any session folder.
+"""``grasp-assistant experiment phase1|phase2|study``: the paper's experiments.
+
+``phase1`` and ``phase2`` run on any session folder; ``study`` runs the usability study (IV-B)
+with simulated users in three learner conditions, or analyses recorded sessions (``--sessions``).
 
 Each runs over ``--seeds N`` corpora (seeds S..S+N-1, default 2010..2014; see
 ``assistant.study.experiments.seeds``) and writes a report folder: ``summary.md`` (which of the
@@ -16,7 +19,7 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from assistant.errors import ConfigError
+from assistant.errors import ConfigError, SessionFormatError
 from assistant.study.experiments.seeds import DEFAULT_SEEDS
 
 if TYPE_CHECKING:
@@ -83,6 +86,78 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                 help="random train/test batches per seed (default 10, as the paper)",
             )
         p.set_defaults(func=_phase1 if name == "phase1" else _phase2)
+    _register_study(sub)
+
+
+def _register_study(sub: argparse._SubParsersAction) -> None:
+    from assistant.study.experiments.usability import CONDITIONS
+    from assistant.study.experiments.usability import DEFAULT_SEEDS as STUDY_SEEDS
+
+    text = (
+        "the usability study (IV-B): simulated users grasp objects 2..5 with the learner off, "
+        "on, and on with orientation prediction; times from the session time model"
+    )
+    p = sub.add_parser("study", help=text, description=text)
+    p.add_argument(
+        "--sessions",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="analyse these recorded sessions instead (their learner setting from the log)",
+    )
+    p.add_argument(
+        "--seed",
+        type=int,
+        default=STUDY_SEEDS[0],
+        metavar="S",
+        help="the first roster of simulated users (default %(default)s)",
+    )
+    p.add_argument(
+        "--seeds",
+        type=int,
+        default=len(STUDY_SEEDS),
+        metavar="N",
+        help="how many rosters, seeds S..S+N-1 (default %(default)s; the spread across them is "
+        "reported)",
+    )
+    p.add_argument("--users", default=None, help="only these users of each roster (u01,u02,...)")
+    p.add_argument(
+        "--conditions",
+        default=",".join(CONDITIONS),
+        help=f"comma-separated, from {','.join(CONDITIONS)} (off always runs)",
+    )
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="report folder (default: reports/study)",
+    )
+    p.add_argument(
+        "--keep-sessions",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="also keep the simulated session logs in DIR",
+    )
+    p.add_argument(
+        "--jobs", type=int, default=None, help="processes sharing the work (default: the CPUs)"
+    )
+    p.add_argument(
+        "--unfiltered",
+        action="store_true",
+        help="the learner's 'unfiltered' settings: Phase II classifies after every command (test "
+        "window 3, p >= 0.7), not only after one Phase I predicted (a sensitivity check)",
+    )
+    p.add_argument(
+        "--announce",
+        choices=("shown", "spoken"),
+        default="shown",
+        help="time model: the announcement is read during the move (shown, this assistant) or "
+        "said before it (spoken, the paper's operator)",
+    )
+    p.add_argument("--json", action="store_true", help="print the figures as JSON")
+    p.set_defaults(func=_study)
 
 
 def _folders(args: argparse.Namespace, name: str) -> Path:
@@ -180,3 +255,73 @@ def _seeds(seeds) -> str:
 
 def _p(p: float | None) -> str:
     return "–" if p is None else f"{p:.2g}"
+
+
+def _study(args: argparse.Namespace) -> int:
+    from assistant.paths import REPO_ROOT
+    from assistant.study.experiments import usability, usability_stats
+    from assistant.study.experiments.usability_report import write_report
+
+    out = REPO_ROOT / "reports" / "study" if args.out is None else args.out
+    if args.sessions is not None:
+        try:
+            runs = usability.runs_of(args.sessions, announce=args.announce)
+        except SessionFormatError as e:
+            raise ConfigError(str(e), key="--sessions") from e
+        seeds = sorted({r.seed for r in runs if r.seed is not None})
+        result = usability.StudyResult(runs=runs, seeds=seeds, folder=args.sessions.as_posix())
+        source = args.sessions.as_posix()
+    else:
+        if args.seeds < 1:
+            raise ConfigError(f"expected at least 1 seed, actually: {args.seeds!r}", key="--seeds")
+        seeds = list(range(args.seed, args.seed + args.seeds))
+        conditions = [c.strip() for c in args.conditions.split(",") if c.strip()]
+        unknown = [c for c in conditions if c not in usability.CONDITIONS]
+        if unknown:
+            raise ConfigError(
+                f"unknown conditions {unknown!r}; choose from {','.join(usability.CONDITIONS)}",
+                key="--conditions",
+            )
+        users = None if args.users is None else [u.strip() for u in args.users.split(",")]
+        settings = "unfiltered" if args.unfiltered else "paper"
+        try:
+            result = usability.run_study(
+                seeds,
+                users=users,
+                conditions=conditions,
+                out=args.keep_sessions,
+                jobs=args.jobs,
+                announce=args.announce,
+                settings=settings,
+            )
+        except ValueError as e:
+            raise ConfigError(str(e), key="--users") from e
+        source = f"simulated (seeds {','.join(map(str, seeds))}; learner settings {settings})"
+    summary = write_report(out, result, source)
+    if args.json:
+        print(json.dumps(usability_stats.json_figures(result)))
+        return 0
+    figures = usability_stats.figures(result)
+    print(f"usability study: {len(result.runs)} runs, {source}, in {result.wall_s:.1f} s")
+    for c, v in figures["conditions"].items():
+        print(
+            f"  {c:<12} {v['runs']:>4} runs, {v['grasped']:>4} grasped, "
+            f"{_num(v['mean_commands'])} commands, {_num(v['mean_time_s'])} s, "
+            f"first trigger {_num(v['first_trigger_median'])}"
+        )
+    print(
+        f"  time reduction {_pct(figures['time_reduction'])} (paper 38 %), commands "
+        f"{_pct(figures['command_reduction'])} (paper: about the same); with orientation "
+        f"{_pct(figures['time_reduction_orient'])} / {_pct(figures['command_reduction_orient'])}"
+    )
+    print(f"  p time {_p(figures['p_time'])}, p commands {_p(figures['p_commands'])}")
+    print(f"report: {summary}")
+    return 0
+
+
+def _num(value: float | None) -> str:
+    return "–" if value is None else f"{value:.1f}"
+
+
+def _pct(value: float | None) -> str:
+    return "–" if value is None else f"{100 * value:.1f} %"

@@ -220,13 +220,16 @@ class AssistantDriver:
     """Say the words to the real assistant (``build_assistant``), which executes and logs them.
 
     This is the path a person's typed session takes: the same parser, dialogue manager, arm
-    protocol and session log. The learner is off (the corpus is what the learner learns from).
+    protocol and session log. The learner is off by default (the corpus is what the learner
+    learns from); the usability study passes ``learner`` options.
 
     Args:
         arm: the ``Robot``; ``build_assistant`` resets it with ``object_name`` and ``seed``.
         path: the session file, or None to record nothing (the practice object).
         user, group, object_name, seed: the session's identity.
         extra_start: more ``session_start`` fields (e.g. the generator version).
+        learner: more ``build_assistant`` options for the learner (``learner``, ``intent``,
+            ``paper_approach``); default the learner off.
     """
 
     def __init__(
@@ -239,6 +242,7 @@ class AssistantDriver:
         object_name: str,
         seed: int,
         extra_start: dict[str, Any] | None = None,
+        learner: dict[str, Any] | None = None,
     ) -> None:
         from assistant.app import build_assistant
 
@@ -250,11 +254,11 @@ class AssistantDriver:
             robot=arm,
             session_path=path,
             record=path is not None,
-            learner="off",
             simulated=True,
             seed=seed,
             extra_start=extra_start,
             motion=CORPUS_MOTION,
+            **{"learner": "off", **(learner or {})},
         )
 
     def say(self, utterance: Utterance) -> StepOutcome:

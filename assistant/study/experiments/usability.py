@@ -1,0 +1,350 @@
+"""The paper's usability study (section IV-B) in simulation, and a third condition beyond it.
+
+Simulated users of the three groups grasp objects 2..5 (after the comb, for practice) through
+``build_assistant``'s ``Assistant`` on the PyBullet A255, in three conditions that differ only in
+the learner setting:
+
+- ``off`` — study 1: no learner (the seed corpus' path);
+- ``auto`` — study 2: the learner on as the paper's study ran it: the offline pattern table and
+  the stage classifier built from the learner-off sessions of the *other* users (leave one user
+  out), the same table at the start of every session (the paper did not update it between
+  experiments), the live engine as the paper configured it (``intent.SETTINGS["paper"]``: train
+  window 3, test window 2, filtered by Phase I at p > 0.7), and an announced autonomous move to
+  the target endpoint when T is detected, keeping the gripper's pitch as the paper's move did
+  (``build_assistant(paper_approach=True)``);
+- ``auto_orient`` — as ``auto``, but the move turns the gripper to the orientation
+  :class:`~assistant.learning.orientation.OrientationPredictor` predicts from the other users'
+  learner-off grasps of the object: the wrist turns to the predicted roll, then the approach
+  ends at the predicted pitch.
+
+Every session is written as a log, and every figure comes from the logs (:func:`runs_of`, then
+``usability_stats``), the same way for a folder of recorded sessions of people (``--sessions``).
+Times come from ``assistant.study.timing`` (whose constants were fixed from cited sources before
+any learner-on run). Several seeds of users; each seed is a new roster of fifteen users with new
+habits.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import tempfile
+import time
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from assistant.study.timing import session_time
+
+_LOGGER = logging.getLogger(__name__)
+
+CONDITIONS: tuple[str, ...] = ("off", "auto", "auto_orient")
+"""The study's conditions, in order: study 1, study 2, study 2 with orientation prediction."""
+DEFAULT_SEEDS: tuple[int, ...] = (2010, 2011, 2012)
+"""The rosters of simulated users the study runs by default."""
+TRAIN_WINDOW = 3
+"""Phase II's training window, the paper's choice (III-B)."""
+LEARNER_SETTINGS: tuple[str, ...] = ("paper", "unfiltered")
+"""The engine configurations the study can run (``assistant.learning.intent.SETTINGS``)."""
+UNDO_MARGIN_M = 0.01
+"""A translation right after an autonomous move that takes the tool this much farther from the
+object (or any rise) undoes the move, metres."""
+TRANSLATIONS = frozenset({"L", "R", "F", "B", "U", "D"})
+
+
+@dataclass(frozen=True, slots=True)
+class Run:
+    """One session of the study, as its log tells it."""
+
+    condition: str
+    seed: int | None
+    user: str
+    group: str
+    object_name: str
+    commands: int
+    grasped: bool
+    time_s: float
+    measured: bool
+    """True: a person's wall-clock time; False: the time model's."""
+    motion_s: float
+    """Of ``time_s``, the arm's motion (simulation clock; 0 for a measured session)."""
+    first_trigger: int | None
+    """How many commands the user had given when the learner first moved the arm; None: never."""
+    approaches: int
+    """Autonomous moves to the endpoint that were made."""
+    undone: int
+    """Of those, how many the user's next translation (or an undo) took back."""
+    source: str = ""
+
+
+@dataclass(slots=True)
+class StudyResult:
+    """The runs of every condition and seed."""
+
+    runs: list[Run] = field(default_factory=list)
+    seeds: list[int | None] = field(default_factory=list)
+    wall_s: float = 0.0
+    folder: str | None = None
+
+
+def _condition_of(start: dict[str, Any]) -> str:
+    """A log's condition: its ``study_condition``, else off/auto from its learner mode."""
+    condition = start.get("study_condition")
+    if condition:
+        return str(condition)
+    return "off" if start.get("learner_mode", "off") == "off" else "auto"
+
+
+def run_of(session: Any, *, announce: str = "shown") -> Run:
+    """One session log (``assistant.sessions.Session``) as a ``Run``.
+
+    ``announce``: how the time model counts an autonomous move's announcement
+    (``assistant.study.timing.session_time``).
+    """
+    start = session.start
+    object_xyz = start.get("object_xyz") or (0.0, 0.0, 0.0)
+    commands = 0
+    first: int | None = None
+    approaches = undone = 0
+    watching: tuple[float, float] | None = None  # (height, distance) after the last approach
+    for e in session.events:
+        kind = e.get("type")
+        if kind == "autonomous_move" and e.get("reason") == "approach_stage":
+            if e.get("accepted") and e.get("ok"):
+                approaches += 1
+                first = commands if first is None else first
+                tool = e["pose_after"]["tool_xyz"]
+                watching = (tool[2], math.dist(tool, object_xyz))
+        elif kind == "meta" and e.get("name") == "undo" and watching is not None:
+            undone += 1
+            watching = None
+        elif kind == "command":
+            commands += 1
+            if watching is not None and e.get("primitive") in TRANSLATIONS and e.get("ok"):
+                tool = e["pose_after"]["tool_xyz"]
+                rose = tool[2] > watching[0] + 1e-3
+                if rose or math.dist(tool, object_xyz) > watching[1] + UNDO_MARGIN_M:
+                    undone += 1
+                watching = None
+    seed = start.get("study_seed")
+    spent = session_time(session, announce=announce)
+    return Run(
+        condition=_condition_of(start),
+        seed=None if seed is None else int(seed),
+        user=session.user,
+        group=session.group or "unknown",
+        object_name=session.object_name,
+        commands=commands,
+        grasped=session.grasped,
+        time_s=spent.total_s,
+        measured=spent.measured,
+        motion_s=spent.motion_s,
+        first_trigger=first,
+        approaches=approaches,
+        undone=undone,
+        source=session.path.name,
+    )
+
+
+def runs_of(folder: Path | str, *, announce: str = "shown") -> list[Run]:
+    """Every session log under ``folder`` (practice objects left out) as runs.
+
+    Raises:
+        SessionFormatError: no such folder, or no session logs in it.
+    """
+    from assistant.sessions.store import load_session_folder
+    from assistant.study.experiments.study import PRACTICE_OBJECTS
+
+    sessions = load_session_folder(folder)
+    return [run_of(s, announce=announce) for s in sessions if s.object_name not in PRACTICE_OBJECTS]
+
+
+# --- running the study --------------------------------------------------------------------------
+
+
+def _tables(user: str, off_sessions: Sequence[Any]) -> tuple[Any, Any, Any]:
+    """Pattern table, stage classifier and orientation history from the *other* users' sessions.
+
+    Raises:
+        ValueError: no other user's session to learn from.
+    """
+    from assistant.learning import PatternTable, StageClassifier, labelled_of, sequences_of
+    from assistant.learning.orientation import OrientationPredictor, grasp_poses
+
+    others = [s for s in off_sessions if s.user != user]
+    if not others:
+        raise ValueError("the learner-on conditions need at least two users (use --users)")
+    table = PatternTable().fit(sequences_of(others))
+    stages = StageClassifier(train_window=TRAIN_WINDOW).fit(labelled_of(others))
+    orient = OrientationPredictor().fit(grasp_poses(others))
+    return table, stages, orient
+
+
+def _learner(condition: str, user: str, tables: tuple[Any, Any, Any], settings: str = "paper"):
+    """The per-object learner setting of a learner-on condition (a fresh engine per session)."""
+    from assistant.learning.intent import SETTINGS, IntentEngine
+
+    table, stages, orient = tables
+
+    def setting(object_name: str) -> dict[str, Any]:
+        hint = orient.predict(user, object_name) if condition == "auto_orient" else None
+        engine = IntentEngine(
+            table.copy(),
+            stages,
+            mode="offline",
+            orientation=hint,
+            **SETTINGS[settings],  # type: ignore[arg-type]
+        )
+        # Study 2 is the paper's move (the pitch kept); with orientation, the predicted pose.
+        return {"learner": "offline", "intent": engine, "paper_approach": condition == "auto"}
+
+    return setting
+
+
+@dataclass(frozen=True, slots=True)
+class _Task:
+    """One participant of one seed in one condition (a unit of work for a process)."""
+
+    seed: int
+    condition: str
+    user: str
+    objects: tuple[str, ...]
+    root: Path
+    settings: str = "paper"
+
+    def folder(self, condition: str | None = None) -> Path:
+        return self.root / f"seed-{self.seed}" / (condition or self.condition)
+
+
+def run_task(task: _Task) -> str:
+    """Run one participant (practice, then the objects) and write their logs; returns the user.
+
+    Learner-on tasks read the seed's learner-off logs, which must already be written.
+    """
+    from assistant.language.grammar import load_grammar
+    from assistant.language.parser import CommandParser
+    from assistant.robot.pybullet_arm import PyBulletArm
+    from assistant.sessions.store import load_session_folder
+    from assistant.study import corpus
+    from assistant.study.users import Voice
+
+    (participant,) = [p for p in corpus.roster(task.seed) if p.user == task.user]
+    learner = None
+    if task.condition != "off":
+        off = load_session_folder(task.folder("off"))
+        tables = _tables(task.user, off)
+        learner = _learner(task.condition, task.user, tables, task.settings)
+    grammar = load_grammar()
+    parser = CommandParser(grammar)
+    out = task.folder()
+    out.mkdir(parents=True, exist_ok=True)
+    with PyBulletArm(seed=task.seed) as arm:
+        corpus.run_participant(
+            participant,
+            task.seed,
+            arm,
+            Voice(grammar, parser),
+            parser,
+            out,
+            objects=task.objects,
+            backend="assistant",
+            learner=learner,
+            extra_start={
+                "study_condition": task.condition,
+                "study_seed": task.seed,
+                "study_learner_settings": task.settings if task.condition != "off" else None,
+            },
+        )
+    return task.user
+
+
+def run_study(
+    seeds: Iterable[int] = DEFAULT_SEEDS,
+    *,
+    users: Iterable[str] | None = None,
+    objects: Sequence[str] | None = None,
+    conditions: Sequence[str] = CONDITIONS,
+    out: Path | None = None,
+    jobs: int | None = None,
+    announce: str = "shown",
+    settings: str = "paper",
+) -> StudyResult:
+    """Run the simulated study: every seed's roster in every condition; figures from the logs.
+
+    Every seed's learner-off sessions run first (the tables come from them), then every
+    learner-on session; each participant is one task, so ``jobs`` processes share the work
+    evenly. A session depends only on its seed, user, object and condition, so the logs are the
+    same however many jobs there are, in whatever order.
+
+    Args:
+        seeds: one roster of simulated users per seed (``corpus.roster``).
+        users: only these user ids of each roster (e.g. ``["u01", "u02", "u03"]``).
+        objects: which of objects 2..5 (default all four).
+        conditions: a subset of ``CONDITIONS``; ``off`` always runs (the tables come from it).
+        out: where the logs go (``<out>/seed-<seed>/<condition>/uNN-object.jsonl``); default a
+            temporary folder, removed afterwards.
+        jobs: processes (default: the CPUs).
+        announce: how the time model counts announcements (``timing.ANNOUNCEMENTS``).
+        settings: the engine's configuration: ``paper`` (Phase II reports a stage only after a
+            command Phase I predicted right with p > 0.7, test window 2) or ``unfiltered`` (a
+            stage after every command, test window 3, p >= 0.7: a sensitivity check).
+
+    Raises:
+        ValueError: an unknown condition, user or object, or fewer than two users with the
+            learner on.
+    """
+    import os
+    from concurrent.futures import ProcessPoolExecutor
+    from multiprocessing import get_context
+
+    from assistant.sessions.store import load_session_folder
+    from assistant.study import corpus
+    from assistant.study.timing import ANNOUNCEMENTS
+
+    seeds = list(seeds)
+    if announce not in ANNOUNCEMENTS:
+        raise ValueError(f"expected announce in {ANNOUNCEMENTS}, actually: {announce!r}")
+    if settings not in LEARNER_SETTINGS:
+        raise ValueError(f"expected settings in {LEARNER_SETTINGS}, actually: {settings!r}")
+    unknown = [c for c in conditions if c not in CONDITIONS]
+    if unknown:
+        raise ValueError(f"expected conditions from {CONDITIONS}, actually: {unknown!r}")
+    objects = tuple(objects or corpus.OBJECTS)
+    wrong = [o for o in objects if o not in corpus.OBJECTS]
+    if wrong:
+        raise ValueError(f"expected objects from {corpus.OBJECTS}, actually: {wrong!r}")
+    started = time.perf_counter()
+    result = StudyResult(seeds=list(seeds))
+    on = [c for c in CONDITIONS if c in conditions and c != "off"]
+    with tempfile.TemporaryDirectory() as scratch:
+        root = Path(scratch) if out is None else Path(out)
+        rounds: list[list[_Task]] = [[], []]
+        for seed in seeds:
+            roster = [p.user for p in corpus.roster(seed)]
+            chosen = roster if users is None else [u for u in roster if u in set(users)]
+            if users is not None and len(chosen) < len(set(users)):
+                missing = sorted(set(users) - set(roster))
+                raise ValueError(f"no such simulated users {missing!r}; use u01..u15")
+            if on and len(chosen) < 2:
+                raise ValueError("the learner-on conditions need at least two users (use --users)")
+            rounds[0] += [_Task(seed, "off", u, objects, root) for u in chosen]
+            rounds[1] += [_Task(seed, c, u, objects, root, settings) for c in on for u in chosen]
+        jobs = max(1, min(len(rounds[0]), jobs or os.cpu_count() or 1))
+        if jobs == 1:
+            for task in rounds[0] + rounds[1]:
+                run_task(task)
+        else:
+            with ProcessPoolExecutor(jobs, mp_context=get_context("spawn")) as pool:
+                for tasks in rounds:
+                    list(pool.map(run_task, tasks))
+        for seed in seeds:
+            for condition in ("off", *on):
+                if condition in conditions:
+                    folder = root / f"seed-{seed}" / condition
+                    sessions = load_session_folder(folder)
+                    result.runs += [run_of(s, announce=announce) for s in sessions]
+    result.folder = None if out is None else Path(out).as_posix()
+    result.wall_s = time.perf_counter() - started
+    _LOGGER.info("%d seeds in %.1f s (%d jobs)", len(seeds), result.wall_s, jobs)
+    return result
