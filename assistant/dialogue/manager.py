@@ -275,7 +275,7 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
     if intent.next_command is not None:
         prediction = {
             "command": intent.next_command,
-            "probability": round(intent.next_probability, 4),
+            "probability": round(intent.next_probability or 0.0, 4),
         }
         state = replace(state, last_prediction=prediction)
         effects.append(Say("prediction", dict(prediction)))
@@ -297,7 +297,10 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
         # Activated too late: the gripper is already at or past the endpoint (paper, IV-C).
         return state, tuple(effects)
     action = RobotAction(kind="move_to", target_xyz=target)
-    params = {**_target_params(action), "stage_probability": round(intent.stage_probability, 3)}
+    params = {
+        **_target_params(action),
+        "stage_probability": round(intent.stage_probability or 0.0, 3),
+    }
     if config.confirm_autonomous:
         state = replace(state, pending=PendingMove(action=action, reason="approach_stage"))
         effects.append(Say("offer_autonomous", params))

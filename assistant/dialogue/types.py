@@ -17,14 +17,19 @@ from assistant.robot.types import ActionResult, RobotAction, RobotState, Vec3
 
 @dataclass(frozen=True, slots=True)
 class Intent:
-    """What the learner believes after the latest command (paper, Phases I and II)."""
+    """What the learner believes after the latest command (paper, Phases I and II).
+
+    The one definition: the learner (``IntentEngine.observe``) returns it and the dialogue reads it.
+    """
 
     next_command: str | None = None
     """The predicted next primitive, when its probability reaches the threshold."""
-    next_probability: float = 0.0
+    next_probability: float | None = None
+    """P(next_command), >= the threshold when given; None without a prediction."""
     stage: str | None = None
     """R, T, G or M, when a window is long enough to classify."""
-    stage_probability: float = 0.0
+    stage_probability: float | None = None
+    """P(stage | the last test_window commands); None without a stage."""
     approach: bool = False
     """True when the approach stage T is detected: the cue for an autonomous move."""
 

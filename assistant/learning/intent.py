@@ -22,9 +22,9 @@ parameters, so only the current session is known (the paper's two tables).
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass
 from pathlib import Path
 
+from assistant.dialogue.types import Intent
 from assistant.learning.patterns import PatternTable
 from assistant.learning.predictors import PaperPredictor, Prediction
 from assistant.learning.stages import StageClassifier
@@ -46,22 +46,6 @@ def target_endpoint(object_xyz: tuple[float, float, float]) -> tuple[float, floa
     """
     x, y, z = (float(v) for v in object_xyz)
     return (x, y, round(z + ENDPOINT_ABOVE_M, 9))
-
-
-@dataclass(frozen=True, slots=True)
-class Intent:
-    """What the learner makes of the commands so far."""
-
-    next_command: str | None
-    """The predicted next primitive; None when Phase I is not confident enough."""
-    next_probability: float | None
-    """P(next_command), >= the threshold when given."""
-    stage: str | None
-    """The current grasping stage (R, T, G or M); None until enough commands."""
-    stage_probability: float | None
-    """P(stage | the last test_window commands)."""
-    approach: bool
-    """True when the approach stage T is detected: the target endpoint may be offered."""
 
 
 class IntentEngine:

@@ -125,8 +125,12 @@ class Conversation(Generic[T]):
                     raise line.error
                 if self._worker is not None:
                     if self._is_stop(line):
+                        # Halt now; the stop itself then goes through the dialogue (which
+                        # cancels the rest of a compound command and logs it) once the
+                        # interrupted move has returned. What waited is dropped.
                         self.assistant.stop_now()
                         waiting.clear()
+                        waiting.append(line)
                     else:
                         waiting.append(line)
                     continue
