@@ -52,12 +52,12 @@ def _configure_logging(verbosity: int) -> None:
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
+    argv = list(sys.argv[1:] if argv is None else argv)
     args = parser.parse_args(argv)
+    if getattr(args, "func", None) is None:
+        args = parser.parse_args([*argv, "run"])  # no command: start a session
     _configure_logging(args.verbose)
-    func = getattr(args, "func", None)
-    if func is None:
-        parser.print_help()
-        return 0
+    func = args.func
     try:
         return int(func(args) or 0)
     except AssistantError as e:

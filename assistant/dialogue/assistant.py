@@ -51,7 +51,7 @@ class IntentSource(Protocol):
 
     def reset(self) -> None: ...
 
-    def observe(self, primitive: str) -> Any: ...
+    def observe(self, primitive: str) -> Intent: ...
 
 
 @dataclass(frozen=True, slots=True)
@@ -115,6 +115,9 @@ class Assistant:
         self.end_reason: str | None = None
         self.on_message: Callable[[Message], None] | None = None
         """Called with each message as soon as it is produced (e.g. announce before a move)."""
+        self.on_event: Callable[[Event], None] | None = None
+        """Called with each dialogue event as the state machine takes it, on the thread that
+        handles the utterance: what was heard, each action completed, each learner inference."""
         if intent is not None:
             intent.reset()
         if writer is not None:
@@ -221,6 +224,8 @@ class Assistant:
         events: deque[Event] = deque([first])
         while events:
             event = events.popleft()
+            if self.on_event is not None:
+                self.on_event(event)
             self.state, effects = transition(self.config, self.state, event)
             for effect in effects:
                 follow = self._carry_out(effect, results, messages)
@@ -255,9 +260,8 @@ class Assistant:
         elif isinstance(effect, ObserveIntent):
             if self.intent is None:
                 return None
-            raw = self.intent.observe(effect.primitive)
             return IntentInferred(
-                intent=_as_intent(raw),
+                intent=self.intent.observe(effect.primitive),
                 robot=self.robot.state(),
                 object_xyz=self.robot.object_position(),
             )
@@ -288,19 +292,6 @@ class Assistant:
             self._say("taught", params, messages)
         else:
             self._say("teach_refused", {**params, "reason": outcome.reason}, messages)
-
-
-def _as_intent(raw: Any) -> Intent:
-    """Accept the learner's own Intent type (same field names) or ours."""
-    if isinstance(raw, Intent):
-        return raw
-    return Intent(
-        next_command=getattr(raw, "next_command", None),
-        next_probability=float(getattr(raw, "next_probability", 0.0) or 0.0),
-        stage=getattr(raw, "stage", None),
-        stage_probability=float(getattr(raw, "stage_probability", 0.0) or 0.0),
-        approach=bool(getattr(raw, "approach", False)),
-    )
 
 
 def _json_safe(value: Any) -> Any:

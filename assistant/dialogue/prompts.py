@@ -166,3 +166,63 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
         "rest_cancelled": "I didn't carry out the rest of that command.",
     }
     return fixed.get(key, key)
+
+
+def render_guidance(key: str, params: dict[str, Any] | None = None) -> str:
+    """The sentence for one piece of grasp guidance (``assistant.tui.guidance.Hint``).
+
+    >>> render_guidance("roll", {"object": "spoon", "direction": "right", "degrees": 21.0,
+    ...                          "along": True})
+    'Rotate right about 20°: the jaws would close along the spoon.'
+    >>> render_guidance("above", {"object": "spoon", "height_cm": 1.23, "landing": None})
+    'Fingers 1.2 cm above the spoon: move down.'
+    """
+    p = params or {}
+    obj = p.get("object", "object")
+    if key == "holding":
+        return f"Holding the {obj}."
+    if key == "gripping":
+        return f"Both fingers are on the {obj}: move up to lift it."
+    if key == "missed":
+        why = {
+            "beside": "the jaws closed beside it",
+            "above": "the jaws closed above it",
+            "pad_on": "a finger was on top of it",
+            "around": "it slipped out between the pads",
+        }.get(str(p.get("cause")), "nothing was between the pads")
+        return f"Missed: {why}."
+    if key == "reopen":
+        return "Open the gripper to try again."
+    if key == "partly_closed":
+        return (
+            f"The gripper is partly closed ({float(p.get('opening_cm', 0)):.1f} cm), not holding."
+        )
+    if key == "tilt_down":
+        pitch = float(p.get("pitch_deg", 0.0))
+        return f"Tilt down: the gripper points only {abs(pitch):.0f}° down."
+    if key == "roll_ok":
+        return f"Roll right: the jaws cross the {obj}."
+    if key == "roll":
+        degrees = round(float(p.get("degrees", 0.0)) / 5) * 5
+        how = "along" if p.get("along") else "aslant across"
+        turn = f"Rotate {p.get('direction')} about {degrees:.0f}°"
+        return f"{turn}: the jaws would close {how} the {obj}."
+    if key == "beside":
+        parts = []
+        for value, pos, neg in (
+            (float(p.get("ahead_cm", 0)), "ahead", "behind"),
+            (float(p.get("left_cm", 0)), "to the left", "to the right"),
+        ):
+            if abs(value) >= 0.5:
+                parts.append(f"{abs(value):.1f} cm {pos if value > 0 else neg}")
+        return f"Fingers beside the {obj}; it is " + ", ".join(parts or ["right here"]) + "."
+    if key == "above":
+        text = f"Fingers {float(p.get('height_cm', 0)):.1f} cm above the {obj}: move down."
+        if p.get("landing"):
+            text += f" The {p['landing']} finger would land on it."
+        return text
+    if key == "pad_on":
+        return f"The {p.get('side')} finger is on the {obj}: move up and across."
+    if key == "around":
+        return f"The fingers are around the {obj}: close the gripper."
+    return key

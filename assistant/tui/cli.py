@@ -4,8 +4,12 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from assistant.speech.engines import ENGINES, WHISPER_MODEL_HELP
+
+if TYPE_CHECKING:
+    from assistant.dialogue.assistant import Assistant
 
 OBJECTS = ("comb", "spoon", "tweezers", "key", "clip")
 
@@ -20,6 +24,19 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         ),
     )
     p.add_argument("--typed", action="store_true", help="type commands at a prompt (default)")
+    p.add_argument(
+        "--plain",
+        action="store_true",
+        help="the line mode (one line per command, for pipes and screen readers) instead of the "
+        "full-screen app; chosen by itself when stdin or stdout is not a terminal",
+    )
+    p.add_argument(
+        "--voice-out",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="speak announcements, refusals and 'I didn't catch that' through espeak-ng "
+        "(default: on in the full-screen app when espeak-ng is installed, off with --plain)",
+    )
     p.add_argument(
         "--speech",
         metavar="SOURCE",
@@ -133,26 +150,85 @@ def _run_speech(args: argparse.Namespace, assistant, console) -> int:
         ).run()
 
 
+def plain_mode(args: argparse.Namespace) -> bool:
+    """The line mode when asked for, or when stdin or stdout is not a terminal (a pipe, CI)."""
+    import sys
+
+    return bool(args.plain) or not (sys.stdin.isatty() and sys.stdout.isatty())
+
+
+def _run_app(args: argparse.Namespace) -> Assistant | None:
+    """The full-screen app; the session is built after its first frame, speech runs in its
+    worker thread. Returns the session (None if it could not be built)."""
+    from assistant.app import build_assistant
+    from assistant.robot.scene import load_scene
+    from assistant.tui.app import GraspApp
+    from assistant.tui.voice_feed import VoiceFeed
+    from assistant.tui.voice_out import Speaker, espeak_available
+
+    speaking = args.voice_out if args.voice_out is not None else espeak_available()
+    speaker = Speaker() if speaking else None
+
+    def make_voice(assistant: Assistant) -> VoiceFeed | None:
+        if args.speech is None or args.typed:
+            return None
+        taught = list(assistant.phrasebook.phrases()) if assistant.phrasebook is not None else []
+        voice = VoiceFeed(
+            args.speech,
+            assistant.parser,
+            engine=args.engine,
+            vosk_model=args.vosk_model,
+            whisper_model=args.whisper_model,
+            extra_phrases=taught,
+            device=args.device,
+            push_to_talk=args.push_to_talk,
+            denoise=not args.no_denoise,
+        )
+        if speaker is not None:
+            voice.spoke_recently = speaker.spoke_recently
+        return voice
+
+    app = GraspApp(
+        lambda: build_assistant(**_session_options(args)),
+        object_name=args.object,
+        object_urdf=load_scene().object(args.object).urdf,
+        voice=make_voice if args.speech is not None and not args.typed else None,
+        speaker=speaker,
+        learner_mode=args.learner,
+    )
+    app.run()
+    return app.assistant
+
+
+def _session_options(args: argparse.Namespace) -> dict:
+    return {
+        "object_name": args.object,
+        "user": args.user,
+        "group": args.group,
+        "gui": args.gui,
+        "realtime": not args.fast,
+        "seed": args.seed,
+        "sessions_dir": args.sessions_dir,
+        "record": not args.no_record,
+        "learner": args.learner,
+        "confirm_autonomous": args.confirm,
+        "users_dir": args.users_dir,
+    }
+
+
 def _run(args: argparse.Namespace) -> int:
     from rich.console import Console
 
-    from assistant.app import build_assistant, save_learned
+    from assistant.app import build_assistant
     from assistant.tui.prompt import typed_prompt
 
     console = Console(highlight=False, soft_wrap=True)
-    assistant = build_assistant(
-        object_name=args.object,
-        user=args.user,
-        group=args.group,
-        gui=args.gui,
-        realtime=not args.fast,
-        seed=args.seed,
-        sessions_dir=args.sessions_dir,
-        record=not args.no_record,
-        learner=args.learner,
-        confirm_autonomous=args.confirm,
-        users_dir=args.users_dir,
-    )
+    if not plain_mode(args):
+        assistant = _run_app(args)
+        if assistant is not None:
+            _finish(args, assistant, console)
+        return 0
+    assistant = build_assistant(**_session_options(args))
     try:
         how = "Say" if args.speech is not None and not args.typed else "Type"
         console.print(
@@ -165,11 +241,18 @@ def _run(args: argparse.Namespace) -> int:
             return _run_speech(args, assistant, console)
         return typed_prompt(assistant, console=console).run()
     finally:
-        assistant.finish("quit")
-        assistant.robot.close()
-        learned = save_learned(assistant, args.user, args.users_dir)
-        if learned is not None:
-            console.print(f"What I learned of your habits is kept in {learned}", style="dim")
-        if assistant.writer is not None and assistant.writer.path.exists():
-            outcome = "grasped" if assistant.grasped else "ended"
-            console.print(f"Session {outcome}; log: {assistant.writer.path}", style="dim")
+        _finish(args, assistant, console)
+
+
+def _finish(args: argparse.Namespace, assistant: Assistant, console) -> None:
+    """End the session: the log's last event, the arm released, what was learned kept."""
+    from assistant.app import save_learned
+
+    assistant.finish("quit")
+    assistant.robot.close()
+    learned = save_learned(assistant, args.user, args.users_dir)
+    if learned is not None:
+        console.print(f"What I learned of your habits is kept in {learned}", style="dim")
+    if assistant.writer is not None and assistant.writer.path.exists():
+        outcome = "grasped" if assistant.grasped else "ended"
+        console.print(f"Session {outcome}; log: {assistant.writer.path}", style="dim")

@@ -1,0 +1,461 @@
+"""``grasp-assistant run`` on a terminal: a full-screen Textual app around one ``Assistant``.
+
+The app renders and routes; every decision is the ``Assistant``'s (the same one the line mode
+drives). Each input — a typed line, a recognised utterance, a key such as Tab or ``u`` — is
+handled on a worker thread, so the screen keeps drawing while the arm moves and a stop (Esc,
+space, or the word) halts it at once: the arm is stopped first, then the stop goes through the
+dialogue like any input (it cancels the rest of a compound command and is logged). Other inputs
+that arrive during a move wait their turn; a stop drops them.
+
+While the arm moves the scene is redrawn from the arm's snapshot at ``FRAME_HZ``; when it is
+still nothing is redrawn, so the idle app costs next to no CPU.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections import deque
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+from textual import on, work
+from textual.app import App, ComposeResult
+from textual.binding import Binding
+from textual.containers import Horizontal, Vertical
+from textual.widgets import Footer, Input
+
+from assistant.dialogue.assistant import Assistant
+from assistant.dialogue.assistant import Message as AssistantMessage
+from assistant.dialogue.prompts import PRIMITIVE_NAMES
+from assistant.dialogue.types import ActionCompleted, Event, IntentInferred, UtteranceHeard
+from assistant.robot.types import RobotState, Vec3
+from assistant.tui import voice_feed as vf
+from assistant.tui.geometry import GripperView, ObjectView, urdf_boxes
+from assistant.tui.guidance import grasp_guidance
+from assistant.tui.messages import DialogueAdvanced, Replied, Said, VoiceChanged
+from assistant.tui.widgets import ArmPanel, LearnerPanel, ScenePanel, Transcript, VoicePanel
+
+_LOGGER = logging.getLogger(__name__)
+
+FRAME_HZ = 15.0
+"""Scene redraws per second while the arm moves (the arm's snapshot refreshes at 20 Hz)."""
+
+
+@dataclass(frozen=True, slots=True)
+class _Typed:
+    """A line the user typed (or a key that stands for one, such as ``u`` for undo)."""
+
+    text: str
+
+
+class GraspApp(App[int]):
+    """The full-screen front end.
+
+    Args:
+        assistant: the session (``build_assistant``), or a function that builds it: it is then
+            built on a worker thread after the first frame (the simulator and the learner's
+            tables take a second or two to load), and what is typed meanwhile waits for it.
+        object_name: the target object (shown before the session is built).
+        object_urdf: the target object's URDF, whose boxes the scene and guidance draw.
+        voice: the voice feed (or a function of the built ``Assistant`` that makes it), or None
+            for typed input only.
+        speaker: spoken replies, or None.
+        learner_mode: ``off``, ``offline`` or ``online`` (shown in the learner panel).
+    """
+
+    CSS_PATH = "app.tcss"
+    TITLE = "Grasp Assistant"
+    BINDINGS: ClassVar[list[Binding]] = [
+        Binding("escape", "stop", "Stop", priority=True),
+        Binding("space", "stop", "Stop", show=False, priority=True),
+        Binding("ctrl+c", "interrupt", "Stop/quit", show=False, priority=True),
+        Binding("escape", "keys", "Keys", priority=True),
+        Binding("tab", "accept", "Accept", priority=True),
+        Binding("enter", "type", "Type"),
+        Binding("y", "say('yes')", "Yes"),
+        Binding("n", "say('no')", "No"),
+        Binding("u", "say('undo')", "Undo"),
+        Binding("question_mark", "say('help')", "Help"),
+        Binding("m", "mute", "Mute"),
+        Binding("q", "quit", "Quit"),
+        Binding("ctrl+t", "talk", "Talk", priority=True),
+    ]
+
+    def __init__(
+        self,
+        assistant: Assistant | Callable[[], Assistant],
+        *,
+        object_name: str,
+        object_urdf: Any,
+        voice: vf.VoiceFeed | Callable[[Assistant], vf.VoiceFeed | None] | None = None,
+        speaker: Any | None = None,
+        learner_mode: str = "off",
+    ) -> None:
+        super().__init__()
+        self.assistant: Assistant | None = None
+        self._build = assistant if not isinstance(assistant, Assistant) else None
+        self._make_voice = (
+            voice if callable(voice) and not isinstance(voice, vf.VoiceFeed) else None
+        )
+        self.voice: vf.VoiceFeed | None = None if self._make_voice else voice  # type: ignore[assignment]
+        self._expect_voice = voice is not None
+        self.speaker = speaker
+        self.learner_mode = learner_mode
+        self.object_name = object_name
+        self._boxes = urdf_boxes(object_urdf)
+        self._object: ObjectView | None = None
+        self._object_tool: Vec3 = (0.0, 0.0, 0.0)
+        self._waiting: deque[Any] = deque()
+        self._busy = False
+        self._frames: Any = None
+        self.errors: list[BaseException] = []
+        """Failures of a handled input (shown in the transcript; kept for the tests)."""
+        self.ready_at: float | None = None
+        """``time.perf_counter()`` when the session was ready (for the benchmark)."""
+        if isinstance(assistant, Assistant):
+            self._attach(assistant)
+
+    def _attach(self, assistant: Assistant) -> None:
+        self.assistant = assistant
+        assistant.on_message = self._said_from_worker
+        assistant.on_event = self._event_from_worker
+        self._object = self._read_object()
+        self._object_tool = assistant.robot.state().tool_xyz
+
+    # --- layout ---------------------------------------------------------------------------
+
+    def compose(self) -> ComposeResult:
+        with Horizontal(id="main"):
+            yield ScenePanel(id="scene")
+            with Vertical(id="side"):
+                yield ArmPanel(id="arm")
+                with Horizontal(id="status"):
+                    yield LearnerPanel(self.learner_mode, id="learner")
+                    yield VoicePanel(enabled=self._expect_voice, id="voice")
+                yield Transcript(id="transcript")
+        yield Input(placeholder="type a command: move down a little · help", id="command")
+        yield Footer()
+
+    def on_mount(self) -> None:
+        self.sub_title = f"grasp the {self.object_name}"
+        self._frames = self.set_interval(1.0 / FRAME_HZ, self._frame, pause=True)
+        self.query_one("#command", Input).focus()
+        if self.assistant is None:
+            self._busy = True  # what is typed before the session is ready waits for it
+            self.query_one(Transcript).note("Starting the simulator and the learner...")
+            self._build_session()
+        else:
+            self._session_ready()
+
+    @work(thread=True, group="build", exit_on_error=False)
+    def _build_session(self) -> None:
+        assert self._build is not None
+        try:
+            assistant = self._build()
+            voice = self._make_voice(assistant) if self._make_voice is not None else None
+        except Exception as e:  # shown, and the app leaves with a message
+            _LOGGER.exception("building the session failed")
+            self.call_from_thread(self._build_failed, e)
+            return
+        self.call_from_thread(self._built, assistant, voice)
+
+    def _build_failed(self, error: BaseException) -> None:
+        self.errors.append(error)
+        self.exit(1, message=f"grasp-assistant: {error}")
+
+    def _built(self, assistant: Assistant, voice: vf.VoiceFeed | None) -> None:
+        self._attach(assistant)
+        if self._make_voice is not None:
+            self.voice = voice
+        self._busy = False
+        self._session_ready()
+        if self._waiting:
+            self._start(self._waiting.popleft())
+
+    def _session_ready(self) -> None:
+        assert self.assistant is not None
+        import time
+
+        self.ready_at = time.perf_counter()
+        transcript = self.query_one(Transcript)
+        how = "Say or type" if self.voice is not None else "Type"
+        transcript.note(
+            f"Grasp the {self.object_name}. {how} a command ('move down a little'), 'help', "
+            "or 'quit'. Esc stops the arm.",
+            style="bold",
+        )
+        writer = self.assistant.writer
+        if writer is not None:
+            transcript.note(f"Logging this session to {writer.path}")
+        self.refresh_scene()
+        if self.voice is not None:
+            panel = self.query_one(VoicePanel)
+            panel.push_to_talk = self.voice.push_to_talk
+            panel.listening("starting")
+            self._listen()
+
+    # --- what the panels show -------------------------------------------------------------
+
+    def _read_object(self) -> ObjectView:
+        assert self.assistant is not None
+        robot = self.assistant.robot
+        yaw_of = getattr(robot, "object_yaw_deg", None)
+        return ObjectView(
+            name=self.assistant.config.object_name,
+            xyz=robot.object_position(),
+            yaw_deg=float(yaw_of()) if yaw_of is not None else 0.0,
+            boxes=self._boxes,
+        )
+
+    def _object_now(self, state: RobotState) -> ObjectView:
+        """The object's pose: read from the simulator when it is free, else the last one read,
+        carried along with the gripper if it holds it (the simulator is busy during a move)."""
+        assert self.assistant is not None and self._object is not None
+        if not self.assistant.moving:
+            self._object = self._read_object()
+            self._object_tool = state.tool_xyz
+            return self._object
+        if state.holding == self._object.name:
+            shift = [state.tool_xyz[i] - self._object_tool[i] for i in range(3)]
+            xyz = tuple(self._object.xyz[i] + shift[i] for i in range(3))
+            return ObjectView(self._object.name, xyz, self._object.yaw_deg, self._boxes)  # type: ignore[arg-type]
+        return self._object
+
+    def refresh_scene(self) -> None:
+        """Redraw the scene and the arm panel from the arm's latest snapshot."""
+        if self.assistant is None:
+            return
+        state = self.assistant.robot.state()
+        obj = self._object_now(state)
+        self.query_one(ScenePanel).show(GripperView.of(state), obj)
+        self.query_one(ArmPanel).show(state, obj, grasp_guidance(state, obj))
+
+    def _frame(self) -> None:
+        self.refresh_scene()
+
+    # --- inputs ---------------------------------------------------------------------------
+
+    @on(Input.Submitted, "#command")
+    def _submitted(self, event: Input.Submitted) -> None:
+        line = event.value.strip()
+        event.input.value = ""
+        if line:
+            self.submit(_Typed(line))
+
+    def submit(self, item: Any) -> None:
+        """Handle a typed line (``_Typed``) or a recognised utterance (``Heard``)."""
+        transcript = self.query_one(Transcript)
+        if isinstance(item, _Typed):
+            transcript.typed(item.text)
+        if self._busy:
+            if self._is_stop(item):
+                self._stop_now()
+                self._waiting.clear()
+                self._waiting.append(item)
+            else:
+                self._waiting.append(item)
+                transcript.note("(after this move)")
+            return
+        self._start(item)
+
+    def _is_stop(self, item: Any) -> bool:
+        if self.assistant is None:
+            return False
+        parse = self.assistant.parser.parse(item.text) if isinstance(item, _Typed) else item.parse
+        return parse.kind == "meta" and parse.meta is not None and parse.meta.name == "stop"
+
+    def _start(self, item: Any) -> None:
+        self._busy = True
+        self._frames.resume()
+        self.refresh_bindings()
+        self._handle(item)
+
+    @work(thread=True, group="dialogue")
+    def _handle(self, item: Any) -> None:
+        assert self.assistant is not None
+        try:
+            if isinstance(item, _Typed):
+                reply = self.assistant.handle_text(item.text, source="typed")
+            else:
+                reply = self.assistant.handle_heard(item)
+        except Exception as e:  # the TUI-worker boundary (STYLE 17): log it, show one line
+            _LOGGER.exception("handling %r failed", item)
+            self.post_message(Replied(None, item, e))
+            return
+        self.post_message(Replied(reply, item))
+
+    def _said_from_worker(self, message: AssistantMessage) -> None:
+        if self.speaker is not None and message.key in _spoken_keys():
+            self.speaker.say(message.text)  # before the move it may announce starts
+        self.post_message(Said(message))
+
+    def _event_from_worker(self, event: Event) -> None:
+        self.post_message(DialogueAdvanced(event))
+
+    def _stop_now(self) -> None:
+        if self.assistant is not None:
+            self.assistant.stop_now()
+        if self.speaker is not None:
+            self.speaker.hush()
+
+    # --- what comes back ------------------------------------------------------------------
+
+    def on_said(self, message: Said) -> None:
+        said = message.said
+        self.query_one(Transcript).said(said.key, said.text)
+        learner = self.query_one(LearnerPanel)
+        if said.key == "prediction":
+            learner.predicted(said.params.get("command"), said.params.get("probability"))
+        elif said.key == "announce_autonomous":
+            learner.autonomy_is("moving")
+        elif said.key == "offer_autonomous":
+            learner.autonomy_is("offered")
+        elif said.key == "declined":
+            learner.autonomy_is("declined")
+
+    def on_dialogue_advanced(self, message: DialogueAdvanced) -> None:
+        event = message.event
+        learner = self.query_one(LearnerPanel)
+        if isinstance(event, UtteranceHeard):
+            self.query_one(Transcript).understood(event.parse)
+            if event.parse.kind == "command":
+                learner.predicted(None, None)
+        elif isinstance(event, ActionCompleted):
+            self.refresh_scene()
+            if event.autonomous:
+                result = event.result
+                learner.autonomy_is(
+                    "done" if result.ok else "stopped" if result.reason == "stopped" else "refused"
+                )
+        elif isinstance(event, IntentInferred):
+            learner.staged(event.intent.stage, event.intent.stage_probability)
+
+    def on_replied(self, message: Replied) -> None:
+        if message.error is not None:
+            self.errors.append(message.error)
+            self.query_one(Transcript).note(
+                f"Something went wrong handling that: {message.error}", style="bold red"
+            )
+        self._busy = False
+        self.refresh_scene()
+        assert self.assistant is not None
+        if self.assistant.done:
+            self._frames.pause()
+            self._waiting.clear()
+            if self.assistant.end_reason == "quit":
+                self.exit(0)
+                return
+            self.query_one(Transcript).note("The session is over. Press q to leave.", "bold")
+            self.refresh_bindings()
+            return
+        if self._waiting:
+            self._start(self._waiting.popleft())
+            return
+        self._frames.pause()
+        self.refresh_bindings()
+
+    # --- the voice ------------------------------------------------------------------------
+
+    @work(thread=True, group="voice", exit_on_error=False)
+    def _listen(self) -> None:
+        assert self.voice is not None
+        try:
+            self.voice.run(lambda e: self.post_message(VoiceChanged(e)))
+        except Exception as e:  # no microphone, a bad file: say so and carry on typed
+            self.post_message(VoiceChanged(vf.ListeningChanged("off", str(e))))
+
+    def on_voice_changed(self, message: VoiceChanged) -> None:
+        event = message.event
+        panel = self.query_one(VoicePanel)
+        if isinstance(event, vf.ListeningChanged):
+            panel.listening(event.state, event.detail)
+        elif isinstance(event, vf.LevelMeasured):
+            panel.level(event.db)
+        elif isinstance(event, vf.NoiseWarned):
+            panel.warn(event.text)
+        elif isinstance(event, vf.UtteranceRecognized):
+            self.query_one(Transcript).heard(event.heard, ignored=event.ignored)
+            if not event.ignored:
+                panel.warn("")
+                self.submit(event.heard)
+
+    # --- keys -----------------------------------------------------------------------------
+
+    def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
+        typing = isinstance(self.focused, Input)
+        if action == "stop":  # on every screen: a stop is never held back
+            return self._busy and self.assistant is not None
+        if self.screen is not self.screen_stack[0]:
+            return action in ("quit", "interrupt") and None  # the palette's own keys act
+        if action == "keys":
+            return not self._busy and typing
+        if action == "type":
+            return not typing
+        if action == "accept":
+            return self.query_one(LearnerPanel).prediction is not None or None
+        if action in ("say", "mute", "quit"):
+            return not typing
+        if action == "talk":
+            return self.voice is not None and self.voice.push_to_talk
+        return True
+
+    def action_stop(self) -> None:
+        self.submit(_Typed("stop"))
+
+    def action_interrupt(self) -> None:
+        if self._busy:
+            self.action_stop()
+        else:
+            self.exit(0)
+
+    def action_keys(self) -> None:
+        """Leave the command line, so that single keys (y, n, u, ?, m, q) act."""
+        self.query_one(Transcript).focus()
+        self.refresh_bindings()
+
+    def action_type(self) -> None:
+        self.query_one("#command", Input).focus()
+        self.refresh_bindings()
+
+    def action_accept(self) -> None:
+        prediction = self.query_one(LearnerPanel).prediction
+        if prediction is not None:
+            self.submit(_Typed(PRIMITIVE_NAMES.get(prediction, prediction)))
+
+    def action_say(self, text: str) -> None:
+        self.submit(_Typed(text))
+
+    def action_mute(self) -> None:
+        if self.speaker is None or not self.speaker.available:
+            self.notify("Spoken replies are off (--voice-out needs espeak-ng).")
+            return
+        self.speaker.muted = not self.speaker.muted
+        if self.speaker.muted:
+            self.speaker.hush()
+        self.notify("Spoken replies muted." if self.speaker.muted else "Spoken replies on.")
+
+    def action_talk(self) -> None:
+        if self.voice is not None:
+            talking = self.voice.talk()
+            self.query_one(VoicePanel).listening("hearing" if talking else "deciding")
+
+    def on_descendant_focus(self) -> None:
+        self.refresh_bindings()
+
+    async def action_quit(self) -> None:
+        if self._busy:
+            self._stop_now()
+        self.exit(0)
+
+    def on_unmount(self) -> None:
+        if self.voice is not None:
+            self.voice.close()
+        if self.speaker is not None:
+            self.speaker.close()
+
+
+def _spoken_keys() -> frozenset[str]:
+    from assistant.tui.voice_out import SPOKEN_KEYS
+
+    return SPOKEN_KEYS

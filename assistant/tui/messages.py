@@ -1,0 +1,50 @@
+"""What reaches the Textual app from other threads: the dialogue's output and the voice's.
+
+Each is a Textual ``Message`` wrapping a typed value defined once elsewhere (the dialogue's
+``Message`` and events, the ``Reply``, the voice feed's events), posted with the thread-safe
+``post_message`` from the worker that produced it.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from textual.message import Message
+
+from assistant.dialogue.assistant import Message as Said_
+from assistant.dialogue.assistant import Reply
+from assistant.dialogue.types import Event
+
+
+class Said(Message):
+    """The assistant said something (an announcement reaches the UI before its move starts)."""
+
+    def __init__(self, said: Said_) -> None:
+        super().__init__()
+        self.said = said
+
+
+class DialogueAdvanced(Message):
+    """The state machine took one event: what was heard, an action completed, an inference."""
+
+    def __init__(self, event: Event) -> None:
+        super().__init__()
+        self.event = event
+
+
+class Replied(Message):
+    """One input has been fully handled; ``source`` is what it was (a line or a ``Heard``)."""
+
+    def __init__(self, reply: Reply | None, source: Any, error: BaseException | None = None):
+        super().__init__()
+        self.reply = reply
+        self.source = source
+        self.error = error
+
+
+class VoiceChanged(Message):
+    """The voice feed reported something (``voice_feed.VoiceEvent``)."""
+
+    def __init__(self, event: Any) -> None:
+        super().__init__()
+        self.event = event

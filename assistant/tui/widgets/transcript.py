@@ -1,0 +1,81 @@
+"""The transcript: what was heard (n-best and confidence for speech), how it was understood,
+and what came of it — the result, or the refusal with its reason."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from rich.text import Text
+from textual.widgets import RichLog
+
+from assistant.dialogue.prompts import PRIMITIVE_NAMES
+
+STYLES: dict[str, str] = {
+    "rejected": "yellow",
+    "refused": "yellow",
+    "halted": "bold red",
+    "stopped": "bold red",
+    "announce_autonomous": "bold magenta",
+    "offer_autonomous": "bold magenta",
+    "prediction": "cyan",
+    "grasped": "bold green",
+    "moved": "green",
+    "taught": "green",
+}
+"""The colour of each kind of message (the same as the line mode's)."""
+NBEST_SHOWN = 3
+MAGNITUDE_WORDS: dict[str, str] = {"very_small": "a little", "more": "more", "a_lot": "a lot"}
+"""How each magnitude is shown (the default says nothing)."""
+
+
+class Transcript(RichLog):
+    DEFAULT_CSS = """
+    Transcript { border: round $primary; height: 1fr; scrollbar-size-vertical: 1; }
+    """
+
+    def __init__(self, *, id: str | None = None) -> None:
+        super().__init__(id=id, wrap=True, markup=False, highlight=False, min_width=20)
+        self.border_title = "Transcript"
+        self.lines_written: list[str] = []
+        """Every line, as plain text (what tests and the benchmark read)."""
+
+    def _add(self, text: Text) -> None:
+        self.lines_written.append(text.plain)
+        self.write(text)
+
+    def typed(self, line: str) -> None:
+        self._add(Text.assemble(("> ", "bold"), (line, "bold")))
+
+    def heard(self, heard: Any, *, ignored: bool = False) -> None:
+        transcript = heard.transcript
+        shown = transcript.text or "(nothing)"
+        text = Text.assemble(("heard ", "dim"), (f'"{shown}"', "bold"))
+        text.append(f" {transcript.confidence:.2f}", style="dim")
+        others = [h for h in getattr(transcript, "nbest", ())[1:NBEST_SHOWN]]
+        if others:
+            alts = ", ".join(f"{h.text!r} {h.confidence:.2f}" for h in others)
+            text.append(f" · or {alts}", style="dim")
+        if ignored:
+            text.append(" · ignored: I was speaking", style="dim italic")
+        self._add(text)
+
+    def understood(self, parse: Any) -> None:
+        if parse.kind == "command":
+            parts = []
+            for command in parse.commands:
+                name = PRIMITIVE_NAMES.get(command.primitive, command.primitive)
+                how = MAGNITUDE_WORDS.get(command.magnitude.value, "")
+                if command.distance_m is not None:
+                    how = f"{command.distance_m * 100:.1f} cm"
+                elif command.angle_deg is not None:
+                    how = f"{command.angle_deg:.0f}°"
+                parts.append(f"{name} ({how})" if how else name)
+            self._add(Text("  = " + ", then ".join(parts), style="dim"))
+        elif parse.kind == "meta" and parse.meta is not None:
+            self._add(Text(f"  = {parse.meta.name}", style="dim"))
+
+    def said(self, key: str, text: str) -> None:
+        self._add(Text(text, style=STYLES.get(key, "")))
+
+    def note(self, text: str, style: str = "dim") -> None:
+        self._add(Text(text, style=style))

@@ -1,0 +1,66 @@
+"""The voice panel: listening state, a live level meter, the noise warning, push-to-talk."""
+
+from __future__ import annotations
+
+from rich.text import Text
+from textual.widgets import Static
+
+METER_CELLS = 10
+METER_FLOOR_DB = -60.0
+"""The meter's empty end; full scale (0 dBFS) is its full end."""
+
+
+class VoicePanel(Static):
+    DEFAULT_CSS = """
+    VoicePanel {
+        border: round $primary; height: 4; padding: 0 1;
+        text-wrap: nowrap; text-overflow: ellipsis;
+    }
+    """
+
+    def __init__(self, *, enabled: bool, push_to_talk: bool = False, id: str | None = None):
+        super().__init__(id=id)
+        self.border_title = "Voice"
+        self.state = "starting" if enabled else "off"
+        self.detail = "" if enabled else "(--speech mic)"
+        self.level_db = -100.0
+        self.warning = ""
+        self.push_to_talk = push_to_talk
+        self.speaking = False
+        self._paint()
+
+    def listening(self, state: str, detail: str = "") -> None:
+        self.state = state
+        if detail:
+            self.detail = detail
+        self._paint()
+
+    def level(self, db: float) -> None:
+        self.level_db = db
+        self._paint()
+
+    def warn(self, text: str) -> None:
+        self.warning = text
+        self._paint()
+
+    def _paint(self) -> None:
+        text = Text(no_wrap=True, overflow="ellipsis")
+        style = {"hearing": "bold green", "deciding": "bold yellow", "listening": "green"}.get(
+            self.state, "dim"
+        )
+        text.append(self.state, style=style)
+        if self.state != "off":
+            filled = round(
+                max(0.0, min(1.0, (self.level_db - METER_FLOOR_DB) / -METER_FLOOR_DB)) * METER_CELLS
+            )
+            text.append(" ")
+            text.append("█" * filled, style="green")
+            text.append("░" * (METER_CELLS - filled), style="grey30")
+        if self.detail:
+            text.append(f" {self.detail}", style="dim")
+        if self.push_to_talk:
+            text.append(" · Ctrl+T talk", style="dim")
+        text.append("\n")
+        if self.warning:
+            text.append(self.warning, style="yellow")
+        self.update(text)

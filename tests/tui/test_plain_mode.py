@@ -1,0 +1,77 @@
+"""Choosing between the app and the line mode, and the line mode through a pipe."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from assistant import cli
+from assistant.app import build_assistant
+from assistant.robot.pybullet_arm import PyBulletArm
+from assistant.tui import cli as run_cli
+from assistant.tui.prompt import typed_prompt
+from tests.tui.conftest import SLOW_M_S
+
+SCRIPT = Path(sys.executable).with_name("grasp-assistant")
+
+
+def test_plain_through_a_pipe_end_to_end(tmp_path):
+    out = subprocess.run(
+        [str(SCRIPT), "run", "--plain", "--fast", "--learner", "off", "--sessions-dir",
+         str(tmp_path), "--users-dir", str(tmp_path / "users")],
+        input="tilt down\nmake me a sandwich\nquit\n",
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )  # fmt: skip
+    assert out.returncode == 0, out.stderr
+    assert "Traceback" not in out.stderr
+    assert "Done: tilt down." in out.stdout and "I didn't understand that" in out.stdout
+    assert "\x1b[?1049h" not in out.stdout  # no full-screen app: nothing but lines
+    (log,) = (tmp_path / "guest").glob("*.jsonl")
+    assert json.loads(log.read_text().splitlines()[-1])["type"] == "session_end"
+
+
+def test_no_command_is_run(monkeypatch):
+    seen: list[argparse.Namespace] = []
+    monkeypatch.setattr(run_cli, "_run", lambda args: seen.append(args) or 0)
+    assert cli.main([]) == 0
+    assert seen[0].command == "run" and seen[0].object == "spoon" and not seen[0].plain
+
+
+def test_plain_mode_is_chosen_when_stdin_or_stdout_is_not_a_terminal(monkeypatch):
+    args = argparse.Namespace(plain=False)
+    monkeypatch.setattr(sys.stdin, "isatty", lambda: True, raising=False)
+    monkeypatch.setattr(sys.stdout, "isatty", lambda: True, raising=False)
+    assert not run_cli.plain_mode(args)
+    assert run_cli.plain_mode(argparse.Namespace(plain=True))
+    monkeypatch.setattr(sys.stdout, "isatty", lambda: False, raising=False)
+    assert run_cli.plain_mode(args)
+
+
+def test_a_stop_during_a_move_in_the_line_mode_goes_through_the_dialogue_and_is_logged(tmp_path):
+    """Issue 17: the front end used to halt the arm and drop the line, so it was never logged."""
+    arm = PyBulletArm(seed=0, realtime=True, linear_speed_m_s=SLOW_M_S)
+    assistant = build_assistant(
+        robot=arm, seed=0, sessions_dir=tmp_path, users_dir=tmp_path, learner="off"
+    )
+    try:
+
+        def lines():
+            yield "move left a lot"
+            while not assistant.moving:  # the stop is said while the arm moves
+                time.sleep(0.005)
+            yield "stop"
+
+        typed_prompt(assistant, lines=lines()).run()
+    finally:
+        arm.close()
+    events = [json.loads(line) for line in assistant.writer.path.read_text().splitlines()]
+    kinds = [(e["type"], e.get("text") or e.get("name") or e.get("reason")) for e in events]
+    assert ("command", "stopped") in kinds
+    assert ("utterance", "stop") in kinds and ("meta", "stop") in kinds
+    assert kinds.index(("command", "stopped")) < kinds.index(("meta", "stop"))

@@ -1,0 +1,222 @@
+"""The full-screen app driven by Textual's Pilot around a real session (PyBullet, parser)."""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import time
+
+from textual.widgets import Input
+
+from assistant.tui.widgets import ArmPanel, LearnerPanel, ScenePanel, Transcript
+
+
+async def type_line(pilot, text: str) -> None:
+    pilot.app.query_one("#command", Input).value = text
+    await pilot.press("enter")
+
+
+async def until(pilot, condition, timeout: float = 10.0) -> None:
+    """Let the app run until ``condition()`` holds (fails the test after ``timeout`` s)."""
+    deadline = time.monotonic() + timeout
+    while not condition():
+        assert time.monotonic() < deadline, "timed out"
+        await pilot.pause(0.02)
+
+
+def log_events(app) -> list[dict]:
+    path = app.assistant.writer.path
+    return [json.loads(line) for line in path.read_text().splitlines()]
+
+
+def test_a_typed_command_moves_the_arm_and_updates_the_panels(app_factory):
+    async def run() -> None:
+        app = app_factory()
+        async with app.run_test(size=(80, 24)) as pilot:
+            arm = app.query_one(ArmPanel)
+            before = app.assistant.robot.state()
+            assert arm.hints[0].key == "tilt_down"
+            frames = len(app.query_one(ScenePanel).frame_times)
+            await type_line(pilot, "tilt down")
+            await until(
+                pilot, lambda: "Done: tilt down." in app.query_one(Transcript).lines_written
+            )
+            await pilot.pause()
+            after = app.assistant.robot.state()
+            assert after.pitch_deg < before.pitch_deg - 20
+            lines = app.query_one(Transcript).lines_written
+            assert "> tilt down" in lines and "  = tilt down" in lines
+            pitch = arm.hints[0].params["pitch_deg"]
+            assert pitch == after.pitch_deg  # the panel shows the new pose
+            assert len(app.query_one(ScenePanel).frame_times) > frames
+            assert app.errors == []
+
+    asyncio.run(run())
+
+
+def test_escape_during_a_move_halts_it_and_the_stop_is_logged(app_factory):
+    async def run() -> None:
+        app = app_factory(realtime=True)
+        async with app.run_test(size=(80, 24)) as pilot:
+            start = app.assistant.robot.state().tool_xyz
+            await type_line(pilot, "move left a lot")  # 15 cm at 0.15 m/s: over a second
+            await until(pilot, lambda: app.assistant.moving)
+            pressed = time.perf_counter()
+            await pilot.press("escape")
+            await until(pilot, lambda: not app.assistant.moving)
+            halted_ms = (time.perf_counter() - pressed) * 1000
+            await until(pilot, lambda: not app._busy)
+            moved = app.assistant.robot.state().tool_xyz[1] - start[1]
+            lines = app.query_one(Transcript).lines_written
+            assert 0.0 < moved < 0.14, (moved, halted_ms, lines[2:])  # stopped short
+            assert halted_ms < 1000  # generous: the benchmark measures it (bench_tui)
+            lines = app.query_one(Transcript).lines_written
+            assert "Stopped. The arm holds where it is." in lines
+            events = log_events(app)
+            command = next(e for e in events if e["type"] == "command")
+            assert command["reason"] == "stopped"
+            assert {"type": "meta", "name": "stop"}.items() <= next(
+                e for e in events if e["type"] == "meta"
+            ).items()
+            assert [e["text"] for e in events if e["type"] == "utterance"] == [
+                "move left a lot",
+                "stop",
+            ]
+
+    asyncio.run(run())
+
+
+def test_tab_accepts_the_learners_prediction(app_factory):
+    async def run() -> None:
+        app = app_factory(learner="offline")
+        async with app.run_test(size=(80, 24)) as pilot:
+            learner = app.query_one(LearnerPanel)
+            # After "down, right, tilt down" the seed corpus's table predicts "tilt down".
+            for line in ("move down", "move right", "tilt down"):
+                await type_line(pilot, line)
+                await until(pilot, lambda: not app._busy)
+            await until(pilot, lambda: learner.prediction is not None)
+            assert learner.prediction == "TD"
+            await pilot.press("tab")
+            await until(pilot, lambda: app.assistant.state.commands_executed == 4)
+            await until(pilot, lambda: not app._busy)
+            assert app.query_one(Transcript).lines_written.count("> tilt down") == 2
+            commands = [e for e in log_events(app) if e["type"] == "command"]
+            assert [c["primitive"] for c in commands] == ["D", "R", "TD", "TD"]
+            assert commands[-1]["prediction"] == {"command": "TD", "probability": 1.0}
+
+    asyncio.run(run())
+
+
+def test_the_layout_follows_a_resize_from_120x40_to_80x24(app_factory):
+    async def run() -> None:
+        app = app_factory()
+        async with app.run_test(size=(120, 40)) as pilot:
+            scene = app.query_one(ScenePanel)
+            big = scene.content_size
+            await pilot.resize_terminal(80, 24)
+            await pilot.pause(0.1)
+            small = scene.content_size
+            assert small.width < big.width and small.height < big.height
+            assert small.width >= 28 and small.height >= 16
+            for widget in (ArmPanel, LearnerPanel, Transcript):
+                region = app.query_one(widget).region
+                assert region.width > 0 and region.right <= 80 and region.bottom <= 24
+            rendered = scene.render()
+            assert all(len(line) <= small.width for line in rendered.plain.split("\n"))
+
+    asyncio.run(run())
+
+
+KEYS = (
+    "escape", "space", "tab", "enter", "y", "n", "u", "question_mark", "m", "ctrl+t", "a",
+    "up", "down", "left", "right", "home", "end", "pageup", "pagedown", "backspace", "delete",
+    "escape", "f1", "1", "comma", "shift+tab",
+)  # fmt: skip
+"""Every key the app binds, and others a person may hit (the palette, ctrl+p, has its own
+screen and is opened and closed once on its own)."""
+
+
+def test_no_key_in_any_state_raises(app_factory):
+    """Every key while idle at the command line, idle in key mode, during a move, and after
+    the session is over: the app survives and nothing fails."""
+
+    async def press_all(pilot) -> None:
+        for key in KEYS:
+            await pilot.press(key)
+            assert pilot.app.is_running, key
+        await pilot.press("ctrl+p")
+        await pilot.pause()
+        for _ in range(3):
+            if pilot.app.screen is pilot.app.screen_stack[0]:
+                break
+            await pilot.press("escape")
+            await pilot.pause()
+        assert pilot.app.screen is pilot.app.screen_stack[0]
+
+    async def run() -> None:
+        app = app_factory(realtime=True)
+        async with app.run_test(size=(80, 24)) as pilot:
+            await press_all(pilot)  # idle, typing
+            app.action_keys()
+            await press_all(pilot)  # idle, single keys
+            await until(pilot, lambda: not app._busy)
+            app.action_type()
+            await type_line(pilot, "move left a lot")
+            await until(pilot, lambda: app.assistant.moving)
+            await press_all(pilot)  # moving (the first Esc stops it)
+            await until(pilot, lambda: not app._busy)
+            app.action_type()
+            await type_line(pilot, "make me a sandwich")  # not a command: rejected
+            await until(pilot, lambda: not app._busy)
+            assert app.errors == []
+            assert app.is_running
+
+    asyncio.run(run())
+
+
+def test_q_in_key_mode_and_quit_typed_leave_the_app(app_factory):
+    async def run() -> None:
+        app = app_factory()
+        async with app.run_test(size=(80, 24)) as pilot:
+            await pilot.press("escape")  # leave the command line
+            await pilot.press("q")
+            await pilot.pause()
+            assert not app.is_running
+        other = app_factory()
+        async with other.run_test(size=(80, 24)) as pilot:
+            await type_line(pilot, "quit")
+            await until(pilot, lambda: not other.is_running)
+        assert other.assistant.done
+
+    asyncio.run(run())
+
+
+README_GRASP = (
+    "tilt down", "tilt down a little", "tilt down a little", "rotate left more", "move left a lot",
+    "move forward", "move right a little", "move forward a little", "move right a little",
+    "move down a lot", "move down a lot", "move down", "close the gripper", "move up",
+)  # fmt: skip
+"""The README's lines that grasp the spoon from the start pose with the learner off."""
+
+
+def test_grasping_the_spoon_through_the_app_and_every_key_after_it(app_factory):
+    async def run() -> None:
+        app = app_factory()
+        async with app.run_test(size=(80, 24)) as pilot:
+            arm = app.query_one(ArmPanel)
+            seen = []
+            for line in README_GRASP:
+                await type_line(pilot, line)
+                await until(pilot, lambda: not app._busy)
+                seen.append(arm.hints[0].key if len(arm.hints) == 1 else arm.hints[-1].key)
+            assert "around" in seen  # before the close: the fingers straddle the handle
+            assert seen[-2] == "gripping" and seen[-1] == "holding"
+            assert app.assistant.grasped
+            lines = app.query_one(Transcript).lines_written
+            assert "Grasped the spoon! Well done." in lines
+            for key in KEYS:  # the session is over: keys still do no harm
+                await pilot.press(key)
+            assert app.errors == [] and app.is_running
+
+    asyncio.run(run())
