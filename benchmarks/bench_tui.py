@@ -1,0 +1,187 @@
+"""The full-screen app's responsiveness (issue 17's targets), measured on the real parts.
+
+- typed command → motion starts (median ≤ 50 ms): from the Enter key reaching the app (Pilot)
+  to the arm's ``execute`` being called on the worker thread;
+- stop key → arm halted (≤ 50 ms): from the Esc key to ``execute`` returning the stopped move;
+- frame interval while the arm moves (≤ 100 ms): between the scene panel's redraws;
+- launch → first frame (≤ 2 s): the console script in a fresh process on a pseudo-terminal,
+  from the spawn to the scene panel's title on the screen;
+- CPU of the idle app (≤ 5 % of a core): that process's CPU time over a few idle seconds.
+
+The in-process figures run the app headless (``run_test``) around a real-time PyBullet arm, so
+the worker thread competes with the UI as it does for a person.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import fcntl
+import itertools
+import os
+import pty
+import select
+import statistics
+import struct
+import subprocess
+import sys
+import tempfile
+import termios
+import time
+from pathlib import Path
+
+from textual.widgets import Input
+
+from assistant.app import build_assistant
+from assistant.robot.pybullet_arm import PyBulletArm
+from assistant.robot.scene import load_scene
+from assistant.tui.app import GraspApp
+from assistant.tui.widgets import ScenePanel
+
+IDLE_S = 5.0
+"""How long the idle app's CPU is measured."""
+
+
+class _TimedArm(PyBulletArm):
+    """The real arm, noting when each ``execute`` starts and returns."""
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__(**kwargs)
+        self.calls: list[tuple[float, float]] = []
+
+    def execute(self, action):
+        started = time.perf_counter()
+        try:
+            return super().execute(action)
+        finally:
+            self.calls.append((started, time.perf_counter()))
+
+
+async def _until(pilot, condition, timeout: float = 20.0) -> None:
+    deadline = time.monotonic() + timeout
+    while not condition():
+        if time.monotonic() > deadline:
+            raise TimeoutError("the app did not get there")
+        await pilot.pause(0.005)
+
+
+async def _in_app(repeats: int) -> dict[str, list[float]]:
+    arm = _TimedArm(seed=0, realtime=True)
+    assistant = build_assistant(robot=arm, seed=0, record=False, learner="off")
+    app = GraspApp(
+        assistant,
+        object_name="spoon",
+        object_urdf=load_scene().object("spoon").urdf,
+    )
+    start_ms: list[float] = []
+    stop_ms: list[float] = []
+    frame_ms: list[float] = []
+    try:
+        async with app.run_test(size=(80, 24)) as pilot:
+            command = app.query_one("#command", Input)
+            scene = app.query_one(ScenePanel)
+            for i in range(repeats):
+                line = "move left a lot" if i % 2 == 0 else "move right a lot"
+                command.value = line
+                n = len(arm.calls)
+                pressed = time.perf_counter()
+                await pilot.press("enter")
+                await _until(pilot, lambda: assistant.moving)
+                started = time.perf_counter()
+                await pilot.pause(0.4)  # let it draw frames while moving
+                drawn = [t for t in scene.frame_times if t >= started]
+                frame_ms += [(b - a) * 1000 for a, b in itertools.pairwise(drawn)]
+                stop_pressed = time.perf_counter()
+                await pilot.press("escape")
+                await _until(pilot, lambda: not app._busy)
+                call_start, call_end = arm.calls[n]
+                start_ms.append((call_start - pressed) * 1000)
+                stop_ms.append((call_end - stop_pressed) * 1000)
+    finally:
+        assistant.finish("quit")
+        arm.close()
+    return {"start": start_ms, "stop": stop_ms, "frame": frame_ms}
+
+
+def _cpu_s(pid: int) -> float:
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def _launch(home: Path) -> tuple[float, float]:
+    """(seconds from spawn to the first frame, idle CPU share of one core)."""
+    script = Path(sys.executable).with_name("grasp-assistant")
+    master, slave = pty.openpty()
+    fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 80, 0, 0))
+    os.set_blocking(master, False)
+    started = time.perf_counter()
+    proc = subprocess.Popen(
+        [str(script), "run", "--object", "spoon", "--no-record", "--no-voice-out", "--user", "b"],
+        stdin=slave,
+        stdout=slave,
+        stderr=slave,  # Textual draws on stderr
+        cwd=home,
+        env={**os.environ, "TERM": "xterm-256color", "COLUMNS": "80", "LINES": "24"},
+    )
+    os.close(slave)
+    seen = b""
+    first = float("nan")
+    deadline = time.monotonic() + 30
+    try:
+        while time.monotonic() < deadline:
+            ready, _, _ = select.select([master], [], [], 0.05)
+            if ready:
+                try:
+                    seen += os.read(master, 65536)
+                except OSError:
+                    break
+            if b"Scene" in seen and first != first:
+                first = time.perf_counter() - started
+            if b"Grasp the spoon" in seen:  # the session is built: from here on it idles
+                break
+        time.sleep(2.0)
+        _drain(master)
+        cpu0, t0 = _cpu_s(proc.pid), time.perf_counter()
+        end = t0 + IDLE_S
+        while time.perf_counter() < end:
+            _drain(master)
+            time.sleep(0.1)
+        idle = (_cpu_s(proc.pid) - cpu0) / (time.perf_counter() - t0)
+        os.write(master, b"\x03")  # Ctrl-C: quits the idle app
+        proc.wait(timeout=20)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+        os.close(master)
+    return first, idle
+
+
+def _drain(fd: int) -> None:
+    while True:
+        try:
+            if not os.read(fd, 65536):
+                return
+        except (BlockingIOError, OSError):
+            return
+
+
+def run(quick: bool = False) -> dict[str, object]:
+    repeats = 4 if quick else 12
+    figures = asyncio.run(_in_app(repeats))
+    launches = []
+    with tempfile.TemporaryDirectory() as home:
+        for _ in range(2 if quick else 4):
+            launches.append(_launch(Path(home)))
+    frames = figures["frame"]
+    return {
+        "typed_to_motion_median_ms": statistics.median(figures["start"]),
+        "typed_to_motion_max_ms": max(figures["start"]),
+        "stop_key_to_halted_median_ms": statistics.median(figures["stop"]),
+        "stop_key_to_halted_max_ms": max(figures["stop"]),
+        "frame_interval_moving_median_ms": statistics.median(frames),
+        "frame_interval_moving_p95_ms": statistics.quantiles(frames, n=20)[-1],
+        "frames_measured": len(frames),
+        "launch_to_first_frame_median_s": statistics.median(x for x, _ in launches),
+        "launch_to_first_frame_max_s": max(x for x, _ in launches),
+        "idle_cpu_percent_of_a_core": 100 * statistics.median(y for _, y in launches),
+    }
