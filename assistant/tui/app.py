@@ -33,7 +33,7 @@ from assistant.robot.types import RobotState, Vec3
 from assistant.tui import voice_feed as vf
 from assistant.tui.geometry import GripperView, ObjectView, urdf_boxes
 from assistant.tui.guidance import grasp_guidance
-from assistant.tui.messages import DialogueAdvanced, Replied, Said, VoiceChanged
+from assistant.tui.messages import DialogueAdvanced, Logged, Replied, Said, VoiceChanged
 from assistant.tui.widgets import ArmPanel, LearnerPanel, ScenePanel, Transcript, VoicePanel
 
 _LOGGER = logging.getLogger(__name__)
@@ -380,6 +380,9 @@ class GraspApp(App[int]):
                 panel.warn("")
                 self.submit(event.heard)
 
+    def on_logged(self, message: Logged) -> None:
+        self.query_one(Transcript).note(message.text, style="yellow")
+
     # --- keys -----------------------------------------------------------------------------
 
     def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
@@ -455,7 +458,47 @@ class GraspApp(App[int]):
             self.speaker.close()
 
 
+class TranscriptLog(logging.Handler):
+    """The log's warnings as transcript lines while the app owns the terminal (STYLE 19).
+
+    ``run`` swaps it in for the handlers that write to the terminal, and back afterwards.
+    """
+
+    def __init__(self, app: GraspApp) -> None:
+        super().__init__(logging.WARNING)
+        self._app = app
+
+    def emit(self, record: logging.LogRecord) -> None:
+        try:
+            self._app.post_message(Logged(f"{record.levelname.lower()}: {record.getMessage()}"))
+        except Exception:  # a log line must never take the app down
+            self.handleError(record)
+
+
+def run_with_log(app: GraspApp) -> None:
+    """Run the app with the terminal's log handlers replaced by ``TranscriptLog``."""
+    root = logging.getLogger()
+    terminal = [
+        h for h in root.handlers if isinstance(h, logging.StreamHandler) and _is_terminal(h.stream)
+    ]
+    panel = TranscriptLog(app)
+    for handler in terminal:
+        root.removeHandler(handler)
+    root.addHandler(panel)
+    try:
+        app.run()
+    finally:
+        root.removeHandler(panel)
+        for handler in terminal:
+            root.addHandler(handler)
+
+
 def _spoken_keys() -> frozenset[str]:
     from assistant.tui.voice_out import SPOKEN_KEYS
 
     return SPOKEN_KEYS
+
+
+def _is_terminal(stream: Any) -> bool:
+    isatty = getattr(stream, "isatty", None)
+    return bool(isatty and isatty())

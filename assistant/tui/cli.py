@@ -162,7 +162,7 @@ def _run_app(args: argparse.Namespace) -> Assistant | None:
     worker thread. Returns the session (None if it could not be built)."""
     from assistant.app import build_assistant
     from assistant.robot.scene import load_scene
-    from assistant.tui.app import GraspApp
+    from assistant.tui.app import GraspApp, run_with_log
     from assistant.tui.voice_feed import VoiceFeed
     from assistant.tui.voice_out import Speaker, espeak_available
 
@@ -196,7 +196,7 @@ def _run_app(args: argparse.Namespace) -> Assistant | None:
         speaker=speaker,
         learner_mode=args.learner,
     )
-    app.run()
+    run_with_log(app)
     return app.assistant
 
 

@@ -48,3 +48,11 @@ class VoiceChanged(Message):
     def __init__(self, event: Any) -> None:
         super().__init__()
         self.event = event
+
+
+class Logged(Message):
+    """A warning from the program's log, shown in the transcript (stderr is the screen)."""
+
+    def __init__(self, text: str) -> None:
+        super().__init__()
+        self.text = text

@@ -1,0 +1,82 @@
+"""Grasp guidance and the scene drawing, from the real geometry of the real arm."""
+
+from __future__ import annotations
+
+import pytest
+
+from assistant.language.parser import CommandParser
+from assistant.robot.motion import plan
+from assistant.robot.pybullet_arm import PyBulletArm
+from assistant.robot.scene import load_scene
+from assistant.tui.geometry import GripperView, ObjectView, urdf_boxes
+from assistant.tui.guidance import grasp_guidance, roll_error_deg
+from assistant.tui.picture import JAW, LAYER_STYLES, OBJECT, top_and_front
+
+OBJECTS = ("comb", "spoon", "tweezers", "key", "clip")
+
+
+@pytest.fixture(scope="module")
+def arm():
+    with PyBulletArm(seed=0) as a:
+        yield a
+
+
+def view_of(arm: PyBulletArm, name: str) -> ObjectView:
+    urdf = load_scene().object(name).urdf
+    return ObjectView(name, arm.object_position(name), arm.object_yaw_deg(name), urdf_boxes(urdf))
+
+
+def drive(arm: PyBulletArm, *lines: str) -> None:
+    parser = CommandParser()
+    for line in lines:
+        for command in parser.parse(line).commands:
+            result = arm.execute(plan(command, arm.state(), arm.object_position()))
+            assert result.ok, (line, result.reason)
+
+
+@pytest.mark.parametrize("name", OBJECTS)
+def test_the_roll_needed_is_the_simulators(arm, name):
+    arm.reset(object_name=name)
+    obj = view_of(arm, name)
+    error = roll_error_deg(GripperView.of(arm.state()), obj)
+    assert error == pytest.approx(arm.grasp_yaw_error_deg(), abs=0.01)
+    hints = {h.key: h.params for h in grasp_guidance(arm.state(), obj)}
+    assert hints["tilt_down"]["pitch_deg"] == pytest.approx(-45, abs=0.1)
+    assert hints["roll"]["direction"] == ("left" if error > 0 else "right")
+    # From home the comb is under the fingertips; the others are off to a side.
+    assert ("above" if name == "comb" else "beside") in hints
+
+
+def test_the_readme_approach_is_above_then_around_then_gripping_then_holding(arm):
+    arm.reset(object_name="spoon")
+    drive(arm, "tilt down", "tilt down a little", "tilt down a little", "rotate left more")
+    drive(arm, "move left a lot", "move forward", "move right a little", "move forward a little")
+    drive(arm, "move right a little", "move down a lot")
+    spoon = view_of(arm, "spoon")
+    keys = [h.key for h in grasp_guidance(arm.state(), spoon)]
+    assert keys == ["roll_ok", "above"]
+    drive(arm, "move down a lot", "move down")
+    assert [h.key for h in grasp_guidance(arm.state(), spoon)] == ["roll_ok", "around"]
+    drive(arm, "close the gripper")
+    assert [h.key for h in grasp_guidance(arm.state(), spoon)] == ["gripping"]
+    drive(arm, "move up")
+    assert [h.key for h in grasp_guidance(arm.state(), view_of(arm, "spoon"))] == ["holding"]
+
+
+def test_a_close_beside_the_object_is_a_miss_that_says_why(arm):
+    arm.reset(object_name="comb")
+    drive(arm, "tilt down", "tilt down a little", "tilt down a little")
+    drive(arm, "move left six centimetres", "move down ten centimetres", "move down a little")
+    drive(arm, "close the gripper")
+    hints = grasp_guidance(arm.state(), view_of(arm, "comb"))
+    assert [h.key for h in hints] == ["missed", "reopen"]
+    assert hints[0].params["cause"] == "beside"
+
+
+def test_the_top_view_shows_the_object_and_the_jaw_line_at_80x24(arm):
+    arm.reset(object_name="spoon")
+    top, front = top_and_front(GripperView.of(arm.state()), view_of(arm, "spoon"), 30, 20)
+    styles = {str(span.style) for span in top.spans}
+    assert LAYER_STYLES[OBJECT - 1] in styles and LAYER_STYLES[JAW - 1] in styles
+    assert len(top.plain.split("\n")) + len(front.plain.split("\n")) == 20
+    assert max(len(line) for line in (top.plain + "\n" + front.plain).split("\n")) == 30
