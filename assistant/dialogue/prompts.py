@@ -168,12 +168,28 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
     return fixed.get(key, key)
 
 
+GUIDANCE_MAGNITUDES: dict[str, str] = {
+    "very_small": "a little",
+    "default": "",
+    "more": "more",
+    "a_lot": "a lot",
+}
+"""How a suggested command says its magnitude."""
+
+
+def _say_turn(command: str, p: dict[str, Any]) -> str:
+    words = GUIDANCE_MAGNITUDES.get(str(p.get("magnitude")), "")
+    phrase = f"{command} {words}".strip()
+    return f"Say '{phrase}' ({float(p.get('turn', 0)):.0f}°)"
+
+
 def render_guidance(key: str, params: dict[str, Any] | None = None) -> str:
     """The sentence for one piece of grasp guidance (``assistant.tui.guidance.Hint``).
 
-    >>> render_guidance("roll", {"object": "spoon", "direction": "right", "degrees": 21.0,
-    ...                          "along": True})
-    'Rotate right about 20°: the jaws would close along the spoon.'
+    >>> render_guidance("roll", {"object": "spoon", "direction": "right", "degrees": 50.0,
+    ...                          "along": True, "magnitude": "more", "turn": 54.0})
+    "Say 'rotate right more' (54°): the jaws would close along the spoon (50° off)."
+
     >>> render_guidance("above", {"object": "spoon", "height_cm": 1.23, "landing": None})
     'Fingers 1.2 cm above the spoon: move down.'
     """
@@ -199,14 +215,15 @@ def render_guidance(key: str, params: dict[str, Any] | None = None) -> str:
         )
     if key == "tilt_down":
         pitch = float(p.get("pitch_deg", 0.0))
-        return f"Tilt down: the gripper points only {abs(pitch):.0f}° down."
+        say = _say_turn("tilt down", p)
+        return f"{say}: the gripper points {abs(pitch):.0f}° down, not straight down."
     if key == "roll_ok":
-        return f"Roll right: the jaws cross the {obj}."
+        return f"Roll OK: the jaws cross the {obj}."
     if key == "roll":
-        degrees = round(float(p.get("degrees", 0.0)) / 5) * 5
         how = "along" if p.get("along") else "aslant across"
-        turn = f"Rotate {p.get('direction')} about {degrees:.0f}°"
-        return f"{turn}: the jaws would close {how} the {obj}."
+        degrees = float(p.get("degrees", 0.0))
+        say = _say_turn(f"rotate {p.get('direction')}", p)
+        return f"{say}: the jaws would close {how} the {obj} ({degrees:.0f}° off)."
     if key == "beside":
         parts = []
         for value, pos, neg in (

@@ -86,14 +86,20 @@ class ObjectView:
 
     def top_at(self, local_x: float, local_y: float) -> float | None:
         """The object's top surface (world z) above a point of its own frame, or None if off it."""
-        top: float | None = None
+        span = self.span_at(local_x, local_y)
+        return None if span is None else span[1]
+
+    def span_at(self, local_x: float, local_y: float) -> tuple[float, float] | None:
+        """(bottom, top) world z of the object over a point of its own frame, or None if off it."""
+        span: tuple[float, float] | None = None
         for box in self.boxes:
             hx, hy = box.size[0] / 2, box.size[1] / 2
             dx, dy = local_x - box.centre[0], local_y - box.centre[1]
             if abs(dx) <= hx and abs(dy) <= hy:
-                z = self.xyz[2] + box.centre[2] - math.sin(box.pitch_rad) * dx + box.size[2] / 2
-                top = z if top is None else max(top, z)
-        return top
+                mid = self.xyz[2] + box.centre[2] - math.sin(box.pitch_rad) * dx
+                lo, hi = mid - box.size[2] / 2, mid + box.size[2] / 2
+                span = (lo, hi) if span is None else (min(span[0], lo), max(span[1], hi))
+        return span
 
 
 @lru_cache(maxsize=16)

@@ -13,7 +13,9 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
+from assistant.language.types import MAGNITUDE_FACTORS, Magnitude
 from assistant.robot import kinematics as kin
+from assistant.robot.motion import QUARTER_TURN_DEG
 from assistant.robot.types import RobotState
 from assistant.tui.geometry import GripperView, ObjectView
 
@@ -21,12 +23,30 @@ ROLL_OK_DEG = 12.0
 """The jaws cross the object's long axis well enough within this (a pad's grip survives it)."""
 DOWN_PITCH_DEG = -75.0
 """Steeper than this the gripper counts as pointing down (the roll then turns the jaws flat)."""
-ABOVE_SLACK_M = 0.002
-"""Fingertips this little above the object's top already count as around it."""
+PINCH_M = 0.0015
+"""The pads must reach this far below the object's top to pinch it (or half its thickness,
+if it is thinner): a close with less overlap slides over the top (seen on the spoon's handle)."""
 CLOSED_M = 0.0015
 """Pads closer than this have met: nothing is between them."""
 OPEN_M = kin.MAX_OPENING_M - 0.003
 """Pads farther apart than this: the gripper is open."""
+
+
+def turn_for(degrees: float) -> tuple[str, float]:
+    """The largest magnitude whose turn does not overshoot ``degrees`` by more than a few
+    degrees (a little, when even that does): (``Magnitude`` value, its degrees).
+
+    >>> turn_for(50.0)
+    ('more', 54.0)
+    >>> turn_for(18.0)
+    ('very_small', 9.0)
+    """
+    best = (Magnitude.VERY_SMALL.value, MAGNITUDE_FACTORS[Magnitude.VERY_SMALL] * QUARTER_TURN_DEG)
+    for magnitude, factor in sorted(MAGNITUDE_FACTORS.items(), key=lambda item: item[1]):
+        turn = factor * QUARTER_TURN_DEG
+        if turn <= abs(degrees) + 4.0:
+            best = (magnitude.value, round(turn, 1))
+    return best
 
 
 @dataclass(frozen=True, slots=True)
@@ -58,15 +78,22 @@ def grasp_guidance(state: RobotState, obj: ObjectView) -> tuple[Hint, ...]:
     where = _where(gripper, obj)
     if state.opening_m < OPEN_M:
         if state.opening_m < CLOSED_M:
-            return (Hint("missed", {"object": name, "cause": where.key}), Hint("reopen"))
+            # Why it missed: where the jaws were, judged as they were before closing.
+            before = GripperView(gripper.pose, kin.MAX_OPENING_M)
+            cause = _where(before, obj).key
+            return (Hint("missed", {"object": name, "cause": cause}), Hint("reopen"))
         return (Hint("partly_closed", {"object": name, "opening_cm": state.opening_m * 100}),)
     hints: list[Hint] = []
     if state.pitch_deg > DOWN_PITCH_DEG:
-        hints.append(Hint("tilt_down", {"pitch_deg": state.pitch_deg}))
+        magnitude, turn = turn_for(state.pitch_deg + 90.0)
+        hints.append(
+            Hint("tilt_down", {"pitch_deg": state.pitch_deg, "magnitude": magnitude, "turn": turn})
+        )
     error = roll_error_deg(gripper, obj)
     if abs(error) <= ROLL_OK_DEG:
         hints.append(Hint("roll_ok", {"object": name}))
     else:
+        magnitude, turn = turn_for(error)
         hints.append(
             Hint(
                 "roll",
@@ -75,6 +102,8 @@ def grasp_guidance(state: RobotState, obj: ObjectView) -> tuple[Hint, ...]:
                     "direction": "left" if error > 0 else "right",
                     "degrees": abs(error),
                     "along": abs(error) > 45.0,
+                    "magnitude": magnitude,
+                    "turn": turn,
                 },
             )
         )
@@ -86,16 +115,19 @@ def _where(gripper: GripperView, obj: ObjectView) -> Hint:
     """Fingers around, above, beside (and which way) or on the object."""
     tip = gripper.pose.xyz
     local = obj.to_local(tip)
-    top = obj.top_at(local[0], local[1])
     name = obj.name
-    if top is None:
+    if obj.top_at(local[0], local[1]) is None:
         # Beside it: say where its centre is from the fingertips, on the user's axes.
         dx, dy = obj.xyz[0] - tip[0], obj.xyz[1] - tip[1]
         return Hint("beside", {"object": name, "ahead_cm": dx * 100, "left_cm": dy * 100})
     left, right = (obj.top_at(*obj.to_local(p)[:2]) is not None for p in gripper.pads())
     landing = "left" if left else "right" if right else None
-    height = tip[2] - top
-    if height > ABOVE_SLACK_M:
+    span = obj.span_at(local[0], local[1])
+    assert span is not None
+    bottom, top = span
+    reach = top - min(PINCH_M, (top - bottom) / 2)
+    height = tip[2] - reach
+    if height > 0:
         return Hint("above", {"object": name, "height_cm": height * 100, "landing": landing})
     if landing is not None:
         return Hint("pad_on", {"object": name, "side": landing})

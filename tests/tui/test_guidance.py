@@ -80,3 +80,17 @@ def test_the_top_view_shows_the_object_and_the_jaw_line_at_80x24(arm):
     assert LAYER_STYLES[OBJECT - 1] in styles and LAYER_STYLES[JAW - 1] in styles
     assert len(top.plain.split("\n")) + len(front.plain.split("\n")) == 20
     assert max(len(line) for line in (top.plain + "\n" + front.plain).split("\n")) == 30
+
+
+def test_fingertips_just_over_the_handle_are_above_it_not_around_it(arm):
+    """Issue 17, tried in tmux: at 7 mm the guidance said "around", and the close slid over the
+    5.9 mm handle; the pads must reach below its top to pinch it."""
+    arm.reset(object_name="spoon")
+    drive(arm, "tilt down", "tilt down a little", "tilt down a little", "rotate left more")
+    x, y, _ = arm.object_position()
+    assert arm.move_to((x, y, 0.03)).ok and arm.move_to((x, y, 0.007)).ok
+    spoon = view_of(arm, "spoon")
+    assert [h.key for h in grasp_guidance(arm.state(), spoon)] == ["roll_ok", "above"]
+    drive(arm, "close the gripper")
+    hints = grasp_guidance(arm.state(), spoon)
+    assert hints[0].key == "missed" and hints[0].params["cause"] == "above"
