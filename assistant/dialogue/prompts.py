@@ -192,6 +192,8 @@ def render_guidance(key: str, params: dict[str, Any] | None = None) -> str:
 
     >>> render_guidance("above", {"object": "spoon", "height_cm": 1.23, "landing": None})
     'Fingers 1.2 cm above the spoon: move down.'
+    >>> render_guidance("above", {"object": "spoon", "height_cm": 0.31, "landing": None})
+    'Fingers 3 mm above the spoon: move down.'
     """
     p = params or {}
     obj = p.get("object", "object")
@@ -234,7 +236,9 @@ def render_guidance(key: str, params: dict[str, Any] | None = None) -> str:
                 parts.append(f"{abs(value):.1f} cm {pos if value > 0 else neg}")
         return f"Fingers beside the {obj}; it is " + ", ".join(parts or ["right here"]) + "."
     if key == "above":
-        text = f"Fingers {float(p.get('height_cm', 0)):.1f} cm above the {obj}: move down."
+        height = float(p.get("height_cm", 0))
+        how_far = f"{height * 10:.0f} mm" if height < 1 else f"{height:.1f} cm"
+        text = f"Fingers {how_far} above the {obj}: move down."
         if p.get("landing"):
             text += f" The {p['landing']} finger would land on it."
         return text

@@ -27,7 +27,7 @@ from textual.widgets import Footer, Input
 
 from assistant.dialogue.assistant import Assistant
 from assistant.dialogue.assistant import Message as AssistantMessage
-from assistant.dialogue.prompts import PRIMITIVE_NAMES
+from assistant.dialogue.prompts import PRIMITIVE_NAMES, render
 from assistant.dialogue.types import ActionCompleted, Event, IntentInferred, UtteranceHeard
 from assistant.robot.types import RobotState, Vec3
 from assistant.tui import voice_feed as vf
@@ -248,6 +248,9 @@ class GraspApp(App[int]):
         transcript = self.query_one(Transcript)
         if isinstance(item, _Typed):
             transcript.typed(item.text)
+        if self.assistant is not None and self.assistant.done and self._is_meta(item, "quit"):
+            self.exit(0)  # the session is over (grasped): the dialogue has nothing left to do
+            return
         if self._busy:
             if self._is_stop(item):
                 self._stop_now()
@@ -260,10 +263,13 @@ class GraspApp(App[int]):
         self._start(item)
 
     def _is_stop(self, item: Any) -> bool:
+        return self._is_meta(item, "stop")
+
+    def _is_meta(self, item: Any, name: str) -> bool:
         if self.assistant is None:
             return False
         parse = self.assistant.parser.parse(item.text) if isinstance(item, _Typed) else item.parse
-        return parse.kind == "meta" and parse.meta is not None and parse.meta.name == "stop"
+        return parse.kind == "meta" and parse.meta is not None and parse.meta.name == name
 
     def _start(self, item: Any) -> None:
         self._busy = True
@@ -346,7 +352,7 @@ class GraspApp(App[int]):
             if self.assistant.end_reason == "quit":
                 self.exit(0)
                 return
-            self.query_one(Transcript).note("The session is over. Press q to leave.", "bold")
+            self.query_one(Transcript).note(render("finished"), "bold")
             self.refresh_bindings()
             return
         if self._waiting:

@@ -26,6 +26,8 @@ DOWN_PITCH_DEG = -75.0
 PINCH_M = 0.0015
 """The pads must reach this far below the object's top to pinch it (or half its thickness,
 if it is thinner): a close with less overlap slides over the top (seen on the spoon's handle)."""
+HEIGHT_TOLERANCE_M = 0.0005
+"""Closer than this to the pinching height is there (the arm's moves are not finer)."""
 CLOSED_M = 0.0015
 """Pads closer than this have met: nothing is between them."""
 OPEN_M = kin.MAX_OPENING_M - 0.003
@@ -127,7 +129,7 @@ def _where(gripper: GripperView, obj: ObjectView) -> Hint:
     bottom, top = span
     reach = top - min(PINCH_M, (top - bottom) / 2)
     height = tip[2] - reach
-    if height > 0:
+    if height > HEIGHT_TOLERANCE_M:
         return Hint("above", {"object": name, "height_cm": height * 100, "landing": landing})
     if landing is not None:
         return Hint("pad_on", {"object": name, "side": landing})

@@ -218,5 +218,8 @@ def test_grasping_the_spoon_through_the_app_and_every_key_after_it(app_factory):
             for key in KEYS:  # the session is over: keys still do no harm
                 await pilot.press(key)
             assert app.errors == [] and app.is_running
+            app.action_type()
+            await type_line(pilot, "quit")  # what the last line says to do
+            await until(pilot, lambda: not app.is_running)
 
     asyncio.run(run())
