@@ -37,6 +37,7 @@ from assistant.dialogue.types import (
 )
 from assistant.language.types import ParseResult
 from assistant.robot.types import ActionResult, Robot
+from assistant.sessions.events import SessionEnded, SessionEvent, UtteranceLogged
 from assistant.sessions.store import SessionWriter
 
 _LOGGER = logging.getLogger(__name__)
@@ -169,13 +170,7 @@ class Assistant:
         """Act on an already parsed utterance; records it, executes it, returns the reply."""
         with self._lock:
             self._record(
-                "utterance",
-                {
-                    "source": source,
-                    "text": parse.text,
-                    **(utterance or {}),
-                    "parse": parse.to_dict(),
-                },
+                UtteranceLogged(source, parse.text, parse.to_dict(), speech=utterance or {})
             )
             robot_state = self.robot.state()
             event = UtteranceHeard(
@@ -207,13 +202,12 @@ class Assistant:
         self.end_reason = self.end_reason or reason
         self.state = replace(self.state, finished=True)
         self._record(
-            "session_end",
-            {
-                "reason": self.end_reason,
-                "commands": self.state.commands_executed,
-                "autonomous_moves": self.state.autonomous_moves,
-                "grasped": self.end_reason == "grasped",
-            },
+            SessionEnded(
+                reason=self.end_reason,
+                commands=self.state.commands_executed,
+                autonomous_moves=self.state.autonomous_moves,
+                grasped=self.end_reason == "grasped",
+            )
         )
         if self.writer is not None:
             self.writer.close()
@@ -238,7 +232,7 @@ class Assistant:
         if isinstance(effect, Say):
             self._say(effect.key, effect.params, messages)
         elif isinstance(effect, Record):
-            self._record(effect.event_type, effect.fields)
+            self._record(effect.event)
         elif isinstance(effect, StopMotion):
             self.robot.stop()
         elif isinstance(effect, Execute):
@@ -278,9 +272,9 @@ class Assistant:
         if self.on_message is not None:
             self.on_message(message)
 
-    def _record(self, event_type: str, fields: dict[str, Any]) -> None:
-        if self.writer is not None and not (self._ended and event_type != "session_end"):
-            self.writer.write(event_type, **_json_safe(fields))
+    def _record(self, event: SessionEvent) -> None:
+        if self.writer is not None and not (self._ended and event.TYPE != "session_end"):
+            self.writer.write(event.TYPE, **_json_safe(event.fields()))
 
     def _teach(self, effect: Teach, messages: list[Message]) -> None:
         params = {"phrase": effect.phrase, "meaning": effect.meaning}

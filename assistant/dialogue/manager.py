@@ -31,6 +31,12 @@ from assistant.dialogue.types import (
 from assistant.language.types import Command, ParseResult
 from assistant.robot.motion import plan
 from assistant.robot.types import ActionResult, RobotAction, RobotState, Vec3
+from assistant.sessions.events import (
+    AutonomousMoveLogged,
+    CommandLogged,
+    GraspLogged,
+    MetaLogged,
+)
 
 Transition = tuple[DialogueState, tuple[Effect, ...]]
 
@@ -54,7 +60,7 @@ def _on_heard(config: DialogueConfig, state: DialogueState, event: UtteranceHear
     if parse.kind == "meta" and parse.meta is not None and parse.meta.name == "stop":
         # Stop is honoured in every state, finished or not, before anything else.
         state = replace(state, queued=(), pending=None)
-        return state, (StopMotion(), Record("meta", {"name": "stop"}), Say("stopped"))
+        return state, (StopMotion(), Record(MetaLogged("stop")), Say("stopped"))
     if state.finished:
         return state, (Say("finished"),)
     if parse.kind == "rejected":
@@ -97,7 +103,7 @@ def _execute(
 def _on_meta(config: DialogueConfig, state: DialogueState, event: UtteranceHeard) -> Transition:
     meta = event.parse.meta
     assert meta is not None
-    record = Record("meta", {"name": meta.name, "argument": meta.argument})
+    record = Record(MetaLogged(meta.name, meta.argument))
     if meta.name == "quit":
         return replace(state, finished=True), (record, Say("goodbye"), Finish("quit"))
     if meta.name == "help":
@@ -152,23 +158,14 @@ def _on_completed(
     state = replace(state, in_flight=max(0, state.in_flight - 1))
     effects: list[Effect] = []
     if event.command is not None:
-        effects.append(Record("command", _command_fields(state, event)))
+        effects.append(Record(_command_logged(state, event)))
         state = replace(state, commands_executed=state.commands_executed + 1, last_prediction=None)
     elif event.autonomous:
         effects.append(
             Record(
-                "autonomous_move",
-                {
-                    "reason": "approach_stage",
-                    "target_xyz": _list(event.action.target_xyz),
-                    "announced": True,
-                    "accepted": True,
-                    "ok": result.ok,
-                    "stopped": result.reason == "stopped",
-                    "refusal": None if result.ok else result.reason,
-                    "pose_before": result.before.to_dict(),
-                    "pose_after": result.after.to_dict(),
-                },
+                AutonomousMoveLogged(
+                    "approach_stage", _list(event.action.target_xyz), accepted=True, result=result
+                )
             )
         )
         state = replace(state, autonomous_moves=state.autonomous_moves + 1)
@@ -183,7 +180,7 @@ def _on_completed(
     if holding is not None and holding == config.object_name:
         state = replace(state, finished=True, queued=())
         effects += [
-            Record("grasp", {"success": True, "object": holding}),
+            Record(GraspLogged(success=True, object=holding)),
             Say("grasped", {"object": holding}),
             Finish("grasped"),
         ]
@@ -206,28 +203,22 @@ def _on_completed(
     return state, tuple(effects)
 
 
-def _command_fields(state: DialogueState, event: ActionCompleted) -> dict[str, object]:
+def _command_logged(state: DialogueState, event: ActionCompleted) -> CommandLogged:
     command = event.command
     assert command is not None
-    result = event.result
-    return {
-        "index": state.commands_executed,
-        "primitive": command.primitive,
-        "magnitude": command.magnitude.value,
-        "factor": command.factor,
-        "distance_m": command.distance_m,
-        "angle_deg": command.angle_deg,
-        "action": event.action.to_dict(),
-        "ok": result.ok,
-        "reason": result.reason,
-        "detail": result.detail,
-        "duration_s": round(result.duration_s, 4),
-        "pose_before": result.before.to_dict(),
-        "pose_after": result.after.to_dict(),
-        "phrase": event.phrase,
-        "stage": event.stage,
-        "prediction": state.last_prediction,
-    }
+    return CommandLogged(
+        index=state.commands_executed,
+        primitive=command.primitive,
+        magnitude=command.magnitude.value,
+        factor=command.factor,
+        distance_m=command.distance_m,
+        angle_deg=command.angle_deg,
+        action=event.action,
+        result=event.result,
+        phrase=event.phrase,
+        stage=event.stage,
+        prediction=state.last_prediction,
+    )
 
 
 def _say_result(event: ActionCompleted) -> Say:
@@ -321,17 +312,7 @@ def endpoint(object_xyz: Vec3, offset_m: float = 0.023) -> Vec3:
 
 
 def _record_autonomous(pending: PendingMove, *, accepted: bool) -> Record:
-    return Record(
-        "autonomous_move",
-        {
-            "reason": pending.reason,
-            "target_xyz": _list(pending.action.target_xyz),
-            "announced": True,
-            "accepted": accepted,
-            "ok": False,
-            "stopped": False,
-        },
-    )
+    return Record(AutonomousMoveLogged(pending.reason, _list(pending.action.target_xyz), accepted))
 
 
 def _target_params(action: RobotAction) -> dict[str, object]:

@@ -13,6 +13,7 @@ from typing import Any
 
 from assistant.language.types import Command, ParseResult
 from assistant.robot.types import ActionResult, RobotAction, RobotState, Vec3
+from assistant.sessions.events import SessionEvent
 
 
 @dataclass(frozen=True, slots=True)
@@ -147,10 +148,17 @@ class StopMotion:
 
 @dataclass(frozen=True, slots=True)
 class Record:
-    """Append one event to the session log."""
+    """Append one event to the session log (a typed value of ``assistant.sessions.events``)."""
 
-    event_type: str
-    fields: dict[str, Any]
+    event: SessionEvent
+
+    @property
+    def event_type(self) -> str:
+        return self.event.TYPE
+
+    @property
+    def fields(self) -> dict[str, Any]:
+        return self.event.fields()
 
 
 @dataclass(frozen=True, slots=True)

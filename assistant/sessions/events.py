@@ -23,7 +23,10 @@ simulation clock for simulated sessions, so a corpus regenerates byte for byte).
 
 from __future__ import annotations
 
-from typing import Any
+from dataclasses import dataclass, field
+from typing import Any, ClassVar
+
+from assistant.robot.types import ActionResult, RobotAction
 
 SCHEMA_VERSION = 1
 """Bumped when an event's fields change meaning; loaders accept this version and older."""
@@ -45,3 +48,142 @@ def make_event(event_type: str, t: float, **fields: Any) -> dict[str, Any]:
     if event_type not in EVENT_TYPES:
         raise ValueError(f"expected one of {sorted(EVENT_TYPES)}, actually: {event_type!r}")
     return {"type": event_type, "v": SCHEMA_VERSION, "t": round(float(t), 4), **fields}
+
+
+# --- the events the dialogue logs, as typed values (one definition each) ----------------------
+#
+# The dialogue builds these; ``SessionWriter.write(event.TYPE, **event.fields())`` writes them.
+# ``fields()`` gives exactly the keys and order of the vocabulary above, so logs (and the seed
+# corpus) are byte for byte what they were when the dicts were built by hand.
+
+
+@dataclass(frozen=True, slots=True)
+class UtteranceLogged:
+    """What was heard or typed, before it is acted on."""
+
+    TYPE: ClassVar[str] = "utterance"
+    source: str
+    text: str
+    parse: dict[str, Any]
+    """``ParseResult.to_dict()``."""
+    speech: dict[str, Any] = field(default_factory=dict)
+    """For spoken input: ``Heard.to_dict()`` without source and parse (engine, nbest, ...)."""
+
+    def fields(self) -> dict[str, Any]:
+        return {"source": self.source, "text": self.text, **self.speech, "parse": self.parse}
+
+
+@dataclass(frozen=True, slots=True)
+class CommandLogged:
+    """A user's command as executed (or refused), with the poses around it."""
+
+    TYPE: ClassVar[str] = "command"
+    index: int
+    primitive: str
+    magnitude: str
+    factor: float | None
+    distance_m: float | None
+    angle_deg: float | None
+    action: RobotAction
+    result: ActionResult
+    phrase: str | None
+    stage: str | None
+    prediction: dict[str, Any] | None
+
+    def fields(self) -> dict[str, Any]:
+        r = self.result
+        return {
+            "index": self.index,
+            "primitive": self.primitive,
+            "magnitude": self.magnitude,
+            "factor": self.factor,
+            "distance_m": self.distance_m,
+            "angle_deg": self.angle_deg,
+            "action": self.action.to_dict(),
+            "ok": r.ok,
+            "reason": r.reason,
+            "detail": r.detail,
+            "duration_s": round(r.duration_s, 4),
+            "pose_before": r.before.to_dict(),
+            "pose_after": r.after.to_dict(),
+            "phrase": self.phrase,
+            "stage": self.stage,
+            "prediction": self.prediction,
+        }
+
+
+@dataclass(frozen=True, slots=True)
+class AutonomousMoveLogged:
+    """A move the assistant made (or offered) on its own; ``result`` is None when not made."""
+
+    TYPE: ClassVar[str] = "autonomous_move"
+    reason: str
+    target_xyz: list[float] | None
+    accepted: bool
+    result: ActionResult | None = None
+    announced: bool = True
+
+    def fields(self) -> dict[str, Any]:
+        r = self.result
+        out: dict[str, Any] = {
+            "reason": self.reason,
+            "target_xyz": self.target_xyz,
+            "announced": self.announced,
+            "accepted": self.accepted,
+            "ok": r is not None and r.ok,
+            "stopped": r is not None and r.reason == "stopped",
+        }
+        if r is not None:
+            out["refusal"] = None if r.ok else r.reason
+            out["pose_before"] = r.before.to_dict()
+            out["pose_after"] = r.after.to_dict()
+        return out
+
+
+_NO_ARGUMENT = object()
+
+
+@dataclass(frozen=True, slots=True)
+class MetaLogged:
+    """A meta command (stop, undo, teach, quit...); a stop carries no argument."""
+
+    TYPE: ClassVar[str] = "meta"
+    name: str
+    argument: Any = _NO_ARGUMENT
+
+    def fields(self) -> dict[str, Any]:
+        if self.argument is _NO_ARGUMENT:
+            return {"name": self.name}
+        return {"name": self.name, "argument": self.argument}
+
+
+@dataclass(frozen=True, slots=True)
+class GraspLogged:
+    TYPE: ClassVar[str] = "grasp"
+    success: bool
+    object: str
+
+    def fields(self) -> dict[str, Any]:
+        return {"success": self.success, "object": self.object}
+
+
+@dataclass(frozen=True, slots=True)
+class SessionEnded:
+    TYPE: ClassVar[str] = "session_end"
+    reason: str
+    commands: int
+    autonomous_moves: int
+    grasped: bool
+
+    def fields(self) -> dict[str, Any]:
+        return {
+            "reason": self.reason,
+            "commands": self.commands,
+            "autonomous_moves": self.autonomous_moves,
+            "grasped": self.grasped,
+        }
+
+
+SessionEvent = (
+    UtteranceLogged | CommandLogged | AutonomousMoveLogged | MetaLogged | GraspLogged | SessionEnded
+)
