@@ -46,21 +46,24 @@ class _TimedArm(PyBulletArm):
 
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
-        self.calls: list[tuple[float, float]] = []
+        self.starts: list[float] = []
+        self.calls: list[tuple[float, float, str | None]] = []
+        """(started, returned, reason) of each finished ``execute``."""
 
     def execute(self, action):
         started = time.perf_counter()
-        try:
-            return super().execute(action)
-        finally:
-            self.calls.append((started, time.perf_counter()))
+        self.starts.append(started)
+        result = super().execute(action)
+        self.calls.append((started, time.perf_counter(), result.reason))
+        return result
 
 
 async def _until(pilot, condition, timeout: float = 20.0) -> None:
     deadline = time.monotonic() + timeout
     while not condition():
         if time.monotonic() > deadline:
-            raise TimeoutError("the app did not get there")
+            lines = pilot.app.query_one("#transcript").lines_written[-6:]
+            raise TimeoutError(f"the app did not get there: {lines}")
         await pilot.pause(0.005)
 
 
@@ -80,22 +83,30 @@ async def _in_app(repeats: int) -> dict[str, list[float]]:
             command = app.query_one("#command", Input)
             scene = app.query_one(ScenePanel)
             for i in range(repeats):
-                line = "move left a lot" if i % 2 == 0 else "move right a lot"
+                # 15 cm at 0.15 m/s: long enough to draw frames and to stop midway
+                line = (
+                    "move left fifteen centimetres"
+                    if i % 2 == 0
+                    else "move right fifteen centimetres"
+                )
                 command.value = line
                 n = len(arm.calls)
                 pressed = time.perf_counter()
                 await pilot.press("enter")
-                await _until(pilot, lambda: assistant.moving)
+                await _until(pilot, lambda n=n: assistant.moving or len(arm.calls) > n)
                 started = time.perf_counter()
-                await pilot.pause(0.4)  # let it draw frames while moving
+                await pilot.pause(0.3)  # let it draw frames while moving
                 drawn = [t for t in scene.frame_times if t >= started]
                 frame_ms += [(b - a) * 1000 for a, b in itertools.pairwise(drawn)]
                 stop_pressed = time.perf_counter()
-                await pilot.press("escape")
+                still_moving = assistant.moving
+                if still_moving:
+                    await pilot.press("escape")
                 await _until(pilot, lambda: not app._busy)
-                call_start, call_end = arm.calls[n]
+                call_start, call_end = arm.starts[n], arm.calls[n][1]
                 start_ms.append((call_start - pressed) * 1000)
-                stop_ms.append((call_end - stop_pressed) * 1000)
+                if still_moving and arm.calls[n][2] == "stopped":
+                    stop_ms.append((call_end - stop_pressed) * 1000)
     finally:
         assistant.finish("quit")
         arm.close()
@@ -178,6 +189,7 @@ def run(quick: bool = False) -> dict[str, object]:
         "typed_to_motion_max_ms": max(figures["start"]),
         "stop_key_to_halted_median_ms": statistics.median(figures["stop"]),
         "stop_key_to_halted_max_ms": max(figures["stop"]),
+        "stops_measured": len(figures["stop"]),
         "frame_interval_moving_median_ms": statistics.median(frames),
         "frame_interval_moving_p95_ms": statistics.quantiles(frames, n=20)[-1],
         "frames_measured": len(frames),

@@ -15,13 +15,14 @@ whisper=0
 [ "${1:-}" = "--dev" ] && dev=1 && whisper=1
 [ "${1:-}" = "--whisper" ] && whisper=1
 
-# System packages: PortAudio for the microphone (sounddevice); for --dev, espeak-ng, flite,
+# System packages: PortAudio for the microphone (sounddevice) and espeak-ng for the spoken
+# replies (run --voice-out); for --dev, flite,
 # festival (with two US English voices) and sox, which scripts/make_fixtures.py uses to
 # synthesise the test recordings, and pocketsphinx-testdata, whose recordings of people it adds;
 # and recorded noise for the tests and `benchmarks realnoise`: a keyboard's key presses
 # (bucklespring-data) and people talking (fillets-ng-data-nl).
-apt_packages="libportaudio2"
-[ "$dev" = 1 ] && apt_packages="$apt_packages espeak-ng sox flite festival festvox-kallpc16k festvox-kdlpc16k festvox-us-slt-hts pocketsphinx-testdata bucklespring-data fillets-ng-data-nl"
+apt_packages="libportaudio2 espeak-ng"
+[ "$dev" = 1 ] && apt_packages="$apt_packages sox flite festival festvox-kallpc16k festvox-kdlpc16k festvox-us-slt-hts pocketsphinx-testdata bucklespring-data fillets-ng-data-nl"
 if command -v apt-get >/dev/null 2>&1 && command -v dpkg >/dev/null 2>&1; then
   missing=""
   for pkg in $apt_packages; do
