@@ -115,6 +115,8 @@ class GraspApp(App[int]):
         """``time.perf_counter()`` when the session was ready (for the benchmark)."""
         if isinstance(assistant, Assistant):
             self._attach(assistant)
+            if self._make_voice is not None:
+                self.voice = self._make_voice(assistant)
 
     def _attach(self, assistant: Assistant) -> None:
         self.assistant = assistant

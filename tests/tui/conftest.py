@@ -21,6 +21,7 @@ def make_app(
     object_name: str = "spoon",
     learner: str = "off",
     realtime: bool = False,
+    voice=None,
 ) -> GraspApp:
     """The app around a fresh session; logged under ``tmp_path`` when given.
 
@@ -44,6 +45,7 @@ def make_app(
         object_name=object_name,
         object_urdf=load_scene().object(object_name).urdf,
         learner_mode=learner,
+        voice=voice,
     )
 
 

@@ -1,0 +1,68 @@
+"""The voice panel and spoken commands in the app, from a committed recording played in real
+time through the microphone path (``run --speech FILE``) and recognised by PocketSphinx."""
+
+from __future__ import annotations
+
+import asyncio
+import time
+from pathlib import Path
+
+from assistant import paths
+from assistant.tui.voice_feed import VoiceFeed
+from assistant.tui.widgets import Transcript, VoicePanel
+
+MOVE_DOWN = paths.FIXTURES_DIR / "cmd-011-tune-clean.flac"
+"""A person saying "move down a little" (recordings/fixtures/manifest.json)."""
+
+
+def feed(path: Path):
+    return lambda assistant: VoiceFeed(str(path), assistant.parser, engine="pocketsphinx")
+
+
+async def until(pilot, condition, timeout: float = 30.0) -> None:
+    deadline = time.monotonic() + timeout
+    while not condition():
+        assert time.monotonic() < deadline, "timed out"
+        await pilot.pause(0.05)
+
+
+def test_a_spoken_command_is_heard_shown_and_carried_out(app_factory):
+    async def run() -> None:
+        app = app_factory(voice=feed(MOVE_DOWN))
+        async with app.run_test(size=(80, 24)) as pilot:
+            panel = app.query_one(VoicePanel)
+            states = []
+
+            def seen() -> bool:
+                if not states or states[-1] != panel.state:
+                    states.append(panel.state)
+                return panel.state == "off" and not app._busy
+
+            await until(pilot, seen)
+            lines = app.query_one(Transcript).lines_written
+            heard = next(line for line in lines if line.startswith("heard "))
+            assert heard.startswith('heard "move down a little"')
+            assert "Done: move down." in lines
+            assert app.assistant.state.commands_executed == 1
+            assert "listening" in states and "hearing" in states and states[-1] == "off"
+            assert panel.level_db > -100.0  # the meter moved
+
+    asyncio.run(run())
+
+
+def test_what_is_heard_while_the_assistant_speaks_is_shown_but_not_acted_on(app_factory):
+    async def run() -> None:
+        def speaking_feed(assistant):
+            voice = feed(MOVE_DOWN)(assistant)
+            voice.spoke_recently = lambda: True  # as if espeak-ng were still talking
+            return voice
+
+        app = app_factory(voice=speaking_feed)
+        async with app.run_test(size=(80, 24)) as pilot:
+            panel = app.query_one(VoicePanel)
+            await until(pilot, lambda: panel.state == "off")
+            lines = app.query_one(Transcript).lines_written
+            assert any(line.endswith("ignored: I was speaking") for line in lines)
+            assert app.assistant.state.commands_executed == 0
+
+    asyncio.run(run())
