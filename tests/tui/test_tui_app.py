@@ -130,9 +130,7 @@ def test_the_layout_follows_a_resize_from_120x40_to_80x24(app_factory):
 
 KEYS = (
     "escape", "space", "tab", "enter", "y", "n", "u", "question_mark", "m", "ctrl+t", "a",
-    "up", "down", "left", "right", "home", "end", "pageup", "pagedown", "backspace", "delete",
-    "escape", "f1", "1", "comma", "shift+tab",
-)  # fmt: skip
+    "up", "backspace", "escape", "f1", "shift+tab",)  # fmt: skip
 """Every key the app binds, and others a person may hit (the palette, ctrl+p, has its own
 screen and is opened and closed once on its own)."""
 

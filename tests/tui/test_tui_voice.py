@@ -31,20 +31,14 @@ def test_a_spoken_command_is_heard_shown_and_carried_out(app_factory):
         app = app_factory(voice=feed(MOVE_DOWN))
         async with app.run_test(size=(80, 24)) as pilot:
             panel = app.query_one(VoicePanel)
-            states = []
-
-            def seen() -> bool:
-                if not states or states[-1] != panel.state:
-                    states.append(panel.state)
-                return panel.state == "off" and not app._busy
-
-            await until(pilot, seen)
+            await until(pilot, lambda: panel.state == "off" and not app._busy)
             lines = app.query_one(Transcript).lines_written
             heard = next(line for line in lines if line.startswith("heard "))
             assert heard.startswith('heard "move down a little"')
             assert "Done: move down." in lines
             assert app.assistant.state.commands_executed == 1
-            assert "listening" in states and "hearing" in states and states[-1] == "off"
+            assert panel.states[:3] == ["starting", "listening", "hearing"]
+            assert "deciding" in panel.states and panel.states[-1] == "off"
             assert panel.level_db > -100.0  # the meter moved
 
     asyncio.run(run())

@@ -26,10 +26,13 @@ class VoicePanel(Static):
         self.level_db = -100.0
         self.warning = ""
         self.push_to_talk = push_to_talk
-        self.speaking = False
+        self.states: list[str] = [self.state]
+        """Every state shown, in order (what the tests read)."""
         self._paint()
 
     def listening(self, state: str, detail: str = "") -> None:
+        if state != self.state:
+            self.states.append(state)
         self.state = state
         if detail:
             self.detail = detail
