@@ -260,7 +260,7 @@ class GraspApp(App[int]):
                 self._waiting.append(item)
             else:
                 self._waiting.append(item)
-                transcript.note("(after this move)")
+                transcript.note("(after this move)" if self.assistant else "(once I'm ready)")
             return
         self._start(item)
 
@@ -371,7 +371,8 @@ class GraspApp(App[int]):
         try:
             self.voice.run(lambda e: self.post_message(VoiceChanged(e)))
         except Exception as e:  # no microphone, a bad file: say so and carry on typed
-            self.post_message(VoiceChanged(vf.ListeningChanged("off", str(e))))
+            self.post_message(VoiceChanged(vf.ListeningChanged("off", "no speech input")))
+            self.post_message(Logged(f"No speech input: {e}"))
 
     def on_voice_changed(self, message: VoiceChanged) -> None:
         event = message.event

@@ -217,12 +217,16 @@ def _session_options(args: argparse.Namespace) -> dict:
 
 
 def _run(args: argparse.Namespace) -> int:
+    import sys
+
     from rich.console import Console
 
     from assistant.app import build_assistant
     from assistant.tui.prompt import typed_prompt
 
-    console = Console(highlight=False, soft_wrap=True)
+    # On a terminal, wrap at words (a 80-column line no longer breaks mid-word); in a pipe,
+    # one line per message.
+    console = Console(highlight=False, soft_wrap=not sys.stdout.isatty())
     if not plain_mode(args):
         assistant = _run_app(args)
         if assistant is not None:
