@@ -4,6 +4,9 @@
   to the arm's ``execute`` being called on the worker thread;
 - stop key → arm halted (≤ 50 ms): from the Esc key to ``execute`` returning the stopped move;
 - frame interval while the arm moves (≤ 100 ms): between the scene panel's redraws;
+- spoken stop → arm halted (≤ 150 ms after the end of speech): a person saying "stay still"
+  (a committed recording) played in real time through the microphone path while the arm moves,
+  from the utterance's ``end_of_speech_at`` to ``execute`` returning the stopped move;
 - launch → first frame (≤ 2 s): the console script in a fresh process on a pseudo-terminal,
   from the spawn to the scene panel's title on the screen;
 - CPU of the idle app (≤ 5 % of a core): that process's CPU time over a few idle seconds.
@@ -31,10 +34,12 @@ from pathlib import Path
 
 from textual.widgets import Input
 
+from assistant import paths
 from assistant.app import build_assistant
 from assistant.robot.pybullet_arm import PyBulletArm
 from assistant.robot.scene import load_scene
 from assistant.tui.app import GraspApp
+from assistant.tui.voice_feed import VoiceFeed
 from assistant.tui.widgets import ScenePanel
 
 IDLE_S = 5.0
@@ -47,6 +52,8 @@ class _TimedArm(PyBulletArm):
     def __init__(self, **kwargs) -> None:
         super().__init__(**kwargs)
         self.starts: list[float] = []
+        self.returned_at: list[float] = []
+        """``time.monotonic()`` when each ``execute`` returned (the speech clock)."""
         self.calls: list[tuple[float, float, str | None]] = []
         """(started, returned, reason) of each finished ``execute``."""
 
@@ -55,6 +62,7 @@ class _TimedArm(PyBulletArm):
         self.starts.append(started)
         result = super().execute(action)
         self.calls.append((started, time.perf_counter(), result.reason))
+        self.returned_at.append(time.monotonic())
         return result
 
 
@@ -111,6 +119,42 @@ async def _in_app(repeats: int) -> dict[str, list[float]]:
         assistant.finish("quit")
         arm.close()
     return {"start": start_ms, "stop": stop_ms, "frame": frame_ms}
+
+
+STOP_CLIP = paths.FIXTURES_DIR / "cmd-052-tune-clean.flac"
+""""stay still" (a stop), 0.6 s after the start of the file (recordings/fixtures/manifest.json)."""
+
+
+async def _spoken_stop() -> float | None:
+    """Milliseconds from the end of a spoken stop to the arm halted, or None if it missed."""
+    arm = _TimedArm(seed=0, realtime=True, linear_speed_m_s=0.05)  # a 3 s move
+    assistant = build_assistant(robot=arm, seed=0, record=False, learner="off")
+    app = GraspApp(
+        assistant,
+        object_name="spoon",
+        object_urdf=load_scene().object("spoon").urdf,
+        voice=lambda a: VoiceFeed(str(STOP_CLIP), a.parser, engine="pocketsphinx"),
+    )
+    heard: list = []
+    submit = app.submit
+
+    def noting(item) -> None:
+        if hasattr(item, "utterance"):
+            heard.append(item)
+        submit(item)
+
+    app.submit = noting  # type: ignore[method-assign]
+    try:
+        async with app.run_test(size=(80, 24)) as pilot:
+            app.query_one("#command", Input).value = "move left a lot"
+            await pilot.press("enter")
+            await _until(pilot, lambda: bool(heard) and not app._busy, timeout=30)
+    finally:
+        assistant.finish("quit")
+        arm.close()
+    if not arm.calls or arm.calls[0][2] != "stopped" or not heard:
+        return None
+    return (arm.returned_at[0] - heard[0].utterance.end_of_speech_at) * 1000
 
 
 def _cpu_s(pid: int) -> float:
@@ -179,6 +223,8 @@ def _drain(fd: int) -> None:
 def run(quick: bool = False) -> dict[str, object]:
     repeats = 4 if quick else 12
     figures = asyncio.run(_in_app(repeats))
+    spoken = [asyncio.run(_spoken_stop()) for _ in range(2 if quick else 5)]
+    spoken_ms = [x for x in spoken if x is not None]
     launches = []
     with tempfile.TemporaryDirectory() as home:
         for _ in range(2 if quick else 4):
@@ -190,6 +236,9 @@ def run(quick: bool = False) -> dict[str, object]:
         "stop_key_to_halted_median_ms": statistics.median(figures["stop"]),
         "stop_key_to_halted_max_ms": max(figures["stop"]),
         "stops_measured": len(figures["stop"]),
+        "spoken_stop_to_halted_median_ms": statistics.median(spoken_ms) if spoken_ms else None,
+        "spoken_stop_to_halted_max_ms": max(spoken_ms) if spoken_ms else None,
+        "spoken_stops_missed": len(spoken) - len(spoken_ms),
         "frame_interval_moving_median_ms": statistics.median(frames),
         "frame_interval_moving_p95_ms": statistics.quantiles(frames, n=20)[-1],
         "frames_measured": len(frames),
