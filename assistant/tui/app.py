@@ -34,6 +34,7 @@ from assistant.tui import voice_feed as vf
 from assistant.tui.geometry import GripperView, ObjectView, urdf_boxes
 from assistant.tui.guidance import grasp_guidance
 from assistant.tui.messages import DialogueAdvanced, Logged, Replied, Said, VoiceChanged
+from assistant.tui.voice_out import SPOKEN_KEYS
 from assistant.tui.widgets import ArmPanel, LearnerPanel, ScenePanel, Transcript, VoicePanel
 
 _LOGGER = logging.getLogger(__name__)
@@ -294,7 +295,7 @@ class GraspApp(App[int]):
         self.post_message(Replied(reply, item))
 
     def _said_from_worker(self, message: AssistantMessage) -> None:
-        if self.speaker is not None and message.key in _spoken_keys():
+        if self.speaker is not None and message.key in SPOKEN_KEYS:
             self.speaker.say(message.text)  # before the move it may announce starts
         self.post_message(Said(message))
 
@@ -500,12 +501,6 @@ def run_with_log(app: GraspApp) -> None:
         root.removeHandler(panel)
         for handler in terminal:
             root.addHandler(handler)
-
-
-def _spoken_keys() -> frozenset[str]:
-    from assistant.tui.voice_out import SPOKEN_KEYS
-
-    return SPOKEN_KEYS
 
 
 def _is_terminal(stream: Any) -> bool:

@@ -1,7 +1,7 @@
 """A braille canvas: 2 × 4 dots per terminal cell, one colour per cell, drawn with numpy.
 
 Why braille: a terminal cell is about twice as tall as it is wide, so its 2 × 4 braille dots are
-square; an 38 × 10-cell panel at 80 × 24 gives a 76 × 40 grid, fine enough to show a 6 mm
+square; a 30 × 20-cell panel at 80 × 24 gives a 60 × 80 grid, fine enough to show a 6 mm
 finger beside a 12 mm handle once the view is zoomed to the object. Shapes are painted as layers;
 where several land in one cell the highest layer's colour wins and all their dots show.
 """

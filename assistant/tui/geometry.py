@@ -177,9 +177,3 @@ class GripperView:
                         )
                     )
         return out  # type: ignore[return-value]
-
-
-def shoulder_xyz(state: RobotState) -> Vec3:
-    """The J2 axis point (the upper arm's root)."""
-    del state
-    return (0.0, 0.0, kin.SHOULDER_HEIGHT_M)

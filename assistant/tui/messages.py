@@ -11,7 +11,7 @@ from typing import Any
 
 from textual.message import Message
 
-from assistant.dialogue.assistant import Message as Said_
+from assistant.dialogue.assistant import Message as AssistantMessage
 from assistant.dialogue.assistant import Reply
 from assistant.dialogue.types import Event
 
@@ -19,7 +19,7 @@ from assistant.dialogue.types import Event
 class Said(Message):
     """The assistant said something (an announcement reaches the UI before its move starts)."""
 
-    def __init__(self, said: Said_) -> None:
+    def __init__(self, said: AssistantMessage) -> None:
         super().__init__()
         self.said = said
 

@@ -6,8 +6,9 @@ utterance heard with its n-best and confidence, noise warning). Today they are m
 drafts and ``assistant.speech.hear``; when the speech pipeline emits such events itself, this
 module is the one to re-point. ``VoiceFeed.run`` blocks: the app runs it in a worker thread.
 
-While the assistant speaks (``speaking`` is set), what the microphone hears is ignored unless it
-is a stop, so the assistant never takes its own voice for a command.
+While the assistant speaks (``spoke_recently()``, from the ``Speaker``), what the microphone
+hears is shown but ignored unless it is a stop, so the assistant never takes its own voice for a
+command.
 """
 
 from __future__ import annotations
@@ -133,18 +134,17 @@ class VoiceFeed:
 
         with contextlib.ExitStack() as stack:
             stack.callback(recognizer.close)
-            utterances = (
-                open_utterances(
+            if self.push_to_talk and self.source == "mic":
+                # Not open_utterances' push-to-talk: it reads Enter from stdin, which is the app's.
+                utterances = self._open_push(stack, on_draft)
+            else:
+                utterances = open_utterances(
                     stack,
                     self.source,
                     device=self._device,
-                    push_to_talk=False,
                     denoise=self._denoise,
                     on_draft=on_draft,
                 )
-                if not self.push_to_talk
-                else self._open_push(stack, on_draft)
-            )
             emit(ListeningChanged("listening", recognizer.name))
             for utterance in utterances:
                 if self._closed.is_set():
