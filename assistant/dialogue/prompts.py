@@ -247,3 +247,29 @@ def render_guidance(key: str, params: dict[str, Any] | None = None) -> str:
     if key == "around":
         return f"The fingers are around the {obj}: close the gripper."
     return key
+
+
+APP_LINES: dict[str, str] = {
+    "starting": "Starting the simulator and the learner...",
+    "welcome": "Grasp the {object}. {how} a command ('move down a little'), 'help', or 'quit'. "
+    "Esc stops the arm.",
+    "logging": "Logging this session to {path}",
+    "after_move": "(after this move)",
+    "once_ready": "(once I'm ready)",
+    "failed": "Something went wrong handling that: {error}",
+    "no_speech": "No speech input: {error}",
+    "no_voice_out": "Spoken replies are off (--voice-out needs espeak-ng).",
+    "muted": "Spoken replies muted.",
+    "unmuted": "Spoken replies on.",
+    "ignored_own_voice": "ignored: I was speaking",
+}
+"""The full-screen app's own sentences (``assistant/tui/app.py``), beside the dialogue's."""
+
+
+def render_app(key: str, **params: Any) -> str:
+    """One of the app's sentences.
+
+    >>> render_app("welcome", object="spoon", how="Type").split(". ")[0]
+    'Grasp the spoon'
+    """
+    return APP_LINES[key].format(**params)

@@ -27,7 +27,7 @@ from textual.widgets import Footer, Input
 
 from assistant.dialogue.assistant import Assistant
 from assistant.dialogue.assistant import Message as AssistantMessage
-from assistant.dialogue.prompts import PRIMITIVE_NAMES, render
+from assistant.dialogue.prompts import PRIMITIVE_NAMES, render, render_app
 from assistant.dialogue.types import ActionCompleted, Event, IntentInferred, UtteranceHeard
 from assistant.robot.types import RobotState, Vec3
 from assistant.tui import voice_feed as vf
@@ -146,7 +146,7 @@ class GraspApp(App[int]):
         self.query_one("#command", Input).focus()
         if self.assistant is None:
             self._busy = True  # what is typed before the session is ready waits for it
-            self.query_one(Transcript).note("Starting the simulator and the learner...")
+            self.query_one(Transcript).note(render_app("starting"))
             self._build_session()
         else:
             self._session_ready()
@@ -183,14 +183,10 @@ class GraspApp(App[int]):
         self.ready_at = time.perf_counter()
         transcript = self.query_one(Transcript)
         how = "Say or type" if self.voice is not None else "Type"
-        transcript.note(
-            f"Grasp the {self.object_name}. {how} a command ('move down a little'), 'help', "
-            "or 'quit'. Esc stops the arm.",
-            style="bold",
-        )
+        transcript.note(render_app("welcome", object=self.object_name, how=how), style="bold")
         writer = self.assistant.writer
         if writer is not None:
-            transcript.note(f"Logging this session to {writer.path}")
+            transcript.note(render_app("logging", path=writer.path))
         self.refresh_scene()
         if self.voice is not None:
             panel = self.query_one(VoicePanel)
@@ -261,7 +257,7 @@ class GraspApp(App[int]):
                 self._waiting.append(item)
             else:
                 self._waiting.append(item)
-                transcript.note("(after this move)" if self.assistant else "(once I'm ready)")
+                transcript.note(render_app("after_move" if self.assistant else "once_ready"))
             return
         self._start(item)
 
@@ -344,7 +340,7 @@ class GraspApp(App[int]):
         if message.error is not None:
             self.errors.append(message.error)
             self.query_one(Transcript).note(
-                f"Something went wrong handling that: {message.error}", style="bold red"
+                render_app("failed", error=message.error), style="bold red"
             )
         self._busy = False
         self.refresh_scene()
@@ -373,7 +369,7 @@ class GraspApp(App[int]):
             self.voice.run(lambda e: self.post_message(VoiceChanged(e)))
         except Exception as e:  # no microphone, a bad file: say so and carry on typed
             self.post_message(VoiceChanged(vf.ListeningChanged("off", "no speech input")))
-            self.post_message(Logged(f"No speech input: {e}"))
+            self.post_message(Logged(render_app("no_speech", error=e)))
 
     def on_voice_changed(self, message: VoiceChanged) -> None:
         event = message.event
@@ -441,12 +437,12 @@ class GraspApp(App[int]):
 
     def action_mute(self) -> None:
         if self.speaker is None or not self.speaker.available:
-            self.notify("Spoken replies are off (--voice-out needs espeak-ng).")
+            self.notify(render_app("no_voice_out"))
             return
         self.speaker.muted = not self.speaker.muted
         if self.speaker.muted:
             self.speaker.hush()
-        self.notify("Spoken replies muted." if self.speaker.muted else "Spoken replies on.")
+        self.notify(render_app("muted" if self.speaker.muted else "unmuted"))
 
     def action_talk(self) -> None:
         if self.voice is not None:

@@ -8,7 +8,7 @@ from typing import Any
 from rich.text import Text
 from textual.widgets import RichLog
 
-from assistant.dialogue.prompts import PRIMITIVE_NAMES
+from assistant.dialogue.prompts import PRIMITIVE_NAMES, render_app
 
 STYLES: dict[str, str] = {
     "rejected": "yellow",
@@ -56,7 +56,7 @@ class Transcript(RichLog):
             alts = ", ".join(f"{h.text!r} {h.confidence:.2f}" for h in others)
             text.append(f" · or {alts}", style="dim")
         if ignored:
-            text.append(" · ignored: I was speaking", style="dim italic")
+            text.append(" · " + render_app("ignored_own_voice"), style="dim italic")
         self._add(text)
 
     def understood(self, parse: Any) -> None:
