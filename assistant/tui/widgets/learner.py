@@ -8,9 +8,9 @@ from textual.widgets import Static
 from assistant.dialogue.prompts import PRIMITIVE_NAMES
 
 STAGE_NAMES: dict[str, str] = {
-    "R": "orienting",
-    "T": "approaching",
-    "G": "grasping",
+    "R": "orient",
+    "T": "approach",
+    "G": "grasp",
     "M": "mixed",
 }
 """The paper's grasp stages (III-B) in words."""

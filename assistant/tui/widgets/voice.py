@@ -22,7 +22,8 @@ class VoicePanel(Static):
         super().__init__(id=id)
         self.border_title = "Voice"
         self.state = "starting" if enabled else "off"
-        self.detail = "" if enabled else "(--speech mic)"
+        self.detail = ""
+        self.enabled = enabled
         self.level_db = -100.0
         self.warning = ""
         self.push_to_talk = push_to_talk
@@ -66,4 +67,6 @@ class VoicePanel(Static):
         text.append("\n")
         if self.warning:
             text.append(self.warning, style="yellow")
+        elif not self.enabled:
+            text.append("--speech mic", style="dim")
         self.update(text)
