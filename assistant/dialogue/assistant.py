@@ -11,13 +11,14 @@ from __future__ import annotations
 import logging
 import math
 import threading
+import time
 from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from typing import Any, Protocol
 
 from assistant.dialogue import prompts
-from assistant.dialogue.manager import transition
+from assistant.dialogue.manager import approach_action, transition
 from assistant.dialogue.types import (
     ActionCompleted,
     DialogueConfig,
@@ -35,8 +36,9 @@ from assistant.dialogue.types import (
     Teach,
     UtteranceHeard,
 )
-from assistant.language.types import ParseResult
-from assistant.robot.types import ActionResult, Robot
+from assistant.language.types import PRIMITIVES, Command, ParseResult
+from assistant.robot.motion import plan
+from assistant.robot.types import ActionResult, Robot, RobotAction, RobotState, Vec3
 from assistant.sessions.events import SessionEnded, SessionEvent, UtteranceLogged
 from assistant.sessions.store import SessionWriter
 
@@ -90,6 +92,7 @@ class Assistant:
         intent: the learner; None runs without predictions or autonomous moves.
         phrasebook: where taught phrases go; None refuses teaching.
         session_info: the ``session_start`` fields (user, group, object, learner_mode...).
+        notices: what the front end should show before the first command (a damaged file...).
     """
 
     def __init__(
@@ -102,6 +105,7 @@ class Assistant:
         intent: IntentSource | None = None,
         phrasebook: Any | None = None,
         session_info: dict[str, Any] | None = None,
+        notices: tuple[Message, ...] = (),
     ):
         self.robot = robot
         self.parser = parser
@@ -112,6 +116,8 @@ class Assistant:
         self.state = DialogueState()
         self._lock = threading.RLock()
         self._moving = threading.Event()
+        self.moving_since: float | None = None
+        """``time.monotonic()`` when the action executing now started (None: not moving)."""
         self._ended = False
         self.end_reason: str | None = None
         self.on_message: Callable[[Message], None] | None = None
@@ -119,6 +125,10 @@ class Assistant:
         self.on_event: Callable[[Event], None] | None = None
         """Called with each dialogue event as the state machine takes it, on the thread that
         handles the utterance: what was heard, each action completed, each learner inference."""
+        self.notices = notices
+        self.after_command: Callable[[], object] | None = None
+        """Called after each utterance that executed a command, once its reply is complete
+        (``app`` saves what the learner learned)."""
         if intent is not None:
             intent.reset()
         if writer is not None:
@@ -157,7 +167,9 @@ class Assistant:
         fields = heard.to_dict() if hasattr(heard, "to_dict") else {}
         fields.pop("parse", None)
         source = fields.pop("source", "microphone")
-        return self.handle_parse(heard.parse, source=source, stage=stage, utterance=fields)
+        ask = bool(getattr(heard, "ask", False))
+        return self.handle_parse(heard.parse, source=source, stage=stage, utterance=fields,
+                                 ask=ask)  # fmt: skip
 
     def handle_parse(
         self,
@@ -166,8 +178,11 @@ class Assistant:
         source: str = "typed",
         stage: str | None = None,
         utterance: dict[str, Any] | None = None,
+        ask: bool = False,
     ) -> Reply:
-        """Act on an already parsed utterance; records it, executes it, returns the reply."""
+        """Act on an already parsed utterance; records it, executes it, returns the reply.
+
+        ``ask``: the recognizer is not sure of it; the user is asked to confirm first."""
         with self._lock:
             self._record(
                 UtteranceLogged(source, parse.text, parse.to_dict(), speech=utterance or {})
@@ -178,10 +193,14 @@ class Assistant:
                 robot=robot_state,
                 object_xyz=self.robot.object_position(),
                 stage=stage,
+                ask=ask,
             )
             results: list[ActionResult] = []
             messages: list[Message] = []
+            executed = self.state.commands_executed
             self._run(event, results, messages)
+            if self.after_command is not None and self.state.commands_executed != executed:
+                self.after_command()  # once everything has been said: a save takes ~0.1 s
             return Reply(
                 parse=parse,
                 results=tuple(results),
@@ -236,11 +255,13 @@ class Assistant:
         elif isinstance(effect, StopMotion):
             self.robot.stop()
         elif isinstance(effect, Execute):
+            self.moving_since = time.monotonic()
             self._moving.set()
             try:
                 result = self.robot.execute(effect.action)
             finally:
                 self._moving.clear()
+                self.moving_since = None
             results.append(result)
             return ActionCompleted(
                 action=effect.action,
@@ -254,10 +275,16 @@ class Assistant:
         elif isinstance(effect, ObserveIntent):
             if self.intent is None:
                 return None
+            intent = self.intent.observe(effect.primitive)
+            robot, object_xyz = self.robot.state(), self.robot.object_position()
             return IntentInferred(
-                intent=self.intent.observe(effect.primitive),
-                robot=self.robot.state(),
-                object_xyz=self.robot.object_position(),
+                intent=intent,
+                robot=robot,
+                object_xyz=object_xyz,
+                prediction_refusal=self._refusal_of_prediction(intent, robot, object_xyz),
+                approach_refusal=self._refusal_of(approach_action(self.config, object_xyz))
+                if intent.approach
+                else None,
             )
         elif isinstance(effect, Teach):
             self._teach(effect, messages)
@@ -265,6 +292,22 @@ class Assistant:
             self.end_reason = effect.reason
             self.finish(effect.reason)
         return None
+
+    def _refusal_of(self, action: RobotAction) -> str | None:
+        """Why the arm would refuse ``action`` from where it is now (checked whole), or None."""
+        check = getattr(self.robot, "check", None)
+        if check is None:
+            return None
+        result = check(action)
+        return None if result.ok else result.reason or "invalid"
+
+    def _refusal_of_prediction(
+        self, intent: Intent, robot: RobotState, object_xyz: Vec3
+    ) -> str | None:
+        if intent.next_command is None or intent.next_command not in PRIMITIVES:
+            return None
+        action = plan(Command(intent.next_command), robot, object_xyz, motion=self.config.motion)
+        return self._refusal_of(action)
 
     def _say(self, key: str, params: dict[str, Any], messages: list[Message]) -> None:
         message = Message(key=key, text=prompts.render(key, params), params=params)
@@ -285,7 +328,10 @@ class Assistant:
         if outcome.accepted:
             self._say("taught", params, messages)
         else:
-            self._say("teach_refused", {**params, "reason": outcome.reason}, messages)
+            params = {**params, "reason": outcome.reason}
+            if outcome.reason == "teach_builtin":
+                params["words"] = self.parser.command_words(effect.phrase)  # type: ignore[attr-defined]
+            self._say("teach_refused", params, messages)
 
 
 def _json_safe(value: Any) -> Any:

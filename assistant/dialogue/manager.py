@@ -19,6 +19,7 @@ from assistant.dialogue.types import (
     Event,
     Execute,
     Finish,
+    Intent,
     IntentInferred,
     ObserveIntent,
     PendingMove,
@@ -26,6 +27,7 @@ from assistant.dialogue.types import (
     Say,
     StopMotion,
     Teach,
+    UndoStep,
     UtteranceHeard,
 )
 from assistant.language.types import Command, ParseResult
@@ -34,7 +36,9 @@ from assistant.robot.types import ActionResult, RobotAction, RobotState, Vec3
 from assistant.sessions.events import (
     AutonomousMoveLogged,
     CommandLogged,
+    ConfirmationLogged,
     GraspLogged,
+    IntentLogged,
     MetaLogged,
 )
 
@@ -63,8 +67,19 @@ def _on_heard(config: DialogueConfig, state: DialogueState, event: UtteranceHear
         return state, (StopMotion(), Record(MetaLogged("stop")), Say("stopped"))
     if state.finished:
         return state, (Say("finished"),)
+    answer = parse.meta.name if parse.kind == "meta" and parse.meta is not None else None
+    if state.unconfirmed is not None and answer in ("yes", "no"):
+        return _on_confirmation(config, state, event)
+    if state.unconfirmed is not None:  # anything else said instead: that was a no
+        state = replace(state, unconfirmed=None)
     if parse.kind == "rejected":
         return state, (_say_rejected(parse),)
+    if event.ask:
+        state = replace(state, unconfirmed=parse)
+        return state, (
+            Record(ConfirmationLogged(parse.text, None)),
+            Say("did_you_say", {"phrase": parse.text}),
+        )
     if parse.kind == "meta" and parse.meta is not None:
         return _on_meta(config, state, event)
     if not parse.commands:  # a "command" parse always has commands; be safe anyway
@@ -75,7 +90,7 @@ def _on_heard(config: DialogueConfig, state: DialogueState, event: UtteranceHear
     effects: list[Effect] = []
     if state.pending is not None:
         effects.append(_record_autonomous(state.pending, accepted=False))
-        state = replace(state, pending=None)
+        state = _declined(state)
     first, *rest = parse.commands
     state = replace(
         state,
@@ -85,18 +100,40 @@ def _on_heard(config: DialogueConfig, state: DialogueState, event: UtteranceHear
         last_commands=parse.commands,
         in_flight=state.in_flight + 1,
     )
-    effects.append(_execute(first, event.robot, event.object_xyz, event.stage, parse.text))
+    effects.append(_execute(config, first, event.robot, event.object_xyz, event.stage, parse.text))
     return state, tuple(effects)
 
 
+def _on_confirmation(
+    config: DialogueConfig, state: DialogueState, event: UtteranceHeard
+) -> Transition:
+    """Yes or no to "did you say ...?": act on what was asked about, or wait for it again."""
+    assert state.unconfirmed is not None and event.parse.meta is not None
+    asked, state = state.unconfirmed, replace(state, unconfirmed=None)
+    yes = event.parse.meta.name == "yes"
+    record = Record(ConfirmationLogged(asked.text, yes))
+    if not yes:
+        return state, (record, Say("say_again"))
+    new_state, effects = _on_heard(config, state, replace(event, parse=asked, ask=False))
+    return new_state, (record, *effects)
+
+
 def _say_rejected(parse: ParseResult) -> Say:
-    return Say("rejected", {"suggestions": list(parse.suggestions), "reason": parse.reason})
+    params = {"suggestions": list(parse.suggestions), "reason": parse.reason}
+    if parse.subject is not None:
+        params["subject"] = parse.subject
+    return Say("rejected", params)
 
 
 def _execute(
-    command: Command, robot: RobotState, object_xyz: Vec3, stage: str | None, phrase: str | None
+    config: DialogueConfig,
+    command: Command,
+    robot: RobotState,
+    object_xyz: Vec3,
+    stage: str | None,
+    phrase: str | None,
 ) -> Execute:
-    action = plan(command, robot, object_xyz)
+    action = plan(command, robot, object_xyz, motion=config.motion)
     return Execute(action, command=command, stage=stage, phrase=phrase)
 
 
@@ -116,9 +153,10 @@ def _on_meta(config: DialogueConfig, state: DialogueState, event: UtteranceHeard
     if meta.name == "undo":
         if not state.undo_stack:
             return state, (Say("nothing_to_undo"),)
-        *rest, inverse = state.undo_stack
+        *rest, step = state.undo_stack
         state = replace(state, undo_stack=tuple(rest), in_flight=state.in_flight + 1)
-        return state, (record, Say("undoing"), Execute(inverse))
+        said = Say("undoing", {"primitive": step.primitive, "autonomous": step.primitive is None})
+        return state, (record, said, Execute(step.action))
     if meta.name == "repeat":
         if not state.last_commands:
             return state, (Say("nothing_to_repeat"),)
@@ -137,9 +175,10 @@ def _on_meta(config: DialogueConfig, state: DialogueState, event: UtteranceHeard
         if state.pending is None:
             return state, (Say("nothing_to_confirm"),)
         pending = state.pending
-        state = replace(state, pending=None)
         if meta.name == "no":
+            state = _declined(state)
             return state, (_record_autonomous(pending, accepted=False), Say("declined"))
+        state = replace(state, pending=None)
         state = replace(state, in_flight=state.in_flight + 1)
         return state, (
             Say("announce_autonomous", _target_params(pending.action)),
@@ -169,12 +208,13 @@ def _on_completed(
             )
         )
         state = replace(state, autonomous_moves=state.autonomous_moves + 1)
-    if result.ok and event.command is not None:
+    if result.ok and (event.command is not None or event.autonomous):
         inverse = _inverse(event.action, result)
         if inverse is not None:
-            stack = (*state.undo_stack, inverse)[-config.max_undo :]
+            primitive = None if event.command is None else event.command.primitive
+            stack = (*state.undo_stack, UndoStep(inverse, primitive))[-config.max_undo :]
             state = replace(state, undo_stack=stack)
-    effects.append(_say_result(event))
+    effects.append(_say_result(config, event))
 
     holding = result.after.holding
     if holding is not None and holding == config.object_name:
@@ -194,7 +234,12 @@ def _on_completed(
             state = replace(state, queued=tuple(rest), in_flight=state.in_flight + 1)
             effects.append(
                 _execute(
-                    nxt, result.after, event.object_xyz, state.queued_stage, state.queued_phrase
+                    config,
+                    nxt,
+                    result.after,
+                    event.object_xyz,
+                    state.queued_stage,
+                    state.queued_phrase,
                 )
             )
         else:
@@ -221,7 +266,7 @@ def _command_logged(state: DialogueState, event: ActionCompleted) -> CommandLogg
     )
 
 
-def _say_result(event: ActionCompleted) -> Say:
+def _say_result(config: DialogueConfig, event: ActionCompleted) -> Say:
     result = event.result
     params = {
         "action": event.action.kind,
@@ -229,6 +274,10 @@ def _say_result(event: ActionCompleted) -> Say:
         "reason": result.reason,
         "detail": result.detail,
         "autonomous": event.autonomous,
+        "cause": result.extra.get("cause"),
+        "possible": result.extra.get("possible"),
+        "grasp": result.extra.get("grasp"),
+        "object": config.object_name,
     }
     if result.ok:
         return Say("moved", params)
@@ -241,7 +290,8 @@ def _inverse(action: RobotAction, result: ActionResult) -> RobotAction | None:
     """The action that undoes ``action`` as it was actually executed."""
     before, after = result.before, result.after
     if action.kind in ("translate", "move_to"):
-        return RobotAction(kind="move_to", target_xyz=before.tool_xyz)
+        pitch = None if action.pitch_deg is None else before.pitch_deg
+        return RobotAction(kind="move_to", target_xyz=before.tool_xyz, pitch_deg=pitch)
     if action.kind == "rotate":
         if action.joint == "roll":
             return RobotAction(
@@ -262,11 +312,29 @@ def _inverse(action: RobotAction, result: ActionResult) -> RobotAction | None:
 
 def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferred) -> Transition:
     intent = event.intent
-    effects: list[Effect] = []
-    if intent.next_command is not None:
+    shown = intent.next_command is not None and event.prediction_refusal is None
+    effects: list[Effect] = [
+        Record(
+            IntentLogged(
+                index=state.commands_executed - 1,
+                stage=intent.stage,
+                stage_probability=intent.stage_probability or 0.0,
+                approach=intent.approach,
+                next_command=intent.next_command,
+                next_probability=intent.next_probability or 0.0,
+                next_seen=intent.next_seen,
+                next_total=intent.next_total,
+                shown=shown,
+                withheld=None if shown else event.prediction_refusal,
+            )
+        )
+    ]
+    if shown:
+        # Never shown when the arm would refuse it from here ("tilt down" when pointing down).
         prediction = {
             "command": intent.next_command,
-            "probability": round(intent.next_probability or 0.0, 4),
+            "probability": round(shown_probability(intent), 4),
+            **({"seen": intent.next_seen} if intent.next_total else {}),
         }
         state = replace(state, last_prediction=prediction)
         effects.append(Say("prediction", dict(prediction)))
@@ -279,7 +347,9 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
         or event.robot.holding is not None
     ):
         return state, tuple(effects)
-    target = endpoint(event.object_xyz, config.endpoint_offset_m)
+    action = approach_action(config, event.object_xyz)
+    target = action.target_xyz
+    assert target is not None
     to_object = _dist(event.robot.tool_xyz, event.object_xyz)
     if (
         _dist(event.robot.tool_xyz, target) <= config.trigger_margin_m
@@ -287,18 +357,75 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
     ):
         # Activated too late: the gripper is already at or past the endpoint (paper, IV-C).
         return state, tuple(effects)
-    action = RobotAction(kind="move_to", target_xyz=target)
+    if event.approach_refusal is not None:
+        # Checked whole before anything is said: a move the arm would refuse is not offered.
+        effects.append(
+            Record(
+                AutonomousMoveLogged(
+                    "approach_stage",
+                    _list(target),
+                    accepted=False,
+                    announced=False,
+                    refusal=event.approach_refusal,
+                )
+            )
+        )
+        return state, tuple(effects)
     params = {
         **_target_params(action),
         "stage_probability": round(intent.stage_probability or 0.0, 3),
     }
     if config.confirm_autonomous:
-        state = replace(state, pending=PendingMove(action=action, reason="approach_stage"))
+        if _backing_off(config, state, intent.stage):
+            return state, tuple(effects)
+        state = replace(
+            state, pending=PendingMove(action=action, reason="approach_stage", stage=intent.stage)
+        )
         effects.append(Say("offer_autonomous", params))
         return state, tuple(effects)
     state = replace(state, in_flight=state.in_flight + 1)
     effects += [Say("announce_autonomous", params), Execute(action, autonomous=True)]
     return state, tuple(effects)
+
+
+def shown_probability(intent: Intent) -> float:
+    """The prediction's probability as shown: Laplace's rule of succession on the pattern's
+    counts, (seen + 1) / (total + 2), so one observation shows 67 %, not 100 %; the learner's
+    own estimate (seen / total, which decides whether to predict) when no counts are known.
+
+    >>> shown_probability(Intent("D", 1.0, next_seen=1, next_total=1))
+    0.6666666666666666
+    """
+    if intent.next_total <= 0:
+        return intent.next_probability or 0.0
+    return (intent.next_seen + 1) / (intent.next_total + 2)
+
+
+def approach_action(config: DialogueConfig, object_xyz: Vec3) -> RobotAction:
+    """The autonomous approach: to the endpoint above the object, pointing down (by default).
+
+    The runner checks it whole on the arm before the manager may announce it.
+
+    >>> approach_action(DialogueConfig("spoon"), (0.4, 0.0, 0.01)).pitch_deg
+    -90.0
+    """
+    target = endpoint(object_xyz, config.endpoint_offset_m)
+    return RobotAction(kind="move_to", target_xyz=target, pitch_deg=config.approach_pitch_deg)
+
+
+def _declined(state: DialogueState) -> DialogueState:
+    """The user said no (or carried on) to an offered move: remember when, to back off."""
+    stage = state.pending.stage if state.pending is not None else None
+    return replace(state, pending=None, declined=(state.commands_executed, stage))
+
+
+def _backing_off(config: DialogueConfig, state: DialogueState, stage: str | None) -> bool:
+    """True while a declined offer should not be repeated: same stage, few commands since."""
+    if state.declined is None:
+        return False
+    at, declined_stage = state.declined
+    recent = state.commands_executed - at < config.offer_backoff_commands
+    return recent and stage == declined_stage
 
 
 def endpoint(object_xyz: Vec3, offset_m: float = 0.023) -> Vec3:

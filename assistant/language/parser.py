@@ -96,7 +96,9 @@ REJECTION_REASONS: dict[str, str] = {
     "bad_combination": 'a verb and direction that make no primitive ("rotate forward")',
     "no_unit": 'a number without a unit ("move down two")',
     "unit_mismatch": "a distance on a rotation or an angle on a translation",
-    "out_of_range": "an explicit amount of zero or beyond the cap",
+    "out_of_range": "an explicit amount beyond the cap",
+    "zero_amount": "an explicit amount of zero (no move at all)",
+    "unknown_object": "a grasp of a thing that is not one of the objects (``subject``)",
     "too_many": f"more than {MAX_COMMANDS} commands at once",
     "teach_meaning_unknown": "a taught phrase whose meaning is not a command",
     "bad_teach": "a teaching sentence the grammar's patterns do not fit",
@@ -105,6 +107,8 @@ REJECTION_REASONS: dict[str, str] = {
 """Every ``ParseResult.reason`` this module returns, with a gloss for logs (not user words)."""
 
 _PASSIVE_METAS = frozenset({"yes", "no", "repeat"})
+_AMOUNT_REASONS = frozenset({"out_of_range", "zero_amount"})
+"""Refusals of a well-understood command whose amount is wrong."""
 _TEACH_WORDS = frozenset({"say", "mean", "means"})
 
 
@@ -132,6 +136,9 @@ class CommandParser:
         self._taught_lexer = self._base
         self._taught_version: object = None
         self._taught: dict[str, str] = {}
+        self._whole_taught: dict[str, str] = {}
+        """Taught phrases holding built-in words (taught before they were refused): they are
+        matched only as a whole utterance, so built-in phrases keep their meaning."""
         self._teach_res = [_pattern_re(p) for p in self.grammar.teach_patterns]
         choices = []
         for code in PRIMITIVES:
@@ -161,6 +168,19 @@ class CommandParser:
             _LOGGER.exception("parser failed on %r", shown[:80])
             return ParseResult(text=shown, kind="rejected", reason="internal_error")
 
+    def command_words(self, phrase: str) -> list[str]:
+        """The words of ``phrase`` that already mean something in the built-in grammar.
+
+        A taught phrase holding one would change what built-in commands mean ("go" taught as
+        "move left" turned "go forward" into two moves), so the phrase book refuses it.
+
+        >>> CommandParser().command_words("go")
+        ['go']
+        >>> CommandParser().command_words("scoot over")
+        []
+        """
+        return [w for w in words(phrase) if self._base.is_command_word(w)]
+
     # --- the steps -------------------------------------------------------------------------
 
     def _parse(self, shown: str, *, use_phrasebook: bool, allow_teach: bool) -> ParseResult:
@@ -175,6 +195,11 @@ class CommandParser:
             if taught is not None:
                 return taught
         lexer = self._lexer(use_phrasebook)
+        whole = self._whole_taught.get(" ".join(said)) if use_phrasebook else None
+        if whole is not None:
+            meant = self._parse(whole, use_phrasebook=False, allow_teach=False)
+            if meant.accepted:
+                return replace(meant, text=shown)
         items = _expand_taught(lexer.lex(tokens))
         for item in items:
             if item.kind == "meta" and item.value == "stop" and item.similarity == 1.0:
@@ -183,6 +208,11 @@ class CommandParser:
             fuzzy = self._fuzzy_taught(shown, said)
             if fuzzy is not None:
                 return fuzzy
+        named = _unknown_object(items, tokens)
+        if named is not None:
+            # "grab the fork": a grasp of something that is not on the table is not a close.
+            rejected = self._reject(shown, said, "unknown_object", ("close the gripper",))
+            return replace(rejected, subject=named, suggestions=("close the gripper",))
         content = [i for i in items if i.kind not in {"filler", "unknown"}]
         try:
             outcome, clauses = self._interpret(content)
@@ -211,8 +241,13 @@ class CommandParser:
         version = self.phrasebook.version
         if version != self._taught_version:
             self._taught = dict(self.phrasebook.phrases())
+            self._whole_taught = {
+                " ".join(words(k)): v for k, v in self._taught.items() if self.command_words(k)
+            }
             entries: dict[tuple[str, ...], Lexeme] = {}
             for phrase, meaning in self._taught.items():
+                if self.command_words(phrase):
+                    continue
                 meant = tuple(
                     i
                     for i in self._base.lex(tokenize(meaning))
@@ -305,7 +340,10 @@ class CommandParser:
         confidence: float = 0.0,
     ) -> ParseResult:
         query = " ".join(said)[:200]
-        found = process.extract(query, self._choices, scorer=fuzz.WRatio, limit=6)
+        if reason in _AMOUNT_REASONS and first:
+            found = []  # the words were understood: offer what fits them, not "yes"
+        else:
+            found = process.extract(query, self._choices, scorer=fuzz.WRatio, limit=6)
         suggestions = list(dict.fromkeys([*first, *(c for c, _, _ in found)]))[:3]
         return ParseResult(
             text=shown,
@@ -365,6 +403,24 @@ def _pattern_re(pattern: str) -> re.Pattern[str]:
     body = re.escape(" ".join(words(marked)))
     body = body.replace("qqphraseqq", r"(?P<phrase>.+?)").replace("qqmeaningqq", r"(?P<meaning>.+)")
     return re.compile(f"^{body}$")
+
+
+def _unknown_object(items: list[Item], tokens: Sequence[str]) -> str | None:
+    """The word a grasp names when it is no object the grammar knows ("grab the fork"), else
+    None: a close word, "the", then a word that is unknown or was only bent into a shorter
+    filler ("fork" into "for"; a misspelt object keeps its length: "spon" is the spoon)."""
+    for grip, article, thing in zip(items, items[1:], items[2:], strict=False):
+        if not (grip.kind == "grip" and grip.value == "C" and article.words == ("the",)):
+            continue
+        said = " ".join(tokens[thing.start : thing.end])
+        bent = (
+            thing.kind == "filler"
+            and thing.similarity < 1.0
+            and len(said) > len(" ".join(thing.words))
+        )
+        if thing.kind == "unknown" or bent:
+            return said
+    return None
 
 
 def _expand_taught(items: list[Item]) -> list[Item]:

@@ -3,7 +3,7 @@
 - ``learn evaluate [--json] --sequences FILE``: any command stream (one sequence per line,
   tokens separated by spaces), predicted online token by token (see
   ``assistant.learning.evaluate``): the paper's algorithm at t = 0.3..0.8, the frequency
-  baseline and the back-off predictor.
+  baseline, IPAM and the back-off predictor; ``--per-line`` learns each line on its own.
 - ``learn fit [--sessions DIR] [--out DIR]``: the pattern table and the stage classifier from
   session logs, written as ``patterns.json`` and ``stages.json``.
 """
@@ -30,9 +30,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "evaluate",
         help="predict each next token of a command stream, then learn it",
         description="Evaluate the predictors online on FILE: one sequence per line, tokens "
-        "separated by spaces (any tokens, not only the twelve primitives).",
+        "separated by spaces (any tokens, not only the twelve primitives): the paper's "
+        "algorithm at t = 0.3..0.8, the frequency baseline, IPAM (Davison & Hirsh 1998) and "
+        "the back-off predictor. By default one table is carried across the lines (each line "
+        "a session of the same user or users); --per-line learns each line (a user) alone.",
     )
     ev.add_argument("--sequences", required=True, type=Path, metavar="FILE")
+    ev.add_argument(
+        "--per-line",
+        action="store_true",
+        help="learn each line (user) separately, starting empty; default: one table carried "
+        "across all lines",
+    )
     ev.add_argument("--json", action="store_true", help="one JSON object per line per predictor")
     ev.set_defaults(func=_evaluate)
 
@@ -43,9 +52,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     fit.add_argument(
         "--sessions",
         type=Path,
+        action="append",
         default=None,
         metavar="DIR",
-        help="session logs (default: the seed corpus, recordings/corpus/)",
+        help="session logs, searched recursively; repeat to fit several folders together (e.g. "
+        "the seed corpus and ~/.local/share/grasp-assistant/sessions/you); default: the seed "
+        "corpus, recordings/corpus/. A person's sessions are labelled with the stages the live "
+        "engine recognised, or (learner off) with stages inferred by models/stages.json",
     )
     fit.add_argument(
         "--out",
@@ -60,6 +73,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         default=3,
         metavar="N",
         help="Phase II training window (default 3, the paper's recommendation)",
+    )
+    fit.add_argument(
+        "--label",
+        choices=("within", "last"),
+        default="within",
+        help="Phase II training windows: within (default, the paper's reading): only windows "
+        "inside one stage; last: every window, labelled by its last command's stage",
     )
     fit.add_argument("--json", action="store_true", help="print what was written as JSON")
     fit.set_defaults(func=_fit)
@@ -80,7 +100,7 @@ def _evaluate(args: argparse.Namespace) -> int:
         raise ConfigError(f"{str(args.sequences)!r} is not UTF-8 text", key="--sequences") from e
     if not sequences:
         raise ConfigError(f"{str(args.sequences)!r} holds no sequence", key="--sequences")
-    scores = evaluate_all(sequences)
+    scores = evaluate_all(sequences, per_line=args.per_line)
     if args.json:
         for score in scores:
             print(json.dumps(score.to_dict()))
@@ -103,19 +123,21 @@ def _evaluate(args: argparse.Namespace) -> int:
     return 0
 
 
-def load_labelled_sessions(folder: Path | None):
-    """Sessions from ``folder`` (default the seed corpus); a clear error when there are none."""
+def load_labelled_sessions(folder: Path | list[Path] | None):
+    """Sessions from ``folder`` or folders (default the seed corpus); a clear error when there
+    are none."""
     from assistant.paths import CORPUS_DIR
     from assistant.sessions.store import load_session_folder
 
+    folders = [CORPUS_DIR] if folder is None else folder if isinstance(folder, list) else [folder]
     try:
-        return load_session_folder(CORPUS_DIR if folder is None else folder)
+        return [s for f in folders for s in load_session_folder(f)]
     except SessionFormatError as e:
         raise ConfigError(str(e), key="--sessions") from e
 
 
 def _fit(args: argparse.Namespace) -> int:
-    from assistant.learning.data import has_labels, labelled_of, sequences_of
+    from assistant.learning.data import has_labels, infer_stages, labelled_of, sequences_of
     from assistant.learning.intent import PATTERNS_FILE, STAGES_FILE
     from assistant.learning.patterns import PatternTable
     from assistant.learning.stages import StageClassifier
@@ -125,12 +147,36 @@ def _fit(args: argparse.Namespace) -> int:
     out = MODELS_DIR if args.out is None else args.out
     table = PatternTable().fit(sequences_of(sessions))
     labelled = labelled_of(sessions)
+    missing = sum(s is None for _, stages in labelled for s in stages)
+    inferred = 0
+    if missing:
+        # Sessions run with the learner off carry no stage: label them as the live engine would.
+        shared_path = MODELS_DIR / STAGES_FILE
+        try:
+            shared = StageClassifier.load(shared_path)
+        except ModelMissing:
+            shared = None
+        if shared is not None:
+            labelled = infer_stages(labelled, shared, shared.train_window)
+            inferred = missing - sum(s is None for _, stages in labelled for s in stages)
     if not has_labels(labelled):
-        raise ModelMissing("the sessions carry no stage labels; cannot fit the stage classifier")
+        raise ModelMissing(
+            "the sessions carry no stage labels and there is no fitted models/stages.json to "
+            "infer them; fit the seed corpus first ('grasp-assistant learn fit')"
+        )
+    label = args.label
     try:
-        stages = StageClassifier(train_window=args.train_window).fit(labelled)
+        stages = StageClassifier(train_window=args.train_window, label=label).fit(labelled)
     except ValueError as e:
-        raise ConfigError(str(e), key="--train-window") from e
+        if label == "last":
+            raise ConfigError(str(e), key="--train-window") from e
+        # A few short sessions may hold no window inside one stage: label windows by their
+        # last command instead, rather than refuse to learn from them.
+        label = "last"
+        try:
+            stages = StageClassifier(train_window=args.train_window, label=label).fit(labelled)
+        except ValueError as again:
+            raise ConfigError(str(again), key="--train-window") from again
     patterns_path = table.save(out / PATTERNS_FILE)
     stages_path = stages.save(out / STAGES_FILE)
     summary = {
@@ -139,6 +185,8 @@ def _fit(args: argparse.Namespace) -> int:
         "patterns": table.n_patterns_,
         "patterns_by_length": table.length_histogram(),
         "stages": stages.classes_,
+        "inferred_labels": inferred,
+        "label": label,
         "patterns_file": str(patterns_path),
         "stages_file": str(stages_path),
     }
@@ -149,6 +197,11 @@ def _fit(args: argparse.Namespace) -> int:
             f"{summary['sessions']} sessions, {summary['commands']} commands -> "
             f"{summary['patterns']} recurring patterns (length 2..12)"
         )
+        if inferred:
+            print(f"{inferred} commands had no stage label; inferred them with {MODELS_DIR}")
+        if label != args.label:
+            print(f"no window of {args.train_window} commands lies inside one stage in these "
+                  "sessions; windows are labelled by their last command instead")  # fmt: skip
         print(f"wrote {patterns_path}")
         print(
             f"wrote {stages_path} (stages {', '.join(stages.classes_)}, "

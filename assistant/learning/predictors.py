@@ -16,10 +16,13 @@ predictor only looks up what it was given (a frozen table).
   it is not in the table or grows past ``max_length``, and the *next* command starts a new C,
   which is looked up only once it again holds ``min_length`` commands. It predicts the most
   probable next command of C when that probability is at least the threshold.
-- :class:`BackoffPredictor` (beyond the paper, PPM-style): predicts from the longest suffix of
-  the history, ``max_length`` down to ``min_length``, that is in the table; it never clears.
+- :class:`BackoffPredictor` (beyond the paper, PPM-style): every recurring suffix of the
+  history, single commands included, offers its best next command and the most probable after
+  Witten-Bell smoothing wins; the most frequent command when none recurs; it never clears.
 - :class:`FrequencyPredictor`: the paper's "Other findings" baseline, the most frequent command
   learned so far, with its relative frequency as the probability.
+- ``ipam`` (:class:`assistant.learning.ipam.IpamPredictor`): Davison & Hirsh's first-order
+  table with decay, the usual baseline for command-line prediction.
 """
 
 from __future__ import annotations
@@ -33,7 +36,12 @@ from assistant.learning.patterns import PatternTable, TableStream
 
 _LOGGER = logging.getLogger(__name__)
 
-PREDICTOR_NAMES: tuple[str, ...] = ("paper", "backoff", "frequency")
+PREDICTOR_NAMES: tuple[str, ...] = ("paper", "backoff", "frequency", "ipam")
+BLEND_ORDERS = 6
+"""How many suffixes, the longest recurring one down, the back-off predictor weighs."""
+BACKOFF_MAX_LENGTH = 6
+"""The longest context of the back-off predictor's own table: longer ones win nothing on
+shell-like traces (top-1 0.470 at 6, 0.468 at 12) and cost a third more per command."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -81,10 +89,12 @@ class _TablePredictor:
         *,
         threshold: float | None = 0.7,
         learn: bool = True,
+        strict: bool = False,
     ):
         self.table = PatternTable() if table is None else table
         self.threshold = threshold
         self.learn = learn
+        self.strict = strict
         self._stream: TableStream = self.table.stream(learn=learn)
 
     def reset(self) -> None:
@@ -106,7 +116,8 @@ class _TablePredictor:
         if best is None:
             return None
         command, probability = best
-        if self.threshold is not None and probability < self.threshold:
+        t = self.threshold
+        if t is not None and (probability <= t if self.strict else probability < t):
             return None
         return Prediction(command, probability, length)
 
@@ -122,6 +133,8 @@ class PaperPredictor(_TablePredictor):
         table: the pattern table to look up (and extend, when ``learn``); a new empty one if None.
         threshold: the paper's t (0.3..0.8); None predicts whenever C has a distribution.
         learn: extend the table with every observed command (the paper's incremental tables).
+        strict: predict only when p > t (the paper's Phase II filter: "greater than 70%");
+            by default p >= t.
 
     ``pattern`` is the current prediction pattern C.
     """
@@ -134,8 +147,9 @@ class PaperPredictor(_TablePredictor):
         *,
         threshold: float | None = 0.7,
         learn: bool = True,
+        strict: bool = False,
     ):
-        super().__init__(table, threshold=threshold, learn=learn)
+        super().__init__(table, threshold=threshold, learn=learn, strict=strict)
         self._c = 0
 
     def reset(self) -> None:
@@ -167,51 +181,189 @@ class PaperPredictor(_TablePredictor):
 
 
 class BackoffPredictor(_TablePredictor):
-    """Predicts from the longest suffix of the history that is in the table; never clears."""
+    """Blends the suffixes of the history that are in the table; never clears (PPM-style).
+
+    Every suffix of the history that recurs — the longest one down to single commands, when the
+    table holds patterns of one command (its own table does: ``min_length=1``, up to
+    ``BACKOFF_MAX_LENGTH``), at most ``BLEND_ORDERS`` of them — offers its most
+    probable next command, and the one most probable after Witten-Bell smoothing wins: a
+    context seen ``n`` times with ``u`` different successors gives its best, seen ``c`` times,
+    ``c / (n + u)``, so a long context seen twice does not outvote a short one seen a hundred
+    times. With no recurring suffix it falls back to the most frequent command (order 0).
+
+    The longest recurring suffix is followed as commands come: it can grow by at most one
+    command per command (a longer one would contain a suffix one shorter that did not recur),
+    so finding it costs a lookup or two, not one per length.
+    """
 
     name = "backoff"
 
+    def __init__(
+        self,
+        table: PatternTable | None = None,
+        *,
+        threshold: float | None = 0.7,
+        learn: bool = True,
+        strict: bool = False,
+    ):
+        if table is None:
+            table = PatternTable(min_length=1, max_length=BACKOFF_MAX_LENGTH)
+        super().__init__(table, threshold=threshold, learn=learn, strict=strict)
+        self._frequency = FrequencyPredictor(threshold=None, learn=learn)
+        self._longest = 0
+        self._choice: tuple[str, float, int, float] | None = None
+
+    def reset(self) -> None:
+        super().reset()
+        self._longest = 0
+        self._choice = None
+
+    def forget(self) -> None:
+        super().forget()
+        self._frequency.forget()
+
     def observe(self, command: str) -> None:
-        self._stream.push(command)
+        stream = self._stream
+        stream.push(command)
+        self._frequency.observe(command)
+        table = self.table
+        minimum = table.min_length
+        keys = stream.keys
+        occ = table._occ
+        recurs = table.min_count
+        length = min(max(self._longest + 1, minimum), len(keys))
+        while length >= minimum and occ.get(keys[length - 1], 0) < recurs:
+            length -= 1
+        self._longest = length if length >= minimum else 0
+        self._choice = None
+
+    def _choose(self) -> tuple[str, float, int, float] | None:
+        """(command, smoothed score, context length, P) of the best suffix; cached per command."""
+        if self._choice is not None or self._longest == 0:
+            return self._choice
+        stream = self._stream
+        keys = stream.keys
+        successors = self.table._next
+        tops = self.table._top
+        best_score = -1.0
+        best_length = 0
+        shortest = max(self.table.min_length, self._longest - BLEND_ORDERS + 1)
+        for length in range(self._longest, shortest - 1, -1):
+            value = successors.get(keys[length - 1])
+            if value is None:
+                continue
+            if value.__class__ is int:
+                score = 0.5  # seen once, followed once: 1 / (1 + 1)
+            else:
+                top = tops.get(keys[length - 1])
+                if top is None:
+                    stream.best(length)  # fills the cache
+                    top = tops[keys[length - 1]]
+                score = top[1] / (top[2] + len(value))
+            if score > best_score:
+                best_score, best_length = score, length
+        if best_length == 0:
+            return None
+        command, probability = stream.best(best_length)  # type: ignore[misc]
+        self._choice = (command, best_score, best_length, probability)
+        return self._choice
 
     def _length(self) -> int:
-        stream = self._stream
-        for length in range(len(stream.keys), self.table.min_length - 1, -1):
-            if stream.in_table(length) and stream.best(length) is not None:
-                return length
-        return 0
+        choice = self._choose()
+        return 0 if choice is None else choice[2]
+
+    def predict(self) -> Prediction | None:
+        choice = self._choose()
+        if choice is None:
+            guess = self._frequency.predict()
+            if guess is None:
+                return None
+            command, probability, length = guess.command, guess.probability, 0
+        else:
+            command, _, length, probability = choice
+        t = self.threshold
+        if t is not None and (probability <= t if self.strict else probability < t):
+            return None
+        return Prediction(command, probability, length)
+
+    def ranked(self, k: int = 3) -> list[tuple[str, float]]:
+        """The chosen suffix's candidates, then shorter suffixes', then the most frequent."""
+        out: list[tuple[str, float]] = []
+        seen: set[str] = set()
+        choice = self._choose()
+        lengths = [] if choice is None else [choice[2]]
+        lengths += [n for n in range(self._longest, self.table.min_length - 1, -1)]
+        for length in lengths:
+            for command, p in self._stream.ranked(length, k):
+                if command not in seen:
+                    seen.add(command)
+                    out.append((command, p))
+            if len(out) >= k:
+                return out[:k]
+        for command, p in self._frequency.ranked(k):
+            if command not in seen:
+                seen.add(command)
+                out.append((command, p))
+        return out[:k]
 
 
 class FrequencyPredictor:
-    """The frequency baseline: the most frequent command so far, P = its relative frequency."""
+    """The frequency baseline: the most frequent command so far, P = its relative frequency.
+
+    The three most frequent commands are kept as the counts grow (only the observed command's
+    count changes, so only it can move up), so a prediction never scans the counts.
+    """
 
     name = "frequency"
 
     def __init__(self, *, threshold: float | None = None, learn: bool = True):
         self.threshold = threshold
         self.learn = learn
-        self.counts_: dict[str, int] = {}
-        self._total = 0
+        self.forget()
 
     def reset(self) -> None:
         """A new sequence changes nothing: frequencies are context-free."""
 
     def forget(self) -> None:
-        self.counts_ = {}
+        self.counts_: dict[str, int] = {}
         self._total = 0
+        self._top: list[str] = []
+        """The most frequent commands, best first; ties go to the command seen first."""
+        self._first: dict[str, int] = {}
+        """Command -> the order it was first seen in (the ties' rule)."""
 
     def fit(self, sequences: Iterable[Sequence[str]]) -> FrequencyPredictor:
         self.forget()
         for sequence in sequences:
             for command in sequence:
-                self.counts_[command] = self.counts_.get(command, 0) + 1
-                self._total += 1
+                self._count(command)
         return self
+
+    def _count(self, command: str) -> None:
+        counts = self.counts_
+        first = self._first
+        n = counts.get(command, 0) + 1
+        if n == 1:
+            first[command] = len(first)
+        counts[command] = n
+        self._total += 1
+        top = self._top
+        if command in top:
+            top.remove(command)
+        elif len(top) >= _TOP and n <= counts[top[-1]]:
+            return
+        i = 0
+        while i < len(top) and (
+            counts[top[i]] > n or (counts[top[i]] == n and first[top[i]] < first[command])
+        ):
+            i += 1
+        top.insert(i, command)
+        del top[_TOP:]
 
     def predict(self) -> Prediction | None:
         if not self._total:
             return None
-        command = max(self.counts_, key=self.counts_.__getitem__)
+        command = self._top[0]
         probability = self.counts_[command] / self._total
         if self.threshold is not None and probability < self.threshold:
             return None
@@ -220,13 +372,19 @@ class FrequencyPredictor:
     def ranked(self, k: int = 3) -> list[tuple[str, float]]:
         if not self._total:
             return []
-        top = sorted(self.counts_.items(), key=lambda kv: -kv[1])[:k]
-        return [(command, n / self._total) for command, n in top]
+        if k <= _TOP:
+            top = self._top[:k]
+        else:
+            top = sorted(self.counts_, key=lambda c: (-self.counts_[c], self._first[c]))[:k]
+        return [(command, self.counts_[command] / self._total) for command in top]
 
     def observe(self, command: str) -> None:
         if self.learn:
-            self.counts_[command] = self.counts_.get(command, 0) + 1
-            self._total += 1
+            self._count(command)
+
+
+_TOP = 3
+"""How many of the most frequent commands the frequency baseline keeps at hand."""
 
 
 def make_predictor(
@@ -236,11 +394,15 @@ def make_predictor(
     table: PatternTable | None = None,
     learn: bool = True,
 ) -> Predictor:
-    """Build a predictor by name (``paper``, ``backoff``, ``frequency``)."""
+    """Build a predictor by name (``paper``, ``backoff``, ``frequency``, ``ipam``)."""
     if name == "paper":
         return PaperPredictor(table, threshold=threshold, learn=learn)
     if name == "backoff":
         return BackoffPredictor(table, threshold=threshold, learn=learn)
     if name == "frequency":
         return FrequencyPredictor(threshold=threshold, learn=learn)
+    if name == "ipam":
+        from assistant.learning.ipam import IpamPredictor
+
+        return IpamPredictor(threshold=threshold, learn=learn)
     raise ValueError(f"expected one of {PREDICTOR_NAMES}, actually: {name!r}")

@@ -75,6 +75,58 @@ class Refusal:
 
     reason: str
     detail: str = ""
+    cause: str | None = None
+    """What stops the motion, in terms a person knows (``CAUSES``), for the dialogue's words."""
+    possible: float | None = None
+    """How much of the motion could be made before ``cause``: metres along a line, degrees of a
+    joint turn (0 when none at all)."""
+
+    def extra(self) -> dict[str, object]:
+        """The fields ``ActionResult.extra`` carries to the dialogue."""
+        return {"cause": self.cause, "possible": self.possible}
+
+
+CAUSES: dict[str, str] = {
+    "table": "the gripper would touch the table",
+    "base": "the gripper would come too close to the robot's own base",
+    "reach": "the arm would be stretched beyond its reach",
+    "turn": "the base cannot turn further (J1)",
+    "shoulder": "the arm cannot bend further that way (J2, J3)",
+    "tilt": "the wrist cannot tilt further (J4)",
+    "roll": "the wrist cannot roll further (J5)",
+}
+"""Cause codes of a refusal, with a gloss for logs (the user's words live in the dialogue)."""
+
+_JOINT_CAUSES = ("turn", "shoulder", "shoulder", "tilt", "roll")
+
+
+def cause_of(reason: str, detail: str, joints_deg: tuple[float, ...] | None = None) -> str | None:
+    """The person-level cause of a refusal reason (the singular pose near the base axis is the
+    base, a fully stretched arm is reach, a joint limit is which joint).
+
+    >>> cause_of("singular", "wrist 40 mm from the base axis")
+    'base'
+    >>> cause_of("joint_limit", "", (0.0, 50.0, -110.0, -45.0, 0.0))
+    'shoulder'
+    """
+    if reason == "table_collision":
+        return "table"
+    if reason == "self_collision":
+        return "base"
+    if reason == "out_of_reach":
+        return "reach"
+    if reason == "singular":
+        return "reach" if "stretched" in detail else "base"
+    if reason == "joint_limit":
+        if "behind the base" in detail:
+            return "base"
+        if joints_deg is not None:
+            for i, (value, (lo, hi)) in enumerate(
+                zip(joints_deg, kin.JOINT_LIMITS_DEG, strict=True)
+            ):
+                if value < lo - kin.LIMIT_TOLERANCE_DEG or value > hi + kin.LIMIT_TOLERANCE_DEG:
+                    return _JOINT_CAUSES[i]
+    return None
 
 
 def gripper_points(
@@ -154,17 +206,24 @@ def _timed(
 
 
 def _solve(
-    start_joints: tuple[float, ...], start_xyz: Vec3, delta_xyz: Vec3, u: float, compensation: float
+    start_joints: tuple[float, ...],
+    start_xyz: Vec3,
+    delta_xyz: Vec3,
+    u: float,
+    end_pitch_deg: float,
 ) -> kin.IKSolution:
-    """IK of the point a fraction ``u`` along the line, pitch held, roll compensated."""
+    """IK of the point a fraction ``u`` along the line, the pitch turned a fraction ``u`` of the
+    way to ``end_pitch_deg``, the roll compensated so the jaw keeps its direction."""
     target = (
         start_xyz[0] + u * delta_xyz[0],
         start_xyz[1] + u * delta_xyz[1],
         start_xyz[2] + u * delta_xyz[2],
     )
+    pitch = start_joints[3] + u * (end_pitch_deg - start_joints[3])
+    compensation = max(0.0, -math.sin(math.radians(pitch)))
     j1 = math.degrees(math.atan2(target[1], target[0]))
     roll = start_joints[4] - kin.wrap_deg(j1 - start_joints[0]) * compensation
-    return kin.inverse(target, start_joints[3], roll)
+    return kin.inverse(target, pitch, roll)
 
 
 def plan_line(
@@ -174,36 +233,58 @@ def plan_line(
     *,
     linear_speed_m_s: float,
     joint_speeds_deg_s: tuple[float, ...],
+    end_pitch_deg: float | None = None,
 ) -> JointPath | Refusal:
-    """A straight tool-space line from the current pose, pitch held, jaw direction kept.
+    """A straight tool-space line from the current pose, jaw direction kept.
 
-    The pitch (absolute J4) is held. Turning the base (J1) would turn the jaw with it; when the
-    gripper points down that is undone by J5 (ΔJ5 = −ΔJ1 · max(0, −sin pitch)), so a user who has
-    lined the fingers up with an object keeps them lined up while translating.
+    The pitch (absolute J4) is held, or turned evenly along the line to ``end_pitch_deg`` (the
+    autonomous approach ends pointing down). Turning the base (J1) would turn the jaw with it;
+    when the gripper points down that is undone by J5 (ΔJ5 = −ΔJ1 · max(0, −sin pitch)), so a
+    user who has lined the fingers up with an object keeps them lined up while translating.
     """
     start = kin.forward(start_joints)
+    pitch_end = start_joints[3] if end_pitch_deg is None else float(end_pitch_deg)
     length = math.sqrt(sum(d * d for d in delta_xyz))
-    n = max(1, math.ceil(length / LINE_STEP_M))
-    compensation = max(0.0, -math.sin(math.radians(start_joints[3])))
-    # The end first: a target beyond reach is refused as such, not as the first limit on the way.
-    end = _solve(start_joints, start.xyz, delta_xyz, 1.0, compensation)
-    if not end.ok:
-        return Refusal(end.reason or "invalid", f"{end.detail} (at the target)")
+    n = max(
+        1,
+        math.ceil(length / LINE_STEP_M),
+        math.ceil(abs(pitch_end - start_joints[3]) / ANGLE_STEP_DEG),
+    )
+    # The target itself first: one the arm cannot take at all is refused for that (beyond its
+    # reach, behind its base); one inside the table is the table's doing, whatever joint the
+    # solver trips on down there. Otherwise the first point on the way that fails is the cause
+    # ("move back 25 cm" meets the robot's base, not a singular pose). Either way the points
+    # that pass are how far the arm could go.
+    end = _solve(start_joints, start.xyz, delta_xyz, 1.0, pitch_end)
+    end_z = start.xyz[2] + delta_xyz[2]
+    blame: tuple[str, str] | None = None
+    if end_z < 0.0:
+        blame = ("table_collision", f"the target is {-end_z * 1000:.0f} mm inside the table")
+    elif not end.ok:
+        blame = (end.reason or "invalid", f"{end.detail} (at the target)")
     waypoints: list[tuple[float, ...]] = [tuple(start_joints)]
     tcp: list[Vec3] = [start.xyz]
     for k in range(1, n + 1):
         u = k / n
-        sol = _solve(start_joints, start.xyz, delta_xyz, u, compensation)
+        sol = _solve(start_joints, start.xyz, delta_xyz, u, pitch_end)
         target = tuple(start.xyz[i] + u * delta_xyz[i] for i in range(3))
-        if not sol.ok:
-            where = f"at {u * length * 1000:.0f} of {length * 1000:.0f} mm"
-            return Refusal(sol.reason or "invalid", f"{sol.detail} ({where})")
-        assert sol.joints_deg is not None
-        refusal = check_pose(sol.joints_deg, opening_m)
+        where = f"at {u * length * 1000:.0f} of {length * 1000:.0f} mm"
+        if sol.ok:
+            assert sol.joints_deg is not None
+            refusal = check_pose(sol.joints_deg, opening_m)
+            joints = sol.joints_deg
+        else:
+            refusal = Refusal(sol.reason or "invalid", sol.detail)
+            joints = sol.joints_deg
         if refusal is not None:
-            where = f"at {u * length * 1000:.0f} of {length * 1000:.0f} mm"
-            return Refusal(refusal.reason, f"{refusal.detail} ({where})")
-        waypoints.append(sol.joints_deg)
+            reason, detail = blame or (refusal.reason, f"{refusal.detail} ({where})")
+            return Refusal(
+                reason,
+                detail,
+                cause=cause_of(reason, detail, end.joints_deg if blame else joints),
+                possible=round((k - 1) / n * length, 4),
+            )
+        waypoints.append(sol.joints_deg)  # type: ignore[arg-type]
         tcp.append(target)  # type: ignore[arg-type]
     return _timed(waypoints, tcp, linear_speed_m_s, joint_speeds_deg_s)
 
@@ -222,7 +303,15 @@ def plan_joint(
     end[joint_index] += delta_deg
     problem = kin.check_limits(tuple(end))
     if problem is not None:
-        return Refusal("joint_limit", problem)
+        lo, hi = kin.JOINT_LIMITS_DEG[joint_index]
+        edge = hi if delta_deg > 0 else lo
+        room = max(0.0, (edge - start_joints[joint_index]) * (1.0 if delta_deg > 0 else -1.0))
+        return Refusal(
+            "joint_limit",
+            problem,
+            cause=_JOINT_CAUSES[joint_index],
+            possible=round(min(room, abs(delta_deg)), 2),
+        )
     n = max(1, math.ceil(abs(delta_deg) / ANGLE_STEP_DEG))
     waypoints: list[tuple[float, ...]] = []
     tcp: list[Vec3] = []
@@ -233,7 +322,12 @@ def plan_joint(
         if k > 0:
             refusal = check_pose(qt, opening_m)
             if refusal is not None:
-                return Refusal(refusal.reason, f"{refusal.detail} (after {delta_deg * k / n:.0f}°)")
+                return Refusal(
+                    refusal.reason,
+                    f"{refusal.detail} (after {delta_deg * k / n:.0f}°)",
+                    cause=cause_of(refusal.reason, refusal.detail, qt),
+                    possible=round(abs(delta_deg) * (k - 1) / n, 2),
+                )
         waypoints.append(qt)
         tcp.append(kin.forward(qt).xyz)
     return _timed(waypoints, tcp, linear_speed_m_s, joint_speeds_deg_s)

@@ -13,9 +13,17 @@ Event types (DESIGN.md, "Sessions"):
   ``pose_after``, ``stage`` (R/T/G/M or null), ``prediction`` (what the learner showed, or null).
 - ``autonomous_move``: ``reason``, ``target_xyz``, ``announced`` (bool), ``accepted`` (bool),
   ``ok``, ``stopped`` (bool).
+- ``intent``: what the live learner made of command ``index``: ``stage`` (R/T/G/M or null) and
+  ``stage_probability``, ``approach`` (bool), ``next_command``, ``next_probability``,
+  ``next_seen``, ``shown`` (bool: the prediction was shown) and ``withheld`` (why the arm would
+  refuse the prediction, when it was not shown). ``learn fit --sessions`` takes its stage labels
+  from here when a command has none.
 - ``meta``: ``name`` and ``argument`` (stop, undo, teach...).
+- ``confirmation``: ``text`` (what the recognizer was not sure of) and ``confirmed`` (null when
+  "did you say ...?" is asked, then true or false with the answer).
 - ``grasp``: ``success``, ``object``, ``both_fingers``, ``lifted_m``.
-- ``session_end``: ``reason`` (grasped | quit | gave_up | error), ``commands``, ``grasped``.
+- ``session_end``: ``reason`` (grasped | quit | interrupted, by Ctrl-C twice | gave_up | error),
+  ``commands``, ``grasped``.
 
 Every event also has ``t``: seconds since the session started, from the injected clock (the
 simulation clock for simulated sessions, so a corpus regenerates byte for byte).
@@ -32,7 +40,17 @@ SCHEMA_VERSION = 1
 """Bumped when an event's fields change meaning; loaders accept this version and older."""
 
 EVENT_TYPES: frozenset[str] = frozenset(
-    {"session_start", "utterance", "command", "autonomous_move", "meta", "grasp", "session_end"}
+    {
+        "session_start",
+        "utterance",
+        "command",
+        "intent",
+        "autonomous_move",
+        "meta",
+        "confirmation",
+        "grasp",
+        "session_end",
+    }
 )
 
 STAGES: tuple[str, ...] = ("R", "T", "G", "M")
@@ -92,6 +110,11 @@ class CommandLogged:
 
     def fields(self) -> dict[str, Any]:
         r = self.result
+        found: dict[str, Any] = {}  # what the arm found out: a refusal's cause, a grasp check
+        if not r.ok and "cause" in r.extra:
+            found = {"cause": r.extra["cause"], "possible": r.extra.get("possible")}
+        if "grasp" in r.extra:
+            found = {"grasp": r.extra["grasp"]}
         return {
             "index": self.index,
             "primitive": self.primitive,
@@ -103,6 +126,7 @@ class CommandLogged:
             "ok": r.ok,
             "reason": r.reason,
             "detail": r.detail,
+            **found,
             "duration_s": round(r.duration_s, 4),
             "pose_before": r.before.to_dict(),
             "pose_after": r.after.to_dict(),
@@ -114,7 +138,8 @@ class CommandLogged:
 
 @dataclass(frozen=True, slots=True)
 class AutonomousMoveLogged:
-    """A move the assistant made (or offered) on its own; ``result`` is None when not made."""
+    """A move the assistant made (or offered) on its own; ``result`` is None when not made, and
+    ``refusal`` says why when it was not even offered (the arm would refuse it)."""
 
     TYPE: ClassVar[str] = "autonomous_move"
     reason: str
@@ -122,6 +147,7 @@ class AutonomousMoveLogged:
     accepted: bool
     result: ActionResult | None = None
     announced: bool = True
+    refusal: str | None = None
 
     def fields(self) -> dict[str, Any]:
         r = self.result
@@ -137,7 +163,52 @@ class AutonomousMoveLogged:
             out["refusal"] = None if r.ok else r.reason
             out["pose_before"] = r.before.to_dict()
             out["pose_after"] = r.after.to_dict()
+        elif self.refusal is not None:
+            out["refusal"] = self.refusal
         return out
+
+
+@dataclass(frozen=True, slots=True)
+class IntentLogged:
+    """What the live learner made of command ``index`` (and whether its prediction was shown)."""
+
+    TYPE: ClassVar[str] = "intent"
+    index: int
+    stage: str | None
+    stage_probability: float
+    approach: bool
+    next_command: str | None
+    next_probability: float
+    next_seen: int
+    next_total: int
+    shown: bool
+    withheld: str | None
+
+    def fields(self) -> dict[str, Any]:
+        return {
+            "index": self.index,
+            "stage": self.stage,
+            "stage_probability": round(self.stage_probability, 4),
+            "approach": self.approach,
+            "next_command": self.next_command,
+            "next_probability": round(self.next_probability, 4),
+            "next_seen": self.next_seen,
+            "next_total": self.next_total,
+            "shown": self.shown,
+            "withheld": self.withheld,
+        }
+
+
+@dataclass(frozen=True, slots=True)
+class ConfirmationLogged:
+    """A "did you say ...?" (``confirmed`` None) and then its answer (True or False)."""
+
+    TYPE: ClassVar[str] = "confirmation"
+    text: str
+    confirmed: bool | None
+
+    def fields(self) -> dict[str, Any]:
+        return {"text": self.text, "confirmed": self.confirmed}
 
 
 _NO_ARGUMENT = object()
@@ -185,5 +256,12 @@ class SessionEnded:
 
 
 SessionEvent = (
-    UtteranceLogged | CommandLogged | AutonomousMoveLogged | MetaLogged | GraspLogged | SessionEnded
+    UtteranceLogged
+    | CommandLogged
+    | AutonomousMoveLogged
+    | IntentLogged
+    | ConfirmationLogged
+    | MetaLogged
+    | GraspLogged
+    | SessionEnded
 )

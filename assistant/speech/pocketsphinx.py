@@ -14,9 +14,6 @@ phones model real speech poorly, so a person's short sentence ("four queen of cl
 better as the nearest command ("forward a little farther") than as phones; it now scores best
 as words, and a transcript of background words alone is ``out_of_grammar`` too. One decoder, one
 pass: rejection costs no second decode.
-
-Keyword spotting (``mode="kws"``) over the same phrases is available for comparison; the
-benchmark measures both (docs/speech.md says which wins and why).
 """
 
 from __future__ import annotations
@@ -33,13 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from assistant.errors import ModelMissing
-from assistant.speech.phrases import (
-    normalize,
-    parser_meaning,
-    split_pronounceable,
-    to_fsg,
-    unique_phrases,
-)
+from assistant.speech.phrases import normalize, split_pronounceable, to_fsg, unique_phrases
 from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock, Hypothesis, Transcript, Utterance
 
 _LOGGER = logging.getLogger(__name__)
@@ -92,41 +83,15 @@ GARBAGE_PREFIX = "gbg_"
 GARBAGE_ENTRY_PROB = 0.1
 """Probability of taking the garbage loop instead of a phrase at the start."""
 GARBAGE_PHONE_PROB = 0.5
-"""Probability of each further garbage phone: higher rejects more (commands too), lower accepts
-more non-commands and executes more misrecognized ones. Swept 0.1..1.0 on the tuning voices (all
-noise levels) with the decoder options below (docs/speech.md): 0.3 is the lowest value whose
-false accepts on the tuning non-command and noise clips stay at 1/34 (0.2: 2/34, 0.1: 5/34), and
-0.3 and 0.5 tie there. We take 0.5, the stronger rejection, because a rejection is the safe
-error and a wrong move is not: on the tuning voices it executes 4.1 % of command clips as another
-command against 5.5 % at 0.3, for about 4 points of accuracy. (This tie-break was made after the
-held-out figures of both settings had been seen; docs/speech.md reports both.)
-Each garbage phone is a word, so it also pays the word insertion penalty: the best value
-depends on ``wip``."""
+"""The garbage loop's per-phone probability: false accepts against rejected commands."""
 BACKGROUND_WORDS_FILE = Path(__file__).parent / "data" / "background_words.txt"
-"""Everyday English words, most frequent first (``scripts/background_words.py`` makes it from the
-wheel's own English language model)."""
+"""The everyday words the garbage loop also holds (``scripts/background_words.py``)."""
 BACKGROUND_WORD_COUNT = 200
-"""How many background words the garbage loop holds (``background_words``). Each costs CPU: on
-the tuning voices the recognizer's median CPU per second of audio was 0.070 without them, 0.088
-with 100, 0.093 with 150, 0.096 with 200 and 0.109 with 300 (one run, two at a time on two
-cores), and the tuning non-command "i left my keys on the kitchen table" was rejected from 200
-words on. 200 is the fewest that reject every tuning non-command, within the 0.1 budget."""
+"""How many of the most frequent English words no phrase uses join the garbage loop."""
 BACKGROUND_WORD_WEIGHT = 1e-5
-"""A background word's weight in the loop, relative to its phones' (``GARBAGE_PHONE_PROB`` per
-phone). Swept on the tuning voices (all noise levels: 220 command clips, and their 18
-non-command sentences). At 1, commands are explained away as words: 7 of the first 39 clean
-commands right, against 25. With the whole 500 ms closing silence in each utterance, 1e-3,
-1e-4, 1e-5 and 1e-6 all rejected every tuning non-command (without the words: 1 of 18
-accepted), and recognized 115, 124, 126 and 128 commands (without: 127); 1e-8 accepted one
-again. Since utterances keep 330 ms of it (``EndpointerConfig.trailing_silence_ms``), 1e-6
-accepts "i left my keys on the kitchen table" again (also with 250 or 300 words), and 1e-5
-rejects them all and recognizes 127: the weakest that rejects them all."""
+"""A background word's weight in the loop, relative to spelling it with garbage phones."""
 MEANING_WEIGHT_EXPONENT = 0.5
-"""A phrase's prior is ``n ** -0.5`` where ``n`` is the number of phrases with the same meaning
-(``meaning_weights``). With uniform phrases (0), the magnitudes with many phrasings ("a tiny
-bit", "a wee bit"...: 286 phrases for one meaning, against 12 for a default magnitude) win on
-prior alone. Tuning voices, grammar only, clean / 10 dB: 87.3 / 60.0% (0), 90.9 / 61.8% (0.5),
-90.9 / 58.2% (1, uniform meanings)."""
+"""Phrase prior ``n ** -exponent``, ``n`` the phrasings of its meaning (0 uniform, 1 by meaning)."""
 DECODER_OPTIONS: dict[str, object] = {
     "bestpath": False,
     "beam": 1e-60,
@@ -136,39 +101,18 @@ DECODER_OPTIONS: dict[str, object] = {
     "topn": 8,
     "dither": False,
 }
-"""Measured on the tuning voices (docs/speech.md): the default beams (1e-48) prune the right
-path of a phrase list this large so that often no final state is reached; the lattice best-path
-pass re-ranks FSG results worse than the Viterbi path. ``wip`` 0.1 (default 0.65) stops filler
-and short-word insertions breaking a phrase (grammar only, clean: 83.6% -> 89.1%). ``topn`` 8
-(default 4) Gaussians per mixture: with the garbage loop, 76.4 -> 78.2% clean and 10 -> 9%
-wrong commands, at +4% CPU; 16 gained nothing more at +28%. No dither: the seeded floor
-(``NOISE_FLOOR_DBFS``) does its job, and the decoder's own dither generator runs on across
-utterances, so a clip's result depended on what was decoded before it. No effect measured:
-silprob, fillprob, remove_dc. (remove_noise, cmn, varnorm and agc cannot be set here: the
-model's feat.params override them; docs/speech.md.)"""
+"""Decoder settings that differ from PocketSphinx's defaults (each measured in docs/speech.md)."""
 MAX_INNER_PAUSE_S = 0.5
-"""Longest silence or noise the decoder may put between a phrase's words. The endpointer closes
-an utterance after ``end_silence_ms`` (500 ms) of unvoiced audio, so a longer "pause" inside one
-is voiced audio the phrase does not explain: "please read me a story" heard as "please
-<sil 0.85 s> do". Measured: no correctly recognized command has one over 0.28 s (natural
-voices; 0 on espeak-ng), so this rejects only what the phrase leaves unexplained."""
-FORCED_SEARCH = "forced"
-"""The same phrases without the garbage loop: the phrase the grammar would give any audio
-(``forced_phrase``), a second opinion for ``pocketsphinx+whisper``, never executed by itself."""
+"""Longest silence the decoder may put between a phrase's words before it is rejected."""
 WARM_SEARCH = "warm"
 WARM_FSG = (
     "FSG_BEGIN warm\nNUM_STATES 2\nSTART_STATE 0\nFINAL_STATE 1\nTRANSITION 0 1 1 a\nFSG_END\n"
 )
-"""A one-word grammar for the front end's warm-up pass: PocketSphinx searches whatever it has
-heard when an utterance ends, and this search costs ~8 ms per second of audio where the
-phrases' costs ~65 (a features-only pass still searches the phrases at ``end_utt``)."""
+"""A one-word grammar for the front end's cheap warm-up pass."""
 FRAMES_PER_S = 100
 """PocketSphinx's feature frame rate (``frate``)."""
 NOISE_FLOOR_DBFS = -50.0
-"""A seeded Gaussian floor added before decoding. Digitally silent stretches (exact zeros, as in
-a synthesized or gated recording) give the acoustic model degenerate features; a floor far below
-any microphone's own noise makes them look like a quiet room (clean accuracy 40% -> 84% on the
-tuning voices; no effect on audio that already has a noise floor)."""
+"""A seeded Gaussian floor added before decoding, so digital silence looks like a quiet room."""
 
 
 def _decoder(**kwargs: object):
@@ -326,29 +270,20 @@ class PocketSphinxRecognizer:
 
     Args:
         phrases: every phrase the grammar accepts (taught phrases included).
-        mode: ``fsg`` (the default, measured better; docs/speech.md) or ``kws``.
-        reject: include the garbage loop (off only for measurements).
+        meaning: a phrase's meaning, for the phrase priors (``meaning_weights``; the speech
+            pipeline passes its parser's); None for uniform phrases (``phrases.to_fsg``).
         garbage_phone_prob: the garbage loop's per-phone probability.
-        kws_threshold: keyphrase detection threshold in ``kws`` mode.
-        meaning: a phrase's meaning, for the phrase priors (``meaning_weights``); default the
-            command parser's parse; None for uniform phrases (``phrases.to_fsg``).
     """
+
+    name = "pocketsphinx"
 
     def __init__(
         self,
         phrases: Iterable[str],
         *,
-        mode: str = "fsg",
-        reject: bool = True,
+        meaning: Callable[[str], Hashable] | None = None,
         garbage_phone_prob: float = GARBAGE_PHONE_PROB,
-        kws_threshold: float = 1e-20,
-        meaning: Callable[[str], Hashable] | None = parser_meaning,
     ):
-        if mode not in ("fsg", "kws"):
-            raise ValueError(f"expected mode 'fsg' or 'kws', actually: {mode!r}")
-        self.name = "pocketsphinx" if mode == "fsg" else "pocketsphinx-kws"
-        self.mode = mode
-        self.reject = reject
         self._decoder = _decoder(lm=None)
         kept, missing = split_pronounceable(unique_phrases(phrases), self._decoder.lookup_word)
         if missing:
@@ -365,24 +300,12 @@ class PocketSphinxRecognizer:
                 self._decoder.add_fsg(name, self._decoder.read_fsg(str(path)))
 
             add_fsg(WARM_SEARCH, WARM_FSG)
-            if mode == "fsg":
-                text = (
-                    to_fsg(kept)
-                    if meaning is None
-                    else weighted_fsg(meaning_weights(kept, meaning))
-                )
-                if reject:
-                    add_fsg(FORCED_SEARCH, text)
-                    for p in PHONES:
-                        self._decoder.add_word(f"{GARBAGE_PREFIX}{p.lower()}", p, False)
-                    vocabulary = {w for phrase in kept for w in phrase.split()}
-                    words = background_words(vocabulary, self._decoder.lookup_word)
-                    text = garbage_fsg(text, loop=garbage_phone_prob, words=words)
-                add_fsg("commands", text)
-            else:
-                kws = Path(tmp) / "phrases.kws"
-                kws.write_text("".join(f"{p} /{kws_threshold:g}/\n" for p in kept))
-                self._decoder.add_kws("commands", str(kws))
+            text = to_fsg(kept) if meaning is None else weighted_fsg(meaning_weights(kept, meaning))
+            for p in PHONES:
+                self._decoder.add_word(f"{GARBAGE_PREFIX}{p.lower()}", p, False)
+            vocabulary = {w for phrase in kept for w in phrase.split()}
+            words = background_words(vocabulary, self._decoder.lookup_word)
+            add_fsg("commands", garbage_fsg(text, loop=garbage_phone_prob, words=words))
         self._decoder.activate_search("commands")
         self._cpu_s = 0.0
         self._audio_s = 0.0
@@ -458,30 +381,6 @@ class PocketSphinxRecognizer:
         self._audio_s += utterance.duration_s
         return self.result(end_of_speech_at=utterance.end_of_speech_at or None)
 
-    def forced_phrase(self, samples: np.ndarray) -> str | None:
-        """The phrase this audio decodes to with the garbage loop taken out (None: no phrase).
-
-        Every sound "is" some phrase to a grammar without its loop, so this is only a second
-        opinion: ``pocketsphinx+whisper`` accepts a phrase on it only when Whisper, hearing the
-        audio independently, also puts a phrase of the same meaning first (``whisper.py``). The
-        front end is warmed as in ``transcribe``; the next utterance starts afresh.
-        """
-        if self.mode != "fsg" or not self.reject or len(samples) == 0:
-            return None
-        if self._started:
-            self._decoder.end_utt()
-            self._started = False
-        audio = self._with_floor(np.asarray(samples, np.int16), np.random.default_rng(0))
-        self._warm_up(audio)
-        self._decoder.activate_search(FORCED_SEARCH)
-        self._decoder.start_utt()
-        self._decoder.process_raw(audio, False, True)
-        self._decoder.end_utt()
-        hyp = self._decoder.hyp()  # the active search's: read before switching back
-        self._decoder.activate_search("commands")
-        text = normalize(hyp.hypstr) if hyp is not None else ""
-        return text if text in self.phrases else None
-
     # ---- internals -------------------------------------------------------------------------
     def _warm_up(self, warm: bytes | None) -> None:
         """A fresh front end, which has heard ``warm`` first when given (``reset``)."""
@@ -508,15 +407,13 @@ class PocketSphinxRecognizer:
             _LOGGER.debug("garbage path won: %r", raw)
             return Transcript("", 0.0, (), self.name, 0.0, 0.0, "out_of_grammar")
         text = normalize(raw)
-        if self.mode == "kws" and text:
-            text = _last_phrase(text, self.phrases)  # every detection is reported; take the last
         if not text:
             return Transcript("", 0.0, (), self.name, 0.0, 0.0, "no_speech")
         if text not in self.phrases:  # only background words, or no final state reached
             return Transcript(
                 text, 0.0, (Hypothesis(text, 0.0),), self.name, 0.0, 0.0, "out_of_grammar"
             )
-        if self.mode == "fsg" and self.reject and self._longest_inner_pause_s() > MAX_INNER_PAUSE_S:
+        if self._longest_inner_pause_s() > MAX_INNER_PAUSE_S:
             _LOGGER.debug("%r leaves voiced audio between its words unexplained", text)
             return Transcript(
                 text, 0.0, (Hypothesis(text, 0.0),), self.name, 0.0, 0.0, "out_of_grammar"
@@ -530,12 +427,3 @@ class PocketSphinxRecognizer:
 def _is_filler(word: str) -> bool:
     """Silence, noise and null entries of a segmentation (``<sil>``, ``[NOISE]``, ``+BREATH+``)."""
     return word.startswith(("<", "[", "+", "(NULL)"))
-
-
-def _last_phrase(text: str, phrases: frozenset[str]) -> str:
-    words = text.split()
-    for n in range(len(words), 0, -1):
-        tail = " ".join(words[-n:])
-        if tail in phrases:
-            return tail
-    return text

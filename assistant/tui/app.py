@@ -184,6 +184,8 @@ class GraspApp(App[int]):
         transcript = self.query_one(Transcript)
         how = "Say or type" if self.voice is not None else "Type"
         transcript.note(render_app("welcome", object=self.object_name, how=how), style="bold")
+        for notice in getattr(self.assistant, "notices", ()):
+            transcript.note(notice.text, style="yellow")
         writer = self.assistant.writer
         if writer is not None:
             transcript.note(render_app("logging", path=writer.path))
@@ -380,6 +382,12 @@ class GraspApp(App[int]):
             panel.level(event.db)
         elif isinstance(event, vf.NoiseWarned):
             panel.warn(event.text)
+        elif isinstance(event, vf.SpeechBegan):
+            # Anything said during a move may be a stop: halt now, decide when it is heard.
+            # Speech begun before the move is the next command, not a reaction to it.
+            since = getattr(self.assistant, "moving_since", None)
+            if self._busy and since is not None and event.at >= since:
+                self._stop_now()
         elif isinstance(event, vf.UtteranceRecognized):
             self.query_one(Transcript).heard(event.heard, ignored=event.ignored)
             if not event.ignored:

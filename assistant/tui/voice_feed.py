@@ -1,10 +1,10 @@
 """The voice panel's feed: today's speech front end, behind one small adapter.
 
 Why an adapter: the app only needs a stream of typed voice events (listening state, level,
-utterance heard with its n-best and confidence, noise warning). Today they are made from
-``assistant.tui.speech.open_utterances`` (microphone, file or stdin), the ``EarlyRecognizer``'s
-drafts and ``assistant.speech.hear``; when the speech pipeline emits such events itself, this
-module is the one to re-point. ``VoiceFeed.run`` blocks: the app runs it in a worker thread.
+speech begun, utterance heard with its n-best and confidence, noise warning). They are made from
+the speech pipeline's events (``app.build_speech_pipeline``, ``SpeechStarted`` and ``Heard``) on
+the audio of ``assistant.tui.speech.open_audio`` (microphone, file or stdin), metered on the way.
+``VoiceFeed.run`` blocks: the app runs it in a worker thread.
 
 While the assistant speaks (``spoke_recently()``, from the ``Speaker``), what the microphone
 hears is shown but ignored unless it is a stop, so the assistant never takes its own voice for a
@@ -28,8 +28,6 @@ from assistant.speech.levels import frame_energy_db
 _LOGGER = logging.getLogger(__name__)
 
 ListeningState = Literal["off", "listening", "hearing", "deciding", "paused"]
-LEVEL_WINDOW_S = 0.1
-"""The level shown is that of the last this-many seconds of the utterance being heard."""
 LEVEL_EVERY_S = 0.05
 """At most this often a level is reported (20 a second: the meter looks live)."""
 
@@ -47,6 +45,15 @@ class LevelMeasured:
 
 
 @dataclass(frozen=True, slots=True)
+class SpeechBegan:
+    """Someone started speaking (not the assistant): a moving arm halts on it, as anything
+    said during a move may be a stop (the speech pipeline's ``SpeechStarted``)."""
+
+    at: float
+    """``time.monotonic()`` when the speech was captured."""
+
+
+@dataclass(frozen=True, slots=True)
 class UtteranceRecognized:
     heard: Any
     """An ``assistant.speech.types.Heard``: transcript with n-best and confidence, and parse."""
@@ -59,7 +66,7 @@ class NoiseWarned:
     text: str
 
 
-VoiceEvent = ListeningChanged | LevelMeasured | UtteranceRecognized | NoiseWarned
+VoiceEvent = ListeningChanged | LevelMeasured | SpeechBegan | UtteranceRecognized | NoiseWarned
 
 
 class VoiceFeed:
@@ -106,54 +113,44 @@ class VoiceFeed:
         Raises:
             AudioUnavailable, AudioFormatError: the source cannot be opened (before any event).
         """
+        from assistant.app import build_speech_pipeline
         from assistant.dialogue.prompts import noise_hint
-        from assistant.speech.early import EarlyRecognizer
-        from assistant.speech.engines import make_recognizer
-        from assistant.speech.hear import hear
-        from assistant.tui.prompt import heard_is_stop
-        from assistant.tui.speech import open_utterances
+        from assistant.speech.endpoint import SpeechStarted
+        from assistant.speech.hear import is_stop
+        from assistant.tui.speech import open_audio
 
         engine, vosk_model, whisper_model, phrases = self._engine
-        recognizer = EarlyRecognizer(
-            make_recognizer(
-                engine, extra_phrases=phrases, vosk_model=vosk_model, whisper_model=whisper_model
-            )
+        push = self.push_to_talk and self.source == "mic"
+        pipeline = build_speech_pipeline(
+            engine,
+            parser=self._parser,
+            extra_phrases=phrases,
+            vosk_model=vosk_model,
+            whisper_model=whisper_model,
+            push_to_talk=push,
+            denoise=self._denoise,
         )
-        self.recognizer_name = recognizer.name
-        last_level = [0.0]
-
-        def on_draft(utterance: Any) -> None:
-            recognizer.draft(utterance)
-            now = time.monotonic()
-            if now - last_level[0] >= LEVEL_EVERY_S:
-                last_level[0] = now
-                tail = utterance.samples[-int(16_000 * LEVEL_WINDOW_S) :]
-                if len(tail):
-                    emit(LevelMeasured(frame_energy_db(np.asarray(tail))))
-                emit(ListeningChanged("hearing"))
-
+        self.recognizer_name = pipeline.name
         with contextlib.ExitStack() as stack:
-            stack.callback(recognizer.close)
-            if self.push_to_talk and self.source == "mic":
-                # Not open_utterances' push-to-talk: it reads Enter from stdin, which is the app's.
-                utterances = self._open_push(stack, on_draft)
-            else:
-                utterances = open_utterances(
-                    stack,
-                    self.source,
-                    device=self._device,
-                    denoise=self._denoise,
-                    on_draft=on_draft,
-                )
-            emit(ListeningChanged("listening", recognizer.name))
-            for utterance in utterances:
+            stack.callback(pipeline.close)
+            # Not open_audio's push-to-talk: it reads Enter from stdin, which is the app's.
+            stream, source = open_audio(stack, self.source, device=self._device)
+            if hasattr(stream, "press"):
+                self._listening = stream
+            emit(ListeningChanged("listening", pipeline.name))
+            for event in pipeline.events(self._metered(stream, emit), source=source):
                 if self._closed.is_set():
                     break
+                if isinstance(event, SpeechStarted):
+                    if not self.spoke_recently():
+                        emit(SpeechBegan(event.at))
+                    emit(ListeningChanged("hearing"))
+                    continue
+                heard = event
+                ignored = not is_stop(heard.parse) and (
+                    self.spoke_recently() or self.paused.is_set()
+                )
                 emit(ListeningChanged("deciding"))
-                heard = hear(utterance, recognizer, self._parser)
-                emit(LevelMeasured(frame_energy_db(np.asarray(utterance.samples))))
-                stop = heard_is_stop(heard)
-                ignored = not stop and (self.spoke_recently() or self.paused.is_set())
                 emit(UtteranceRecognized(heard, ignored=ignored))
                 if heard.parse.kind == "rejected" and not ignored:
                     hint = noise_hint(heard.utterance.snr_db)
@@ -162,19 +159,17 @@ class VoiceFeed:
                 emit(ListeningChanged("paused" if self.paused.is_set() else "listening"))
         emit(ListeningChanged("off", "the audio ended"))
 
-    def _open_push(self, stack: contextlib.ExitStack, on_draft: Any) -> Any:
-        from assistant.speech.endpoint import EndpointerConfig
-        from assistant.speech.microphone import open_microphone
-
-        self._listening = stack.enter_context(
-            open_microphone(
-                self._device,
-                mode="push",
-                config=EndpointerConfig(denoise=self._denoise),
-                on_draft=on_draft,
-            )
-        )
-        return self._listening
+    def _metered(self, stream: Any, emit: Callable[[VoiceEvent], None]) -> Any:
+        """The stream as it is, reporting the level of its blocks ``LEVEL_EVERY_S`` apart."""
+        last = 0.0
+        for item in stream:
+            samples = getattr(item, "samples", None)
+            if samples is not None and len(samples):
+                now = time.monotonic()
+                if now - last >= LEVEL_EVERY_S:
+                    last = now
+                    emit(LevelMeasured(frame_energy_db(np.asarray(samples))))
+            yield item
 
     def talk(self) -> bool:
         """Push-to-talk: start or end an utterance; returns whether the user is now talking."""

@@ -91,19 +91,21 @@ def test_tab_accepts_the_learners_prediction(app_factory):
         app = app_factory(learner="offline")
         async with app.run_test(size=(80, 24)) as pilot:
             learner = app.query_one(LearnerPanel)
-            # After "down, right, tilt down" the seed corpus's table predicts "tilt down".
-            for line in ("move down", "move right", "tilt down"):
+            # After these four the seed corpus's table predicts "tilt down" (a simulated user's
+            # opening, recordings/corpus).
+            opening = ("move down", "move left more", "move left", "tilt down a little more")
+            for line in opening:
                 await type_line(pilot, line)
                 await until(pilot, lambda: not app._busy)
             await until(pilot, lambda: learner.prediction is not None)
             assert learner.prediction == "TD"
             await pilot.press("tab")
-            await until(pilot, lambda: app.assistant.state.commands_executed == 4)
+            await until(pilot, lambda: app.assistant.state.commands_executed == 5)
             await until(pilot, lambda: not app._busy)
-            assert app.query_one(Transcript).lines_written.count("> tilt down") == 2
+            assert "> tilt down" in app.query_one(Transcript).lines_written
             commands = [e for e in log_events(app) if e["type"] == "command"]
-            assert [c["primitive"] for c in commands] == ["D", "R", "TD", "TD"]
-            assert commands[-1]["prediction"] == {"command": "TD", "probability": 1.0}
+            assert [c["primitive"] for c in commands] == ["D", "L", "L", "TD", "TD"]
+            assert commands[-1]["prediction"]["command"] == "TD"
 
     asyncio.run(run())
 

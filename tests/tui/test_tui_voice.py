@@ -39,7 +39,7 @@ def test_a_spoken_command_is_heard_shown_and_carried_out(app_factory):
             assert app.assistant.state.commands_executed == 1
             assert panel.states[:3] == ["starting", "listening", "hearing"]
             assert "deciding" in panel.states and panel.states[-1] == "off"
-            assert panel.level_db > -100.0  # the meter moved
+            assert panel.loudest_db > -40.0  # the meter moved with the voice
 
     asyncio.run(run())
 

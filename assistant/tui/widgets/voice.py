@@ -25,6 +25,8 @@ class VoicePanel(Static):
         self.detail = ""
         self.enabled = enabled
         self.level_db = -100.0
+        self.loudest_db = -100.0
+        """The loudest level shown so far (what the tests read)."""
         self.warning = ""
         self.push_to_talk = push_to_talk
         self.states: list[str] = [self.state]
@@ -41,6 +43,7 @@ class VoicePanel(Static):
 
     def level(self, db: float) -> None:
         self.level_db = db
+        self.loudest_db = max(self.loudest_db, db)
         self._paint()
 
     def warn(self, text: str) -> None:
