@@ -5,8 +5,10 @@
 - stop key → arm halted (≤ 50 ms): from the Esc key to ``execute`` returning the stopped move;
 - frame interval while the arm moves (≤ 100 ms): between the scene panel's redraws;
 - spoken stop → arm halted (≤ 150 ms after the end of speech): a person saying "stay still"
-  (a committed recording) played in real time through the microphone path while the arm moves,
-  from the utterance's ``end_of_speech_at`` to ``execute`` returning the stopped move;
+  (a committed recording) played in real time through the microphone path while the arm moves;
+  the arm halts when speech starts (anything said during a move may be a stop), so both the
+  time from the speech's onset and from its end (``end_of_speech_at``, negative: before it) to
+  ``execute`` returning the stopped move are given;
 - launch → first frame (≤ 2 s): the console script in a fresh process on a pseudo-terminal,
   from the spawn to the scene panel's title on the screen;
 - CPU of the idle app (≤ 5 % of a core): that process's CPU time over a few idle seconds.
@@ -39,7 +41,7 @@ from assistant.app import build_assistant
 from assistant.robot.pybullet_arm import PyBulletArm
 from assistant.robot.scene import load_scene
 from assistant.tui.app import GraspApp
-from assistant.tui.voice_feed import VoiceFeed
+from assistant.tui.voice_feed import SpeechBegan, VoiceFeed
 from assistant.tui.widgets import ScenePanel
 
 IDLE_S = 5.0
@@ -125,15 +127,32 @@ STOP_CLIP = paths.FIXTURES_DIR / "cmd-052-tune-clean.flac"
 """"stay still" (a stop), 0.6 s after the start of the file (recordings/fixtures/manifest.json)."""
 
 
-async def _spoken_stop() -> float | None:
-    """Milliseconds from the end of a spoken stop to the arm halted, or None if it missed."""
+class _NotedFeed(VoiceFeed):
+    """The real voice feed, noting when speech began (the pipeline's ``SpeechStarted``)."""
+
+    began: list[float]
+
+    def run(self, emit) -> None:
+        self.began = []
+
+        def noting(event) -> None:
+            if isinstance(event, SpeechBegan):
+                self.began.append(event.at)
+            emit(event)
+
+        super().run(noting)
+
+
+async def _spoken_stop() -> tuple[float, float] | None:
+    """(ms from the start of a spoken stop to the arm halted, ms from its end), or None if
+    the arm was not stopped by it."""
     arm = _TimedArm(seed=0, realtime=True, linear_speed_m_s=0.05)  # a 3 s move
     assistant = build_assistant(robot=arm, seed=0, record=False, learner="off")
     app = GraspApp(
         assistant,
         object_name="spoon",
         object_urdf=load_scene().object("spoon").urdf,
-        voice=lambda a: VoiceFeed(str(STOP_CLIP), a.parser, engine="pocketsphinx"),
+        voice=lambda a: _NotedFeed(str(STOP_CLIP), a.parser, engine="pocketsphinx"),
     )
     heard: list = []
     submit = app.submit
@@ -152,9 +171,11 @@ async def _spoken_stop() -> float | None:
     finally:
         assistant.finish("quit")
         arm.close()
-    if not arm.calls or arm.calls[0][2] != "stopped" or not heard:
+    voice = app.voice
+    if not arm.calls or arm.calls[0][2] != "stopped" or not heard or not voice.began:
         return None
-    return (arm.returned_at[0] - heard[0].utterance.end_of_speech_at) * 1000
+    halted = arm.returned_at[0]
+    return (halted - voice.began[0]) * 1000, (halted - heard[0].utterance.end_of_speech_at) * 1000
 
 
 def _cpu_s(pid: int) -> float:
@@ -224,7 +245,8 @@ def run(quick: bool = False) -> dict[str, object]:
     repeats = 4 if quick else 12
     figures = asyncio.run(_in_app(repeats))
     spoken = [asyncio.run(_spoken_stop()) for _ in range(2 if quick else 5)]
-    spoken_ms = [x for x in spoken if x is not None]
+    onset_ms = [x[0] for x in spoken if x is not None]
+    end_ms = [x[1] for x in spoken if x is not None]
     launches = []
     with tempfile.TemporaryDirectory() as home:
         for _ in range(2 if quick else 4):
@@ -236,9 +258,10 @@ def run(quick: bool = False) -> dict[str, object]:
         "stop_key_to_halted_median_ms": statistics.median(figures["stop"]),
         "stop_key_to_halted_max_ms": max(figures["stop"]),
         "stops_measured": len(figures["stop"]),
-        "spoken_stop_to_halted_median_ms": statistics.median(spoken_ms) if spoken_ms else None,
-        "spoken_stop_to_halted_max_ms": max(spoken_ms) if spoken_ms else None,
-        "spoken_stops_missed": len(spoken) - len(spoken_ms),
+        "speech_onset_to_halted_median_ms": statistics.median(onset_ms) if onset_ms else None,
+        "speech_onset_to_halted_max_ms": max(onset_ms) if onset_ms else None,
+        "spoken_stop_end_to_halted_median_ms": statistics.median(end_ms) if end_ms else None,
+        "spoken_stops_missed": len(spoken) - len(onset_ms),
         "frame_interval_moving_median_ms": statistics.median(frames),
         "frame_interval_moving_p95_ms": statistics.quantiles(frames, n=20)[-1],
         "frames_measured": len(frames),

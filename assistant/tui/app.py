@@ -13,6 +13,7 @@ still nothing is redrawn, so the idle app costs next to no CPU.
 
 from __future__ import annotations
 
+import functools
 import logging
 from collections import deque
 from collections.abc import Callable
@@ -23,6 +24,7 @@ from textual import on, work
 from textual.app import App, ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
+from textual.css.query import NoMatches
 from textual.widgets import Footer, Input
 
 from assistant.dialogue.assistant import Assistant
@@ -38,6 +40,21 @@ from assistant.tui.voice_out import SPOKEN_KEYS
 from assistant.tui.widgets import ArmPanel, LearnerPanel, ScenePanel, Transcript, VoicePanel
 
 _LOGGER = logging.getLogger(__name__)
+
+
+def _while_shown(handler: Callable[..., None]) -> Callable[..., None]:
+    """A handler of what a worker reported that does nothing once the panels are gone (a
+    message may still arrive while the app is closing)."""
+
+    @functools.wraps(handler)
+    def handle(self: Any, message: Any) -> None:
+        try:
+            handler(self, message)
+        except NoMatches:  # the panels never go away while the app runs
+            _LOGGER.debug("%s after the panels were removed", type(message).__name__)
+
+    return handle
+
 
 FRAME_HZ = 15.0
 """Scene redraws per second while the arm moves (the arm's snapshot refreshes at 20 Hz)."""
@@ -308,6 +325,7 @@ class GraspApp(App[int]):
 
     # --- what comes back ------------------------------------------------------------------
 
+    @_while_shown
     def on_said(self, message: Said) -> None:
         said = message.said
         self.query_one(Transcript).said(said.key, said.text)
@@ -321,6 +339,7 @@ class GraspApp(App[int]):
         elif said.key == "declined":
             learner.autonomy_is("declined")
 
+    @_while_shown
     def on_dialogue_advanced(self, message: DialogueAdvanced) -> None:
         event = message.event
         learner = self.query_one(LearnerPanel)
@@ -338,6 +357,7 @@ class GraspApp(App[int]):
         elif isinstance(event, IntentInferred):
             learner.staged(event.intent.stage, event.intent.stage_probability)
 
+    @_while_shown
     def on_replied(self, message: Replied) -> None:
         if message.error is not None:
             self.errors.append(message.error)
@@ -373,6 +393,7 @@ class GraspApp(App[int]):
             self.post_message(VoiceChanged(vf.ListeningChanged("off", "no speech input")))
             self.post_message(Logged(render_app("no_speech", error=e)))
 
+    @_while_shown
     def on_voice_changed(self, message: VoiceChanged) -> None:
         event = message.event
         panel = self.query_one(VoicePanel)
@@ -394,6 +415,7 @@ class GraspApp(App[int]):
                 panel.warn("")
                 self.submit(event.heard)
 
+    @_while_shown
     def on_logged(self, message: Logged) -> None:
         self.query_one(Transcript).note(message.text, style="yellow")
 
