@@ -60,3 +60,18 @@ def test_what_is_heard_while_the_assistant_speaks_is_shown_but_not_acted_on(app_
             assert app.assistant.state.commands_executed == 0
 
     asyncio.run(run())
+
+
+def test_leaving_while_the_voice_still_reports_raises_nothing(app_factory):
+    """Found by benchmarks tui: a level reported after the panels were gone raised NoMatches."""
+
+    async def run() -> None:
+        app = app_factory(voice=feed(MOVE_DOWN))
+        async with app.run_test(size=(80, 24)) as pilot:
+            panel = app.query_one(VoicePanel)
+            await until(pilot, lambda: panel.loudest_db > -100.0)  # it is reporting levels
+            await pilot.press("ctrl+c")  # idle: quits
+            await pilot.pause(0.3)
+        assert app.return_code == 0
+
+    asyncio.run(run())
