@@ -39,6 +39,7 @@ from assistant.dialogue.types import (
 from assistant.language.types import PRIMITIVES, Command, ParseResult
 from assistant.robot.motion import plan
 from assistant.robot.types import ActionResult, Robot, RobotAction, RobotState, Vec3
+from assistant.sessions.events import SessionEnded, SessionEvent, UtteranceLogged
 from assistant.sessions.store import SessionWriter
 
 _LOGGER = logging.getLogger(__name__)
@@ -53,7 +54,7 @@ class IntentSource(Protocol):
 
     def reset(self) -> None: ...
 
-    def observe(self, primitive: str) -> Any: ...
+    def observe(self, primitive: str) -> Intent: ...
 
 
 @dataclass(frozen=True, slots=True)
@@ -121,6 +122,9 @@ class Assistant:
         self.end_reason: str | None = None
         self.on_message: Callable[[Message], None] | None = None
         """Called with each message as soon as it is produced (e.g. announce before a move)."""
+        self.on_event: Callable[[Event], None] | None = None
+        """Called with each dialogue event as the state machine takes it, on the thread that
+        handles the utterance: what was heard, each action completed, each learner inference."""
         self.notices = notices
         self.after_command: Callable[[], object] | None = None
         """Called after each utterance that executed a command, once its reply is complete
@@ -181,13 +185,7 @@ class Assistant:
         ``ask``: the recognizer is not sure of it; the user is asked to confirm first."""
         with self._lock:
             self._record(
-                "utterance",
-                {
-                    "source": source,
-                    "text": parse.text,
-                    **(utterance or {}),
-                    "parse": parse.to_dict(),
-                },
+                UtteranceLogged(source, parse.text, parse.to_dict(), speech=utterance or {})
             )
             robot_state = self.robot.state()
             event = UtteranceHeard(
@@ -223,13 +221,12 @@ class Assistant:
         self.end_reason = self.end_reason or reason
         self.state = replace(self.state, finished=True)
         self._record(
-            "session_end",
-            {
-                "reason": self.end_reason,
-                "commands": self.state.commands_executed,
-                "autonomous_moves": self.state.autonomous_moves,
-                "grasped": self.end_reason == "grasped",
-            },
+            SessionEnded(
+                reason=self.end_reason,
+                commands=self.state.commands_executed,
+                autonomous_moves=self.state.autonomous_moves,
+                grasped=self.end_reason == "grasped",
+            )
         )
         if self.writer is not None:
             self.writer.close()
@@ -240,6 +237,8 @@ class Assistant:
         events: deque[Event] = deque([first])
         while events:
             event = events.popleft()
+            if self.on_event is not None:
+                self.on_event(event)
             self.state, effects = transition(self.config, self.state, event)
             for effect in effects:
                 follow = self._carry_out(effect, results, messages)
@@ -252,7 +251,7 @@ class Assistant:
         if isinstance(effect, Say):
             self._say(effect.key, effect.params, messages)
         elif isinstance(effect, Record):
-            self._record(effect.event_type, effect.fields)
+            self._record(effect.event)
         elif isinstance(effect, StopMotion):
             self.robot.stop()
         elif isinstance(effect, Execute):
@@ -276,7 +275,7 @@ class Assistant:
         elif isinstance(effect, ObserveIntent):
             if self.intent is None:
                 return None
-            intent = _as_intent(self.intent.observe(effect.primitive))
+            intent = self.intent.observe(effect.primitive)
             robot, object_xyz = self.robot.state(), self.robot.object_position()
             return IntentInferred(
                 intent=intent,
@@ -316,9 +315,9 @@ class Assistant:
         if self.on_message is not None:
             self.on_message(message)
 
-    def _record(self, event_type: str, fields: dict[str, Any]) -> None:
-        if self.writer is not None and not (self._ended and event_type != "session_end"):
-            self.writer.write(event_type, **_json_safe(fields))
+    def _record(self, event: SessionEvent) -> None:
+        if self.writer is not None and not (self._ended and event.TYPE != "session_end"):
+            self.writer.write(event.TYPE, **_json_safe(event.fields()))
 
     def _teach(self, effect: Teach, messages: list[Message]) -> None:
         params = {"phrase": effect.phrase, "meaning": effect.meaning}
@@ -333,23 +332,6 @@ class Assistant:
             if outcome.reason == "teach_builtin":
                 params["words"] = self.parser.command_words(effect.phrase)  # type: ignore[attr-defined]
             self._say("teach_refused", params, messages)
-
-
-def _as_intent(raw: Any) -> Intent:
-    """Accept the learner's own Intent type (same field names) or ours."""
-    if isinstance(raw, Intent):
-        return raw
-    return Intent(
-        next_command=getattr(raw, "next_command", None),
-        next_probability=float(getattr(raw, "next_probability", 0.0) or 0.0),
-        next_seen=int(getattr(raw, "next_seen", 0) or 0),
-        next_total=int(getattr(raw, "next_total", 0) or 0),
-        stage=getattr(raw, "stage", None),
-        stage_probability=float(getattr(raw, "stage_probability", 0.0) or 0.0),
-        approach=bool(getattr(raw, "approach", False)),
-        pitch_deg=getattr(raw, "pitch_deg", None),
-        roll_deg=getattr(raw, "roll_deg", None),
-    )
 
 
 def _json_safe(value: Any) -> Any:

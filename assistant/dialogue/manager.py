@@ -34,6 +34,14 @@ from assistant.language.types import Command, ParseResult
 from assistant.learning.orientation import roll_turn_deg
 from assistant.robot.motion import plan
 from assistant.robot.types import ActionResult, RobotAction, RobotState, Vec3
+from assistant.sessions.events import (
+    AutonomousMoveLogged,
+    CommandLogged,
+    ConfirmationLogged,
+    GraspLogged,
+    IntentLogged,
+    MetaLogged,
+)
 
 Transition = tuple[DialogueState, tuple[Effect, ...]]
 
@@ -57,7 +65,7 @@ def _on_heard(config: DialogueConfig, state: DialogueState, event: UtteranceHear
     if parse.kind == "meta" and parse.meta is not None and parse.meta.name == "stop":
         # Stop is honoured in every state, finished or not, before anything else.
         state = replace(state, queued=(), pending=None, autonomous_rest=())
-        return state, (StopMotion(), Record("meta", {"name": "stop"}), Say("stopped"))
+        return state, (StopMotion(), Record(MetaLogged("stop")), Say("stopped"))
     if state.finished:
         return state, (Say("finished"),)
     answer = parse.meta.name if parse.kind == "meta" and parse.meta is not None else None
@@ -70,7 +78,7 @@ def _on_heard(config: DialogueConfig, state: DialogueState, event: UtteranceHear
     if event.ask:
         state = replace(state, unconfirmed=parse)
         return state, (
-            Record("confirmation", {"text": parse.text, "confirmed": None}),
+            Record(ConfirmationLogged(parse.text, None)),
             Say("did_you_say", {"phrase": parse.text}),
         )
     if parse.kind == "meta" and parse.meta is not None:
@@ -104,7 +112,7 @@ def _on_confirmation(
     assert state.unconfirmed is not None and event.parse.meta is not None
     asked, state = state.unconfirmed, replace(state, unconfirmed=None)
     yes = event.parse.meta.name == "yes"
-    record = Record("confirmation", {"text": asked.text, "confirmed": yes})
+    record = Record(ConfirmationLogged(asked.text, yes))
     if not yes:
         return state, (record, Say("say_again"))
     new_state, effects = _on_heard(config, state, replace(event, parse=asked, ask=False))
@@ -133,7 +141,7 @@ def _execute(
 def _on_meta(config: DialogueConfig, state: DialogueState, event: UtteranceHeard) -> Transition:
     meta = event.parse.meta
     assert meta is not None
-    record = Record("meta", {"name": meta.name, "argument": meta.argument})
+    record = Record(MetaLogged(meta.name, meta.argument))
     if meta.name == "quit":
         return replace(state, finished=True), (record, Say("goodbye"), Finish("quit"))
     if meta.name == "help":
@@ -190,25 +198,19 @@ def _on_completed(
     state = replace(state, in_flight=max(0, state.in_flight - 1))
     effects: list[Effect] = []
     if event.command is not None:
-        effects.append(Record("command", _command_fields(state, event)))
+        effects.append(Record(_command_logged(state, event)))
         state = replace(state, commands_executed=state.commands_executed + 1, last_prediction=None)
     elif event.autonomous:
         turning = event.action.kind == "rotate"
         effects.append(
             Record(
-                "autonomous_move",
-                {
-                    "reason": "orientation" if turning else "approach_stage",
-                    "action": event.action.to_dict(),
-                    "target_xyz": _list(event.action.target_xyz),
-                    "announced": True,
-                    "accepted": True,
-                    "ok": result.ok,
-                    "stopped": result.reason == "stopped",
-                    "refusal": None if result.ok else result.reason,
-                    "pose_before": result.before.to_dict(),
-                    "pose_after": result.after.to_dict(),
-                },
+                AutonomousMoveLogged(
+                    "orientation" if turning else "approach_stage",
+                    _list(event.action.target_xyz),
+                    accepted=True,
+                    result=result,
+                    action=event.action,
+                )
             )
         )
         if not turning:
@@ -225,7 +227,7 @@ def _on_completed(
     if holding is not None and holding == config.object_name:
         state = replace(state, finished=True, queued=())
         effects += [
-            Record("grasp", {"success": True, "object": holding}),
+            Record(GraspLogged(success=True, object=holding)),
             Say("grasped", {"object": holding}),
             Finish("grasped"),
         ]
@@ -260,34 +262,22 @@ def _on_completed(
     return state, tuple(effects)
 
 
-def _command_fields(state: DialogueState, event: ActionCompleted) -> dict[str, object]:
+def _command_logged(state: DialogueState, event: ActionCompleted) -> CommandLogged:
     command = event.command
     assert command is not None
-    result = event.result
-    found: dict[str, object] = {}  # what the arm found out: a refusal's cause, a grasp check
-    if not result.ok and "cause" in result.extra:
-        found = {"cause": result.extra["cause"], "possible": result.extra.get("possible")}
-    if "grasp" in result.extra:
-        found = {"grasp": result.extra["grasp"]}
-    return {
-        "index": state.commands_executed,
-        "primitive": command.primitive,
-        "magnitude": command.magnitude.value,
-        "factor": command.factor,
-        "distance_m": command.distance_m,
-        "angle_deg": command.angle_deg,
-        "action": event.action.to_dict(),
-        "ok": result.ok,
-        "reason": result.reason,
-        "detail": result.detail,
-        **found,
-        "duration_s": round(result.duration_s, 4),
-        "pose_before": result.before.to_dict(),
-        "pose_after": result.after.to_dict(),
-        "phrase": event.phrase,
-        "stage": event.stage,
-        "prediction": state.last_prediction,
-    }
+    return CommandLogged(
+        index=state.commands_executed,
+        primitive=command.primitive,
+        magnitude=command.magnitude.value,
+        factor=command.factor,
+        distance_m=command.distance_m,
+        angle_deg=command.angle_deg,
+        action=event.action,
+        result=event.result,
+        phrase=event.phrase,
+        stage=event.stage,
+        prediction=state.last_prediction,
+    )
 
 
 def _say_result(config: DialogueConfig, event: ActionCompleted) -> Say:
@@ -339,19 +329,18 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
     shown = intent.next_command is not None and event.prediction_refusal is None
     effects: list[Effect] = [
         Record(
-            "intent",
-            {
-                "index": state.commands_executed - 1,
-                "stage": intent.stage,
-                "stage_probability": round(intent.stage_probability, 4),
-                "approach": intent.approach,
-                "next_command": intent.next_command,
-                "next_probability": round(intent.next_probability, 4),
-                "next_seen": intent.next_seen,
-                "next_total": intent.next_total,
-                "shown": shown,
-                "withheld": None if shown else event.prediction_refusal,
-            },
+            IntentLogged(
+                index=state.commands_executed - 1,
+                stage=intent.stage,
+                stage_probability=intent.stage_probability or 0.0,
+                approach=intent.approach,
+                next_command=intent.next_command,
+                next_probability=intent.next_probability or 0.0,
+                next_seen=intent.next_seen,
+                next_total=intent.next_total,
+                shown=shown,
+                withheld=None if shown else event.prediction_refusal,
+            )
         )
     ]
     if shown:
@@ -386,23 +375,20 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
         # Checked whole before anything is said: a move the arm would refuse is not offered.
         effects.append(
             Record(
-                "autonomous_move",
-                {
-                    "reason": "approach_stage",
-                    "target_xyz": _list(target),
-                    "announced": False,
-                    "accepted": False,
-                    "ok": False,
-                    "stopped": False,
-                    "refusal": event.approach_refusal,
-                },
+                AutonomousMoveLogged(
+                    "approach_stage",
+                    _list(target),
+                    accepted=False,
+                    announced=False,
+                    refusal=event.approach_refusal,
+                )
             )
         )
         return state, tuple(effects)
     first, *rest = (*_roll_turns(event.robot, intent), action)
     params = {
         **_target_params(first, tuple(rest)),
-        "stage_probability": round(intent.stage_probability, 3),
+        "stage_probability": round(intent.stage_probability or 0.0, 3),
     }
     if config.confirm_autonomous:
         if _backing_off(config, state, intent.stage):
@@ -449,7 +435,7 @@ def shown_probability(intent: Intent) -> float:
     0.6666666666666666
     """
     if intent.next_total <= 0:
-        return intent.next_probability
+        return intent.next_probability or 0.0
     return (intent.next_seen + 1) / (intent.next_total + 2)
 
 
@@ -499,17 +485,8 @@ def endpoint(object_xyz: Vec3, offset_m: float = 0.023) -> Vec3:
 
 
 def _record_autonomous(pending: PendingMove, *, accepted: bool) -> Record:
-    return Record(
-        "autonomous_move",
-        {
-            "reason": pending.reason,
-            "target_xyz": _target_params(pending.action, pending.rest)["target_xyz"],
-            "announced": True,
-            "accepted": accepted,
-            "ok": False,
-            "stopped": False,
-        },
-    )
+    target = _target_params(pending.action, pending.rest)["target_xyz"]
+    return Record(AutonomousMoveLogged(pending.reason, target, accepted))  # type: ignore[arg-type]
 
 
 def _target_params(action: RobotAction, rest: tuple[RobotAction, ...] = ()) -> dict[str, object]:

@@ -328,3 +328,110 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
         "rest_cancelled": "I didn't carry out the rest of that command.",
     }
     return fixed.get(key, key)
+
+
+GUIDANCE_MAGNITUDES: dict[str, str] = {
+    "very_small": "a little",
+    "default": "",
+    "more": "more",
+    "a_lot": "a lot",
+}
+"""How a suggested command says its magnitude."""
+
+
+def _say_turn(command: str, p: dict[str, Any]) -> str:
+    words = GUIDANCE_MAGNITUDES.get(str(p.get("magnitude")), "")
+    phrase = f"{command} {words}".strip()
+    return f"Say '{phrase}' ({float(p.get('turn', 0)):.0f}°)"
+
+
+def render_guidance(key: str, params: dict[str, Any] | None = None) -> str:
+    """The sentence for one piece of grasp guidance (``assistant.tui.guidance.Hint``).
+
+    >>> render_guidance("roll", {"object": "spoon", "direction": "right", "degrees": 50.0,
+    ...                          "along": True, "magnitude": "more", "turn": 54.0})
+    "Say 'rotate right more' (54°): the jaws would close along the spoon (50° off)."
+
+    >>> render_guidance("above", {"object": "spoon", "height_cm": 1.23, "landing": None})
+    'Fingers 1.2 cm above the spoon: move down.'
+    >>> render_guidance("above", {"object": "spoon", "height_cm": 0.31, "landing": None})
+    'Fingers 3 mm above the spoon: move down.'
+    """
+    p = params or {}
+    obj = p.get("object", "object")
+    if key == "holding":
+        return f"Holding the {obj}."
+    if key == "gripping":
+        return f"Both fingers are on the {obj}: move up to lift it."
+    if key == "missed":
+        why = {
+            "beside": "the jaws closed beside it",
+            "above": "the jaws closed above it",
+            "pad_on": "a finger was on top of it",
+            "around": "it slipped out between the pads",
+        }.get(str(p.get("cause")), "nothing was between the pads")
+        return f"Missed: {why}."
+    if key == "reopen":
+        return "Open the gripper to try again."
+    if key == "partly_closed":
+        return (
+            f"The gripper is partly closed ({float(p.get('opening_cm', 0)):.1f} cm), not holding."
+        )
+    if key == "tilt_down":
+        pitch = float(p.get("pitch_deg", 0.0))
+        say = _say_turn("tilt down", p)
+        return f"{say}: the gripper points {abs(pitch):.0f}° down, not straight down."
+    if key == "roll_ok":
+        return f"Roll OK: the jaws cross the {obj}."
+    if key == "roll":
+        how = "along" if p.get("along") else "aslant across"
+        degrees = float(p.get("degrees", 0.0))
+        say = _say_turn(f"rotate {p.get('direction')}", p)
+        return f"{say}: the jaws would close {how} the {obj} ({degrees:.0f}° off)."
+    if key == "beside":
+        parts = []
+        for value, pos, neg in (
+            (float(p.get("ahead_cm", 0)), "ahead", "behind"),
+            (float(p.get("left_cm", 0)), "to the left", "to the right"),
+        ):
+            if abs(value) >= 0.5:
+                parts.append(f"{abs(value):.1f} cm {pos if value > 0 else neg}")
+        return f"Fingers beside the {obj}; it is " + ", ".join(parts or ["right here"]) + "."
+    if key == "above":
+        height = float(p.get("height_cm", 0))
+        how_far = f"{height * 10:.0f} mm" if height < 1 else f"{height:.1f} cm"
+        text = f"Fingers {how_far} above the {obj}: move down."
+        if p.get("landing"):
+            text += f" The {p['landing']} finger would land on it."
+        return text
+    if key == "pad_on":
+        return f"The {p.get('side')} finger is on the {obj}: move up and across."
+    if key == "around":
+        return f"The fingers are around the {obj}: close the gripper."
+    return key
+
+
+APP_LINES: dict[str, str] = {
+    "starting": "Starting the simulator and the learner...",
+    "welcome": "Grasp the {object}. {how} a command ('move down a little'), 'help', or 'quit'. "
+    "Esc stops the arm.",
+    "logging": "Logging this session to {path}",
+    "after_move": "(after this move)",
+    "once_ready": "(once I'm ready)",
+    "failed": "Something went wrong handling that: {error}",
+    "no_speech": "No speech input: {error}",
+    "no_voice_out": "Spoken replies are off (--voice-out needs espeak-ng).",
+    "muted": "Spoken replies muted.",
+    "unmuted": "Spoken replies on.",
+    "ignored_own_voice": "ignored: I was speaking",
+}
+"""The full-screen app's own sentences (``assistant/tui/app.py``), beside the dialogue's."""
+
+
+def render_app(key: str, **params: Any) -> str:
+    """One of the app's sentences.
+
+    >>> render_app("welcome", object="spoon", how="Type").split(". ")[0]
+    'Grasp the spoon'
+    """
+    return APP_LINES[key].format(**params)

@@ -13,22 +13,28 @@ from typing import Any
 
 from assistant.language.types import Command, ParseResult
 from assistant.robot.types import ActionResult, RobotAction, RobotState, Vec3
+from assistant.sessions.events import SessionEvent
 
 
 @dataclass(frozen=True, slots=True)
 class Intent:
-    """What the learner believes after the latest command (paper, Phases I and II)."""
+    """What the learner believes after the latest command (paper, Phases I and II).
+
+    The one definition: the learner (``IntentEngine.observe``) returns it and the dialogue reads it.
+    """
 
     next_command: str | None = None
     """The predicted next primitive, when its probability reaches the threshold."""
-    next_probability: float = 0.0
+    next_probability: float | None = None
+    """P(next_command), >= the threshold when given; None without a prediction."""
     next_seen: int = 0
     """How many times the pattern behind the prediction was followed by it (0: not known)."""
     next_total: int = 0
     """How many times that pattern was followed by any command (0: not known)."""
     stage: str | None = None
     """R, T, G or M, when a window is long enough to classify."""
-    stage_probability: float = 0.0
+    stage_probability: float | None = None
+    """P(stage | the last test_window commands); None without a stage."""
     approach: bool = False
     """True when the approach stage T is detected: the cue for an autonomous move."""
     pitch_deg: float | None = None
@@ -187,10 +193,17 @@ class StopMotion:
 
 @dataclass(frozen=True, slots=True)
 class Record:
-    """Append one event to the session log."""
+    """Append one event to the session log (a typed value of ``assistant.sessions.events``)."""
 
-    event_type: str
-    fields: dict[str, Any]
+    event: SessionEvent
+
+    @property
+    def event_type(self) -> str:
+        return self.event.TYPE
+
+    @property
+    def fields(self) -> dict[str, Any]:
+        return self.event.fields()
 
 
 @dataclass(frozen=True, slots=True)

@@ -29,9 +29,9 @@ parameters, so only the current session is known (the paper's two tables).
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass
 from pathlib import Path
 
+from assistant.dialogue.types import Intent
 from assistant.learning.orientation import OrientationPrediction
 from assistant.learning.patterns import PatternTable
 from assistant.learning.predictors import PaperPredictor, Prediction
@@ -59,30 +59,6 @@ def target_endpoint(object_xyz: tuple[float, float, float]) -> tuple[float, floa
     """
     x, y, z = (float(v) for v in object_xyz)
     return (x, y, round(z + ENDPOINT_ABOVE_M, 9))
-
-
-@dataclass(frozen=True, slots=True)
-class Intent:
-    """What the learner makes of the commands so far."""
-
-    next_command: str | None
-    """The predicted next primitive; None when Phase I is not confident enough."""
-    next_probability: float | None
-    """P(next_command), >= the threshold when given."""
-    stage: str | None
-    """The current grasping stage (R, T, G or M); None until enough commands."""
-    stage_probability: float | None
-    """P(stage | the last test_window commands)."""
-    approach: bool
-    """True when the approach stage T is detected: the target endpoint may be offered."""
-    pitch_deg: float | None = None
-    """With ``approach``: the pitch the autonomous move should end in (orientation prediction)."""
-    roll_deg: float | None = None
-    """With ``approach``: the roll (modulo 180°) the autonomous move should end in."""
-    next_seen: int = 0
-    """How many times the pattern C was followed by ``next_command`` in the table."""
-    next_total: int = 0
-    """How many times C was followed by any command (``next_probability`` is seen / total)."""
 
 
 class IntentEngine:

@@ -1,0 +1,136 @@
+"""Grasp guidance from the real geometry: which roll the jaws need, where the fingers are, why a
+close missed. Codes and numbers only; ``prompts.render_guidance`` turns them into words.
+
+Why: the person at the terminal never sees the arm. What they need to grasp a 12 mm handle is the
+three facts a person would see at a glance — do the jaws cross the object, are the fingers
+around it or above or beside it, did the close catch it — computed here from the arm's joint
+snapshot (``kinematics.forward``), the finger sizes, and the object URDF's boxes.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+from assistant.language.types import MAGNITUDE_FACTORS, Magnitude
+from assistant.robot import kinematics as kin
+from assistant.robot.motion import QUARTER_TURN_DEG
+from assistant.robot.types import RobotState
+from assistant.tui.geometry import GripperView, ObjectView
+
+ROLL_OK_DEG = 12.0
+"""The jaws cross the object's long axis well enough within this (a pad's grip survives it)."""
+DOWN_PITCH_DEG = -75.0
+"""Steeper than this the gripper counts as pointing down (the roll then turns the jaws flat)."""
+PINCH_M = 0.0015
+"""The pads must reach this far below the object's top to pinch it (or half its thickness,
+if it is thinner): a close with less overlap slides over the top (seen on the spoon's handle)."""
+HEIGHT_TOLERANCE_M = 0.0005
+"""Closer than this to the pinching height is there (the arm's moves are not finer)."""
+CLOSED_M = 0.0015
+"""Pads closer than this have met: nothing is between them."""
+OPEN_M = kin.MAX_OPENING_M - 0.003
+"""Pads farther apart than this: the gripper is open."""
+
+
+def turn_for(degrees: float) -> tuple[str, float]:
+    """The largest magnitude whose turn does not overshoot ``degrees`` by more than a few
+    degrees (a little, when even that does): (``Magnitude`` value, its degrees).
+
+    >>> turn_for(50.0)
+    ('more', 54.0)
+    >>> turn_for(18.0)
+    ('very_small', 9.0)
+    """
+    best = (Magnitude.VERY_SMALL.value, MAGNITUDE_FACTORS[Magnitude.VERY_SMALL] * QUARTER_TURN_DEG)
+    for magnitude, factor in sorted(MAGNITUDE_FACTORS.items(), key=lambda item: item[1]):
+        turn = factor * QUARTER_TURN_DEG
+        if turn <= abs(degrees) + 4.0:
+            best = (magnitude.value, round(turn, 1))
+    return best
+
+
+@dataclass(frozen=True, slots=True)
+class Hint:
+    """One piece of guidance: a code for ``prompts.render_guidance`` and its numbers."""
+
+    key: str
+    params: dict[str, Any] = field(default_factory=dict)
+
+
+def roll_error_deg(gripper: GripperView, obj: ObjectView) -> float:
+    """The roll that makes the jaws cross the object's long axis, degrees in [−90, 90).
+
+    Positive is "rotate left" (counter-clockwise seen from above), as ``grasp_yaw_error_deg``.
+    """
+    jaw = gripper.pose.jaw
+    jaw_yaw = math.degrees(math.atan2(jaw[1], jaw[0]))
+    return ((obj.yaw_deg + 90.0) - jaw_yaw + 90.0) % 180.0 - 90.0
+
+
+def grasp_guidance(state: RobotState, obj: ObjectView) -> tuple[Hint, ...]:
+    """What a person should know about the grasp now, most pressing first."""
+    name = obj.name
+    if state.holding == name:
+        return (Hint("holding", {"object": name}),)
+    if state.gripping == name:
+        return (Hint("gripping", {"object": name}),)
+    gripper = GripperView.of(state)
+    where = _where(gripper, obj)
+    if state.opening_m < OPEN_M:
+        if state.opening_m < CLOSED_M:
+            # Why it missed: where the jaws were, judged as they were before closing.
+            before = GripperView(gripper.pose, kin.MAX_OPENING_M)
+            cause = _where(before, obj).key
+            return (Hint("missed", {"object": name, "cause": cause}), Hint("reopen"))
+        return (Hint("partly_closed", {"object": name, "opening_cm": state.opening_m * 100}),)
+    hints: list[Hint] = []
+    if state.pitch_deg > DOWN_PITCH_DEG:
+        magnitude, turn = turn_for(state.pitch_deg + 90.0)
+        hints.append(
+            Hint("tilt_down", {"pitch_deg": state.pitch_deg, "magnitude": magnitude, "turn": turn})
+        )
+    error = roll_error_deg(gripper, obj)
+    if abs(error) <= ROLL_OK_DEG:
+        hints.append(Hint("roll_ok", {"object": name}))
+    else:
+        magnitude, turn = turn_for(error)
+        hints.append(
+            Hint(
+                "roll",
+                {
+                    "object": name,
+                    "direction": "left" if error > 0 else "right",
+                    "degrees": abs(error),
+                    "along": abs(error) > 45.0,
+                    "magnitude": magnitude,
+                    "turn": turn,
+                },
+            )
+        )
+    hints.append(where)
+    return tuple(hints)
+
+
+def _where(gripper: GripperView, obj: ObjectView) -> Hint:
+    """Fingers around, above, beside (and which way) or on the object."""
+    tip = gripper.pose.xyz
+    local = obj.to_local(tip)
+    name = obj.name
+    if obj.top_at(local[0], local[1]) is None:
+        # Beside it: say where its centre is from the fingertips, on the user's axes.
+        dx, dy = obj.xyz[0] - tip[0], obj.xyz[1] - tip[1]
+        return Hint("beside", {"object": name, "ahead_cm": dx * 100, "left_cm": dy * 100})
+    left, right = (obj.top_at(*obj.to_local(p)[:2]) is not None for p in gripper.pads())
+    landing = "left" if left else "right" if right else None
+    span = obj.span_at(local[0], local[1])
+    assert span is not None
+    bottom, top = span
+    reach = top - min(PINCH_M, (top - bottom) / 2)
+    height = tip[2] - reach
+    if height > HEIGHT_TOLERANCE_M:
+        return Hint("above", {"object": name, "height_cm": height * 100, "landing": landing})
+    if landing is not None:
+        return Hint("pad_on", {"object": name, "side": landing})
+    return Hint("around", {"object": name})

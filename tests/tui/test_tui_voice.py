@@ -1,0 +1,77 @@
+"""The voice panel and spoken commands in the app, from a committed recording played in real
+time through the microphone path (``run --speech FILE``) and recognised by PocketSphinx."""
+
+from __future__ import annotations
+
+import asyncio
+import time
+from pathlib import Path
+
+from assistant import paths
+from assistant.tui.voice_feed import VoiceFeed
+from assistant.tui.widgets import Transcript, VoicePanel
+
+MOVE_DOWN = paths.FIXTURES_DIR / "cmd-011-tune-clean.flac"
+"""A person saying "move down a little" (recordings/fixtures/manifest.json)."""
+
+
+def feed(path: Path):
+    return lambda assistant: VoiceFeed(str(path), assistant.parser, engine="pocketsphinx")
+
+
+async def until(pilot, condition, timeout: float = 30.0) -> None:
+    deadline = time.monotonic() + timeout
+    while not condition():
+        assert time.monotonic() < deadline, "timed out"
+        await pilot.pause(0.05)
+
+
+def test_a_spoken_command_is_heard_shown_and_carried_out(app_factory):
+    async def run() -> None:
+        app = app_factory(voice=feed(MOVE_DOWN))
+        async with app.run_test(size=(80, 24)) as pilot:
+            panel = app.query_one(VoicePanel)
+            await until(pilot, lambda: panel.state == "off" and not app._busy)
+            lines = app.query_one(Transcript).lines_written
+            heard = next(line for line in lines if line.startswith("heard "))
+            assert heard.startswith('heard "move down a little"')
+            assert "Done: move down." in lines
+            assert app.assistant.state.commands_executed == 1
+            assert panel.states[:3] == ["starting", "listening", "hearing"]
+            assert "deciding" in panel.states and panel.states[-1] == "off"
+            assert panel.loudest_db > -40.0  # the meter moved with the voice
+
+    asyncio.run(run())
+
+
+def test_what_is_heard_while_the_assistant_speaks_is_shown_but_not_acted_on(app_factory):
+    async def run() -> None:
+        def speaking_feed(assistant):
+            voice = feed(MOVE_DOWN)(assistant)
+            voice.spoke_recently = lambda: True  # as if espeak-ng were still talking
+            return voice
+
+        app = app_factory(voice=speaking_feed)
+        async with app.run_test(size=(80, 24)) as pilot:
+            panel = app.query_one(VoicePanel)
+            await until(pilot, lambda: panel.state == "off")
+            lines = app.query_one(Transcript).lines_written
+            assert any(line.endswith("ignored: I was speaking") for line in lines)
+            assert app.assistant.state.commands_executed == 0
+
+    asyncio.run(run())
+
+
+def test_leaving_while_the_voice_still_reports_raises_nothing(app_factory):
+    """Found by benchmarks tui: a level reported after the panels were gone raised NoMatches."""
+
+    async def run() -> None:
+        app = app_factory(voice=feed(MOVE_DOWN))
+        async with app.run_test(size=(80, 24)) as pilot:
+            panel = app.query_one(VoicePanel)
+            await until(pilot, lambda: panel.loudest_db > -100.0)  # it is reporting levels
+            await pilot.press("ctrl+c")  # idle: quits
+            await pilot.pause(0.3)
+        assert app.return_code == 0
+
+    asyncio.run(run())
