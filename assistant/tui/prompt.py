@@ -20,20 +20,7 @@ from typing import Any, Generic, TextIO, TypeVar
 from rich.console import Console
 
 from assistant.dialogue.assistant import Assistant, Message, Reply
-from assistant.tui.status import describe_state
-
-_STYLES = {
-    "rejected": "yellow",
-    "refused": "yellow",
-    "halted": "bold red",
-    "stopped": "bold red",
-    "announce_autonomous": "bold magenta",
-    "offer_autonomous": "bold magenta",
-    "prediction": "cyan",
-    "grasped": "bold green",
-    "moved": "green",
-    "taught": "green",
-}
+from assistant.tui.status import MESSAGE_STYLES, describe_state
 
 T = TypeVar("T")
 
@@ -90,7 +77,7 @@ class Conversation(Generic[T]):
 
     def _show_now(self, message: Message) -> None:
         # Announcements must reach the user before the move they announce starts.
-        self.console.print(message.text, style=_STYLES.get(message.key))
+        self.console.print(message.text, style=MESSAGE_STYLES.get(message.key))
 
     def show_status(self) -> None:
         robot = self.assistant.robot

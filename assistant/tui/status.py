@@ -6,6 +6,20 @@ import math
 
 from assistant.robot.types import RobotState, Vec3
 
+MESSAGE_STYLES: dict[str, str] = {
+    "rejected": "yellow",
+    "refused": "yellow",
+    "halted": "bold red",
+    "stopped": "bold red",
+    "announce_autonomous": "bold magenta",
+    "offer_autonomous": "bold magenta",
+    "prediction": "cyan",
+    "grasped": "bold green",
+    "moved": "green",
+    "taught": "green",
+}
+"""The rich style of each kind of message, in the line mode and the app's transcript alike."""
+
 
 def describe_state(state: RobotState, object_xyz: Vec3, object_name: str) -> str:
     """Where the gripper is and how far it is from the object, in centimetres and degrees.

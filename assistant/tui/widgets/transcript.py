@@ -9,20 +9,8 @@ from rich.text import Text
 from textual.widgets import RichLog
 
 from assistant.dialogue.prompts import PRIMITIVE_NAMES, render_app
+from assistant.tui.status import MESSAGE_STYLES
 
-STYLES: dict[str, str] = {
-    "rejected": "yellow",
-    "refused": "yellow",
-    "halted": "bold red",
-    "stopped": "bold red",
-    "announce_autonomous": "bold magenta",
-    "offer_autonomous": "bold magenta",
-    "prediction": "cyan",
-    "grasped": "bold green",
-    "moved": "green",
-    "taught": "green",
-}
-"""The colour of each kind of message (the same as the line mode's)."""
 NBEST_SHOWN = 3
 MAGNITUDE_WORDS: dict[str, str] = {"very_small": "a little", "more": "more", "a_lot": "a lot"}
 """How each magnitude is shown (the default says nothing)."""
@@ -75,7 +63,7 @@ class Transcript(RichLog):
             self._add(Text(f"  = {parse.meta.name}", style="dim"))
 
     def said(self, key: str, text: str) -> None:
-        self._add(Text(text, style=STYLES.get(key, "")))
+        self._add(Text(text, style=MESSAGE_STYLES.get(key, "")))
 
     def note(self, text: str, style: str = "dim") -> None:
         self._add(Text(text, style=style))
