@@ -216,17 +216,27 @@ def _stop_sweep(pipeline, stop_files: list[Path], quick: bool) -> dict[str, obje
 
 
 def _live(pipeline, files: list[Path]) -> dict[str, object]:
-    """Real clips in real time through the microphone path: end of speech -> decided."""
+    """Real clips in real time through the microphone path: end of speech -> decided. Each clip
+    is played with 0.5 s of silence before it and 1.5 s after, as a microphone goes on hearing
+    the room after a word (the clips are cut to one second around it)."""
+    import soundfile as sf
+
     from assistant.speech.filestream import file_stream_factory
     from assistant.speech.microphone import open_microphone
+    from assistant.speech.sources import read_audio
     from assistant.speech.types import Heard
 
     silence_s = pipeline.config.end_silence_ms / 1000
     lat: list[float] = []
-    for f in files:
-        with open_microphone(stream_factory=file_stream_factory(f, realtime=True)) as mic:
-            lat += [e.latency_ms for e in pipeline.events(mic, source="microphone")
-                    if isinstance(e, Heard)]  # fmt: skip
+    with tempfile.TemporaryDirectory() as tmp:
+        for f in files:
+            played = Path(tmp) / "played.wav"
+            audio = np.concatenate([np.zeros(8_000, np.int16), read_audio(f),
+                                    np.zeros(24_000, np.int16)])  # fmt: skip
+            sf.write(played, audio, 16_000, subtype="PCM_16")
+            with open_microphone(stream_factory=file_stream_factory(played, realtime=True)) as mic:
+                lat += [e.latency_ms for e in pipeline.events(mic, source="microphone")
+                        if isinstance(e, Heard)]  # fmt: skip
     return {
         "live_latency_median_ms": statistics.median(lat),
         "live_latency_p95_ms": _p95(lat),

@@ -61,8 +61,8 @@ class EndpointerConfig:
     """Below this, an open utterance's window is silence (Silero's default: onset less 0.15)."""
     end_silence_ms: int = 500
     """Milliseconds of silence that close an utterance."""
-    trailing_silence_ms: int = 320
-    """Milliseconds of the closing silence kept at the end of an utterance; the draft point."""
+    trailing_silence_ms: int = 160
+    """Milliseconds of closing silence kept in an utterance; the recognizer starts on it then."""
     pre_roll_ms: int = 300
     """Milliseconds kept before the opening window."""
     max_utterance_s: float = 8.0
