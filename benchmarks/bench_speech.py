@@ -315,7 +315,7 @@ def _synthetic(pipeline, entries: list[dict]) -> dict[str, object]:
 
     results = replay_manifest(pipeline, entries)
     figures = summarize(results)
-    keep = ("accuracy_", "false_accept", "wrong_command", "n_")
+    keep = ("accuracy_", "false_accept", "wrong_", "halted_", "n_")
     out = {f"synthetic_{k}": v for k, v in figures.items() if k.startswith(keep)}
     heard = [h for r in results for h in r.heard]
     out["synthetic_ask_rate"] = sum(h.ask for h in heard) / max(1, len(heard))

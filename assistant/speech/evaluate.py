@@ -137,6 +137,10 @@ def summarize(results: list[ClipResult]) -> dict[str, Any]:
     commands = [r for r in results if r.entry["category"] in COMMAND_CATEGORIES]
     wrong = [r for r in commands if r.accepted and not r.correct]
     figures["wrong_command_executed_rate"] = len(wrong) / max(1, len(commands))
+    halted = [r for r in wrong if all(heard_key(h)[2] == "stop" for h in r.accepted)]
+    figures["halted_instead_rate"] = len(halted) / max(1, len(commands))
+    # (a stop taken where a command was said is safe, a halt, but the command is not done)
+    figures["wrong_motion_rate"] = (len(wrong) - len(halted)) / max(1, len(commands))
     lat = [h.latency_ms for r in results for h in r.heard]
     rtf = [h.transcript.rtf for r in results for h in r.heard]
     if lat:
