@@ -6,9 +6,9 @@
   white noise at -30 dBFS, fed in 30 ms blocks as the microphone does), median of runs;
 - ``denoise_off_rtf``: the same for a quiet room (noise at -70 dBFS), where the gate passes the
   audio through;
-- ``path_10db_rtf_*``: the whole path (denoiser, endpointer, PocketSphinx, parser) per second of
-  the natural voices' 10 dB clips, with and without the denoiser: the worst case for the budget,
-  since RNNoise is on for the whole clip there.
+- ``path_10db_{denoise,nodenoise}_rtf_*``: the whole PocketSphinx pipeline (endpointer,
+  RNNoise on each utterance, recognizer, decision) per second of the natural voices' 10 dB
+  clips, with and without the denoiser (Whisper never uses it).
 """
 
 from __future__ import annotations
@@ -35,10 +35,8 @@ def _rtf_of_stream(samples, runs: int) -> float:
 def run(quick: bool = False) -> dict[str, object]:
     import numpy as np
 
-    from assistant.language.parser import CommandParser
-    from assistant.speech.evaluate import load_manifest, path_rtf_figures
-    from assistant.speech.phrases import grammar_phrases
-    from assistant.speech.pocketsphinx import PocketSphinxRecognizer
+    from assistant.app import build_speech_pipeline
+    from assistant.speech.evaluate import load_manifest, rtf_figures
 
     rng = np.random.default_rng(0)
     seconds = 10 if quick else 30
@@ -50,8 +48,9 @@ def run(quick: bool = False) -> dict[str, object]:
             (noise * 32768 * 10 ** (-70 / 20)).astype(np.int16), runs
         ),
     }
-    rec, parser = PocketSphinxRecognizer(grammar_phrases()), CommandParser()
     clips = [e for e in load_manifest() if e.get("split") == "natural" and e.get("snr_db") == 10]
     clips = clips[:: 6 if quick else 1]
-    figures.update(path_rtf_figures(rec, parser, clips, "path_10db"))
+    for name, denoise in (("denoise", True), ("nodenoise", False)):
+        with build_speech_pipeline("pocketsphinx", denoise=denoise) as pipeline:
+            figures.update(rtf_figures(pipeline, clips, f"path_10db_{name}"))
     return figures
