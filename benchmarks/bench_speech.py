@@ -185,7 +185,6 @@ def _espeak(text: str, voice: str, folder: Path) -> np.ndarray | None:
 
 def _stop_sweep(pipeline, stop_files: list[Path], quick: bool) -> dict[str, object]:
     """Every stop clip after each leading silence: recalled, or executed as a motion."""
-    from assistant.speech.hear import is_stop
     from assistant.speech.sources import blocks_of, read_audio
 
     clips: list[tuple[str, np.ndarray]] = [("real", read_audio(p)) for p in stop_files]
@@ -206,7 +205,7 @@ def _stop_sweep(pipeline, stop_files: list[Path], quick: bool) -> dict[str, obje
                                         np.zeros(8_000, np.int16)])  # fmt: skip
                 heard = list(pipeline.heard(blocks_of(audio), source="file"))
                 n += 1
-                recalled += any(is_stop(h.parse) for h in heard)
+                recalled += any(h.parse.is_stop for h in heard)
                 motions += any(_is_motion(h) for h in heard)
         if n:
             out[f"stop_{kind}_recall"] = recalled / n

@@ -62,7 +62,7 @@ def transition(config: DialogueConfig, state: DialogueState, event: Event) -> Tr
 
 def _on_heard(config: DialogueConfig, state: DialogueState, event: UtteranceHeard) -> Transition:
     parse = event.parse
-    if parse.kind == "meta" and parse.meta is not None and parse.meta.name == "stop":
+    if parse.is_stop:
         # Stop is honoured in every state, finished or not, before anything else.
         state = replace(state, queued=(), pending=None, autonomous_rest=())
         return state, (StopMotion(), Record(MetaLogged("stop")), Say("stopped"))

@@ -141,6 +141,11 @@ class ParseResult:
     def accepted(self) -> bool:
         return self.kind != "rejected"
 
+    @property
+    def is_stop(self) -> bool:
+        """The stop command, which every front end and the dialogue honour before anything."""
+        return self.kind == "meta" and self.meta is not None and self.meta.name == "stop"
+
     def to_dict(self) -> dict[str, Any]:
         extra = {} if self.subject is None else {"subject": self.subject}
         return {

@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from assistant import paths
+from assistant.speech.hear import meaning
 from assistant.speech.pipeline import SpeechPipeline
 from assistant.speech.types import Heard
 
@@ -38,12 +39,8 @@ def expectation(parse_dict: dict[str, Any]) -> tuple:
 
 
 def heard_key(heard: Heard) -> tuple:
-    p = heard.parse
-    return (
-        p.kind,
-        tuple((c.primitive, c.magnitude.value) for c in p.commands),
-        p.meta.name if p.meta else None,
-    )
+    """What ``heard`` asks for, in the form of ``expectation`` (``hear.meaning``)."""
+    return meaning(heard.parse) or ("rejected", (), None)
 
 
 @dataclass(frozen=True, slots=True)

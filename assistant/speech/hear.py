@@ -53,11 +53,6 @@ def meaning(parse: ParseResult) -> tuple | None:
     )
 
 
-def is_stop(parse: ParseResult) -> bool:
-    """Whether a parse is the stop command."""
-    return parse.kind == "meta" and parse.meta is not None and parse.meta.name == "stop"
-
-
 def decide(transcript: Transcript, parser: Parser) -> tuple[ParseResult, int | None, bool]:
     """The parse to act on, the index of its hypothesis (None: refused), and whether to ask.
 
@@ -77,7 +72,7 @@ def decide(transcript: Transcript, parser: Parser) -> tuple[ParseResult, int | N
         if i > 0 and hyp.confidence < MIN_HYPOTHESIS_CONFIDENCE:
             break
         parses.append((i, parser.parse(hyp.text), hyp.confidence))
-    stops = [(i, p, c) for i, p, c in parses if is_stop(p)]
+    stops = [(i, p, c) for i, p, c in parses if p.is_stop]
     if stops and sum(c for _, _, c in stops) >= STOP_SHARE:
         i, parse, _ = stops[0]
         return parse, i, False

@@ -15,7 +15,7 @@ import threading
 import time
 from collections import deque
 from collections.abc import Callable, Iterable, Iterator
-from typing import Any, Generic, TextIO, TypeVar
+from typing import Generic, TextIO, TypeVar
 
 from rich.console import Console
 
@@ -215,7 +215,7 @@ def typed_prompt(
 
     def is_stop(line: str) -> bool:
         parse = assistant.parser.parse(line)
-        return parse.kind == "meta" and parse.meta is not None and parse.meta.name == "stop"
+        return parse.is_stop
 
     return Conversation(
         assistant,
@@ -225,12 +225,6 @@ def typed_prompt(
         console=console,
         interactive=interactive,
     )
-
-
-def heard_is_stop(heard: Any) -> bool:
-    """Whether a recognised utterance is the stop command."""
-    parse = heard.parse
-    return parse.kind == "meta" and parse.meta is not None and parse.meta.name == "stop"
 
 
 def _stdin_lines(stream: TextIO) -> Iterator[str]:

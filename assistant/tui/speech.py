@@ -24,7 +24,6 @@ from rich.console import Console
 
 from assistant.dialogue.assistant import Assistant, Reply
 from assistant.speech.endpoint import SpeechStarted
-from assistant.speech.hear import is_stop
 from assistant.speech.pipeline import SpeechPipeline
 from assistant.speech.types import Heard
 from assistant.tui.prompt import Conversation
@@ -97,7 +96,7 @@ def halts(item: Any, moving_since: float | None) -> bool:
     while the last was being recognized, not a reaction to the motion)."""
     if isinstance(item, SpeechStarted):
         return moving_since is not None and item.at >= moving_since
-    return isinstance(item, Heard) and is_stop(item.parse)
+    return isinstance(item, Heard) and item.parse.is_stop
 
 
 def speech_conversation(

@@ -116,7 +116,6 @@ class VoiceFeed:
         from assistant.app import build_speech_pipeline
         from assistant.dialogue.prompts import noise_hint
         from assistant.speech.endpoint import SpeechStarted
-        from assistant.speech.hear import is_stop
         from assistant.tui.speech import open_audio
 
         engine, vosk_model, whisper_model, phrases = self._engine
@@ -147,7 +146,7 @@ class VoiceFeed:
                     emit(ListeningChanged("hearing"))
                     continue
                 heard = event
-                ignored = not is_stop(heard.parse) and (
+                ignored = not heard.parse.is_stop and (
                     self.spoke_recently() or self.paused.is_set()
                 )
                 emit(ListeningChanged("deciding"))

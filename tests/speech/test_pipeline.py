@@ -11,7 +11,6 @@ from people import person
 from assistant.errors import AudioFormatError
 from assistant.paths import FIXTURES_DIR
 from assistant.speech.endpoint import EndpointerConfig, SpeechStarted
-from assistant.speech.hear import is_stop
 from assistant.speech.pipeline import PRESS, RELEASE, SpeechPipeline
 from assistant.speech.sources import blocks_of, read_audio
 from assistant.speech.types import Heard
@@ -60,7 +59,7 @@ def test_a_real_stop_after_any_silence_is_a_stop(pipeline, lead_s):
     for n in range(2):
         audio = _padded(person("stop", n), lead_s=lead_s)
         heard = list(pipeline.heard(blocks_of(audio), source="microphone"))
-        assert any(is_stop(h.parse) for h in heard), (n, lead_s)
+        assert any(h.parse.is_stop for h in heard), (n, lead_s)
         assert not any(h.parse.kind == "command" for h in heard)
 
 
@@ -71,7 +70,7 @@ def test_a_synthetic_stop_after_no_silence_is_never_a_motion(pipeline, tmp_path,
     subprocess.run(["espeak-ng", "-v", "en-us", "-w", str(wav), text], check=True)
     for lead_s in (0.0, 0.8):
         heard = list(pipeline.heard(blocks_of(_padded(wav, lead_s=lead_s)), source="file"))
-        assert any(is_stop(h.parse) for h in heard), (text, lead_s)
+        assert any(h.parse.is_stop for h in heard), (text, lead_s)
         assert not any(h.parse.kind == "command" for h in heard)
 
 
