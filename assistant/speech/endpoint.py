@@ -37,7 +37,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from assistant.speech.levels import SILENCE_DB, NoiseFloor, frame_energy_db
+from assistant.speech.levels import SILENCE_DB, NoiseFloor, frame_energy_db, raised
 from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock, Source, Utterance
 
 _LOGGER = logging.getLogger(__name__)
@@ -217,7 +217,7 @@ class Endpointer:
             self._energies.append(energy)
             return self._close() if self._too_long() else []
         assert self._vad is not None
-        p = self._vad.process(window)
+        p = self._vad.process(raised(window, self._floor.level))
         if self._collected is None:
             self._ring.append((window, energy))
             if p < cfg.onset_probability:

@@ -13,12 +13,34 @@ import numpy as np
 
 SILENCE_DB = -100.0
 """What ``frame_energy_db`` gives digital silence, and the floor before there is history."""
+MAX_NOISE_OUT_DBFS = -50.0
+"""The room's noise is raised to at most this level (WebRTC AGC2's ``max_output_noise_level``)."""
+MAX_GAIN_DB = 15.0
+"""The most a quiet microphone is raised (WebRTC AGC2's initial adaptive gain)."""
 
 
 def frame_energy_db(frame: np.ndarray) -> float:
     """Mean power of an int16 frame in dB relative to full scale (silence is -100)."""
     power = float(np.mean(frame.astype(np.float64) ** 2)) / (32768.0**2)
     return 10.0 * np.log10(max(power, 1e-10))
+
+
+def raised(frame: np.ndarray, floor_db: float) -> np.ndarray:
+    """``frame`` made louder for the voice detector when the microphone is quiet.
+
+    A digital gain in the manner of WebRTC's AGC2: it lifts the room's noise to at most
+    ``MAX_NOISE_OUT_DBFS``, by at most ``MAX_GAIN_DB``, never lowers, and never clips (a louder
+    frame gets less). Silero VAD is trained to ignore faint background voices, so a person
+    speaking softly into a quiet microphone (a real Speech Commands "right" peaks at -45 dBFS)
+    is otherwise not heard as speech at all; the recognizer still hears the audio as it is.
+    """
+    gain_db = min(MAX_GAIN_DB, MAX_NOISE_OUT_DBFS - floor_db)
+    peak = int(np.max(np.abs(frame.astype(np.int32)))) if len(frame) else 0
+    if peak:
+        gain_db = min(gain_db, 20.0 * np.log10(32767.0 / peak))
+    if gain_db <= 0.0:
+        return frame
+    return np.round(frame * 10.0 ** (gain_db / 20.0)).astype(np.int16)
 
 
 class NoiseFloor:

@@ -14,6 +14,7 @@ from assistant.speech.endpoint import (
     EndpointerConfig,
     SpeechStarted,
 )
+from assistant.speech.levels import MAX_GAIN_DB, raised
 from assistant.speech.sources import blocks_of, file_utterances, read_audio
 from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock
 
@@ -71,6 +72,25 @@ def test_a_real_persons_short_word_is_one_utterance(word):
     heard them."""
     for n in range(2):
         assert len(list(file_utterances(person(word, n)))) == 1, (word, n)
+
+
+def test_a_person_speaking_softly_into_a_quiet_microphone_is_heard():
+    """This real "right" peaks at -45 dBFS over a room at -65: Silero, which is trained to ignore
+    faint background voices, scored it under 0.5 until the detector heard it raised."""
+    quiet = person("right", 1)
+    assert np.abs(read_audio(quiet)).max() < 32768 * 10 ** (-40 / 20)
+    (utt,) = file_utterances(quiet)
+    assert np.abs(utt.samples).max() < 32768 * 10 ** (-40 / 20), "the recognizer hears it as is"
+
+
+def test_the_detector_gain_lifts_a_quiet_room_to_the_limit_and_never_clips():
+    rng = np.random.default_rng(0)
+    quiet = (rng.standard_normal(512) * 32768 * 10 ** (-70 / 20)).astype(np.int16)
+    lifted = raised(quiet, floor_db=-70.0)
+    assert 20 * np.log10(np.std(lifted) / np.std(quiet)) == pytest.approx(MAX_GAIN_DB, abs=0.2)
+    assert np.array_equal(raised(quiet, floor_db=-45.0), quiet), "a room above the limit"
+    loud = np.full(512, 20000, np.int16)
+    assert np.abs(raised(loud, floor_db=-90.0).astype(np.int32)).max() <= 32767
 
 
 def test_speech_started_comes_first_then_a_draft_then_the_close():
