@@ -3,7 +3,8 @@
 Whisper is an open-vocabulary model trained on 680,000 hours of real people's speech, so it is
 constrained after the fact, in three steps:
 
-1. a greedy free decode of the utterance (what Whisper would write unconstrained);
+1. a greedy free decode of the utterance (what Whisper would write unconstrained), a phrase it
+   repeated in a loop kept once (``unrepeated``);
 2. the grammar phrases nearest to that text (rapidfuzz ``ratio``, ``CANDIDATES`` of them), and
    always the common phrasings of "stop" (``STOP_CANDIDATES``, those of ``stop_phrases``): the
    safety word is weighed on every utterance, whatever the free decode says;
@@ -101,6 +102,28 @@ def spoken(text: str) -> str:
     """
     text = re.sub(r"\d+", lambda m: f" {_number_words(int(m.group()) % 1000)} ", text)
     return " ".join(_BRITISH.get(w, w) for w in normalize(text.replace("-", " ")).split())
+
+
+def unrepeated(text: str) -> str:
+    """``text`` with each run of a repeated group of words kept once.
+
+    Whisper's greedy decode loops ("Shift way left, shift way left."), a known failure of its
+    decoder; the person said the phrase, and the grammar has no phrase that repeats itself but
+    "stop stop" and "no no", which mean what one copy does.
+
+    >>> unrepeated("twist it left twist it left")
+    'twist it left'
+    """
+    words = text.split()
+    n = len(words) // 2
+    while n:
+        for i in range(len(words) - 2 * n + 1):
+            if words[i : i + n] == words[i + n : i + 2 * n]:
+                words = words[: i + n] + words[i + 2 * n :]
+                n = len(words) // 2 + 1
+                break
+        n -= 1
+    return " ".join(words)
 
 
 def written(phrase: str) -> str:
@@ -308,7 +331,7 @@ class WhisperRecognizer:
             encoded, [self._start], beam_size=1, max_length=MAX_FREE_TOKENS, no_repeat_ngram_size=3
         )[0]
         free_text = self._tok.decode(free.sequences_ids[0]).strip()
-        heard = spoken(free_text)
+        heard = unrepeated(spoken(free_text))
         if not heard:
             return Transcript("", 0.0, (), self.name, 0.0, 0.0, "no_speech")
         from rapidfuzz import fuzz, process

@@ -39,6 +39,19 @@ def test_whispers_writing_is_mapped_to_the_grammars_and_back():
     assert whisper.written("go forward ten centimetres") == " Go forward ten centimeters."
 
 
+def test_a_phrase_whisper_repeats_in_a_loop_is_kept_once():
+    assert whisper.unrepeated("twist it left twist it left") == "twist it left"
+    assert whisper.unrepeated("stop stop stop") == "stop"
+    assert whisper.unrepeated("move down a little") == "move down a little"
+
+
+def test_a_looping_free_decode_still_finds_the_phrase(whisper):
+    """espeak-ng's "shift way left": Whisper writes it twice, and the phrase itself was not
+    among the candidates nearest to the doubled text."""
+    t = _transcript(whisper, FIXTURES_DIR / "cmd-016-tune-clean.flac")
+    assert t.text == "shift way left" and t.reason is None
+
+
 def test_the_confidences_are_a_posterior_over_the_hypotheses(whisper):
     t = _transcript(whisper, person("left"))
     assert t.text == "left" and t.reason is None
