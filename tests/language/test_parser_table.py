@@ -179,6 +179,7 @@ TABLE: list[tuple[str, str]] = [
     ("freeze", "!stop"),
     ("wait", "!stop"),
     ("hold on", "!stop"),
+    ("hold!", "!stop"),  # Whisper writes a "halt" as "hold"; "take hold of it" still grasps
     ("stop moving left", "!stop"),
     ("move left stop", "!stop"),
     ("don't move", "!stop"),
