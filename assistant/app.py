@@ -359,4 +359,25 @@ def build_speech_pipeline(
     )
     config = EndpointerConfig(mode="push" if push_to_talk else "continuous")
     cleaned = denoise and recognizer.name == "pocketsphinx"
-    return SpeechPipeline(recognizer, parser, config=config, denoise=cleaned)
+    return SpeechPipeline(recognizer, parser, config=config, denoise=cleaned,
+                          stop_check=_stop_check(recognizer.name))  # fmt: skip
+
+
+def _stop_check(engine_name: str) -> Any:
+    """Whisper's ear for "stop" beside an engine that does not weigh it on every utterance.
+
+    None for Whisper itself, or when Whisper's model cannot be loaded (the engine is then alone,
+    as before; logged)."""
+    if engine_name.startswith("whisper"):
+        return None
+    from assistant.errors import ModelMissing
+    from assistant.speech.phrases import stop_phrases
+    from assistant.speech.stopcheck import StopCheck
+    from assistant.speech.whisper import WhisperRecognizer
+
+    stops = stop_phrases()
+    try:
+        return StopCheck(WhisperRecognizer(stops, stop_phrases=stops), stops)
+    except ModelMissing as e:
+        _LOGGER.warning("no second ear for 'stop' beside %s: %s", engine_name, e)
+        return None

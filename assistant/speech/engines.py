@@ -22,7 +22,8 @@ _LOGGER = logging.getLogger(__name__)
 ENGINES: tuple[str, ...] = ("auto", "whisper", "pocketsphinx", "vosk")
 ENGINE_HELP = (
     "speech recogniser (auto: an installed English Vosk model, else Whisper tiny.en, which ships "
-    "with the package; pocketsphinx: CMU's embedded model, lighter but worse on real voices)"
+    "with the package; pocketsphinx: CMU's embedded model, worse on real voices, with Whisper "
+    "still listening for 'stop')"
 )
 WHISPER_MODEL_HELP = (
     "another CTranslate2 Whisper folder (model.bin, tokenizer.json) for the Whisper engine, e.g. "

@@ -1,4 +1,4 @@
-"""The one speech pipeline: source → endpointer → speech gate → denoise → recognizer → decision.
+"""The one speech pipeline: source → endpointer → gate → denoise → recognizer → stop → decision.
 
 Every front end hears through it: ``run --speech`` (microphone, file played in real time,
 stdin), ``replay``, the benchmarks and the tests. Each stage is a small object with one job:
@@ -13,6 +13,8 @@ stdin), ``replay``, the benchmarks and the tests. Each stage is a small object w
   hears the audio as it is);
 - the recognizer (``Recognizer``) gives an n-best list with confidences, on a worker thread that
   starts on the draft, so only what remains of the closing silence is waited for;
+- for an engine that does not weigh "stop" on every utterance (PocketSphinx, Vosk), Whisper
+  does, and its verdict is mixed in (``stopcheck.StopCheck``);
 - ``hear.decide`` turns that into what the dialogue acts on: a stop, a command to execute or to
   confirm, or a refusal.
 
@@ -38,6 +40,7 @@ from assistant.speech.endpoint import (
     SpeechStarted,
 )
 from assistant.speech.hear import Parser, heard_from
+from assistant.speech.stopcheck import StopCheck
 from assistant.speech.types import AudioBlock, Heard, Recognizer, Source, Transcript, Utterance
 
 _LOGGER = logging.getLogger(__name__)
@@ -58,6 +61,8 @@ class SpeechPipeline:
         parser: the command parser, with the user's phrasebook.
         config: endpointer parameters (``mode="push"`` for push-to-talk).
         denoise: clean each utterance with RNNoise before the recognizer hears it.
+        stop_check: a second ear for "stop" (``stopcheck.StopCheck``), for an engine that does
+            not weigh it on every utterance itself.
     """
 
     def __init__(
@@ -67,8 +72,10 @@ class SpeechPipeline:
         *,
         config: EndpointerConfig | None = None,
         denoise: bool = False,
+        stop_check: StopCheck | None = None,
     ):
         self.recognizer = recognizer
+        self.stop_check = stop_check
         self.parser = parser
         self.config = config or EndpointerConfig()
         self._denoiser = None
@@ -171,13 +178,15 @@ class SpeechPipeline:
         return heard_from(utterance, transcript, self.parser)
 
     def _transcribe(self, utterance: Utterance) -> Transcript:
-        """Gate, denoise, recognize (on the worker thread)."""
+        """Gate, denoise, recognize, check for a stop (on the worker thread)."""
         if self._gate is not None and self._gate.speech_ms(utterance.samples) < (
             self.config.min_speech_ms
         ):
             return Transcript("", 0.0, (), self.recognizer.name, 0.0, 0.0, "no_speech")
+        heard = utterance
         if self._denoiser is not None:
-            utterance = dataclasses.replace(
-                utterance, samples=self._denoiser.whole(utterance.samples)
-            )
-        return self.recognizer.transcribe(utterance)
+            heard = dataclasses.replace(utterance, samples=self._denoiser.whole(utterance.samples))
+        transcript = self.recognizer.transcribe(heard)
+        if self.stop_check is not None:
+            transcript = self.stop_check.checked(utterance, transcript)
+        return transcript

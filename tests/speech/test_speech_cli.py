@@ -117,7 +117,7 @@ def test_replay_raw_pcm_from_stdin(monkeypatch, capsys):
 def test_replay_says_when_the_room_is_too_noisy(capsys):
     """A rejection in heavy noise says why (the voice barely above the background); a clean
     command gets no such hint, and its JSON line has no noise figure to report."""
-    noisy = str(FIXTURES_DIR / "non-005-white-5db.flac")  # a sentence in white noise at 5 dB
+    noisy = str(FIXTURES_DIR / "non-011-pink-5db.flac")  # a sentence in pink noise at 5 dB
     clean = str(FIXTURES_DIR / "cmd-011-tune-clean.flac")  # "move down a little", no noise
     assert main(["replay", "--engine", "pocketsphinx", noisy, clean]) == 0
     out = capsys.readouterr().out
