@@ -158,7 +158,7 @@ def test_a_command_lost_in_noise_says_the_room_is_noisy_and_moves_nothing(tmp_pa
     """Speech in heavy noise is rejected with the reason a user can act on, and logged with
     its speech-over-background figure; the clean command after it still goes through."""
     fixtures = Path(__file__).parent.parent / "recordings" / "fixtures"
-    clips = [fixtures / "non-005-white-5db.flac", fixtures / "cmd-011-tune-clean.flac"]
+    clips = [fixtures / "non-011-pink-5db.flac", fixtures / "cmd-011-tune-clean.flac"]
     wav = _concatenate(tmp_path / "noisy-then-clean.wav", clips)
     out = run(
         "run", "--speech", str(wav), "--engine", "pocketsphinx", "--object", "spoon",
