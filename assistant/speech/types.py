@@ -122,6 +122,14 @@ class Heard:
     ask: bool = False
     """The parse is likely but not sure: the dialogue asks "did you say ...?" before acting."""
 
+    @property
+    def acted_on(self) -> Hypothesis:
+        """The hypothesis the dialogue acts on (a stop may be the second likeliest), else the
+        recognizer's text: what a front end shows as heard."""
+        if self.chosen_index is not None and self.chosen_index < len(self.transcript.nbest):
+            return self.transcript.nbest[self.chosen_index]
+        return Hypothesis(self.transcript.text, self.transcript.confidence)
+
     def to_dict(self) -> dict[str, Any]:
         """The session log's ``utterance`` event fields (assistant/sessions/events.py)."""
         return {

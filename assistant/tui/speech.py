@@ -130,9 +130,10 @@ def speech_conversation(
             if audio_dir is not None:
                 heard = dataclasses.replace(heard, audio=str(_save(audio_dir, number, heard)))
             number += 1
-            shown = heard.transcript.text or "(nothing)"
+            shown = heard.acted_on
             console.print(
-                f'heard: "{shown}" ({heard.transcript.confidence:.2f}, {heard.latency_ms:.0f} ms)',
+                f'heard: "{shown.text or "(nothing)"}" ({shown.confidence:.2f}, '
+                f"{heard.latency_ms:.0f} ms)",
                 style="dim",
             )
             hint = noise_hint(heard.utterance.snr_db) if heard.parse.kind == "rejected" else None

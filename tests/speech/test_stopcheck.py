@@ -64,6 +64,7 @@ def test_pocketsphinx_now_hears_people_say_stop(sphinx_pipeline):
     for n in range(2):
         (heard,) = sphinx_pipeline.hear_file(person("stop", n))
         assert heard.parse.is_stop, n
+        assert heard.acted_on.text in ("stop", "stop it", "stop now"), "shown as heard"
 
 
 def test_pocketsphinx_still_executes_a_persons_command(sphinx_pipeline):

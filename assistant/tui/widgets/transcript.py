@@ -36,10 +36,11 @@ class Transcript(RichLog):
 
     def heard(self, heard: Any, *, ignored: bool = False) -> None:
         transcript = heard.transcript
-        shown = transcript.text or "(nothing)"
-        text = Text.assemble(("heard ", "dim"), (f'"{shown}"', "bold"))
-        text.append(f" {transcript.confidence:.2f}", style="dim")
-        others = [h for h in getattr(transcript, "nbest", ())[1:NBEST_SHOWN]]
+        shown = heard.acted_on
+        text = Text.assemble(("heard ", "dim"), (f'"{shown.text or "(nothing)"}"', "bold"))
+        text.append(f" {shown.confidence:.2f}", style="dim")
+        nbest = getattr(transcript, "nbest", ())
+        others = [h for h in nbest if h != shown][: NBEST_SHOWN - 1]
         if others:
             alts = ", ".join(f"{h.text!r} {h.confidence:.2f}" for h in others)
             text.append(f" · or {alts}", style="dim")
