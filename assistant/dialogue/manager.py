@@ -31,7 +31,7 @@ from assistant.dialogue.types import (
     UtteranceHeard,
 )
 from assistant.language.types import Command, ParseResult
-from assistant.learning.orientation import roll_turn_deg
+from assistant.learning.orientation import roll_turn_deg, world_roll_deg
 from assistant.robot.motion import plan
 from assistant.robot.types import ActionResult, RobotAction, RobotState, Vec3
 from assistant.sessions.events import (
@@ -413,6 +413,8 @@ def _roll_turns(robot: RobotState, intent: Intent) -> tuple[RobotAction, ...]:
 
     Turning first, while the gripper is still far from the object, keeps the fingers' sweep away
     from it; the roll does not move the tool point, so the approach checked from here still holds.
+    The prediction is a world roll (J1 + J5): the approach turns the base and, ending pointing
+    down, rolls J5 back by as much, so J1 + J5 set now is J1 + J5 at the endpoint.
 
     >>> r = RobotState((0, 0, 0, -45, 10), (0.3, 0, 0.16), -45.0, 10.0, 0.06)
     >>> [(a.joint, a.delta_deg) for a in _roll_turns(r, Intent(roll_deg=-150.0))]
@@ -420,7 +422,7 @@ def _roll_turns(robot: RobotState, intent: Intent) -> tuple[RobotAction, ...]:
     """
     if intent.roll_deg is None:
         return ()
-    delta = roll_turn_deg(robot.roll_deg, intent.roll_deg)
+    delta = roll_turn_deg(world_roll_deg(robot.joints_deg), intent.roll_deg)
     if abs(delta) < ORIENT_TOLERANCE_DEG:
         return ()
     return (RobotAction(kind="rotate", joint="roll", delta_deg=round(delta, 4)),)
@@ -445,13 +447,21 @@ def approach_action(
     """The autonomous approach: to the endpoint above the object, pointing down (by default).
 
     The runner checks it whole on the arm before the manager may announce it. An orientation
-    prediction in ``intent`` (``pitch_deg``) sets the pitch it ends in instead.
+    prediction in ``intent`` sets the pitch it ends in (``pitch_deg``) and where above the
+    object it ends (``offset_xy_m``: where earlier grasps of the object ended).
 
     >>> approach_action(DialogueConfig("spoon"), (0.4, 0.0, 0.01)).pitch_deg
     -90.0
     >>> approach_action(DialogueConfig("spoon"), (0.4, 0.0, 0.01), Intent(pitch_deg=-80)).pitch_deg
     -80
+    >>> by_handle = Intent(offset_xy_m=(-0.02, 0.01))
+    >>> held = approach_action(DialogueConfig("spoon"), (0.4, 0.0, 0.01), by_handle)
+    >>> [round(v, 6) for v in held.target_xyz]
+    [0.38, 0.01, 0.033]
     """
+    if intent is not None and intent.offset_xy_m is not None:
+        dx, dy = intent.offset_xy_m
+        object_xyz = (object_xyz[0] + dx, object_xyz[1] + dy, object_xyz[2])
     target = endpoint(object_xyz, config.endpoint_offset_m)
     pitch = config.approach_pitch_deg
     if intent is not None and intent.pitch_deg is not None:

@@ -41,7 +41,11 @@ class Intent:
     """The pitch the autonomous approach should end in (an orientation prediction); None: the
     dialogue's own ``approach_pitch_deg``."""
     roll_deg: float | None = None
-    """The roll (modulo 180°) to turn the wrist to before the approach; None keeps it."""
+    """The world roll (J1 + J5, modulo 180°) to turn the wrist to before the approach; None
+    keeps it."""
+    offset_xy_m: tuple[float, float] | None = None
+    """Where above the object the approach should end: x/y from its geometric centre, metres
+    (where earlier grasps of it ended); None: above the centre, the paper's endpoint."""
 
 
 @dataclass(frozen=True, slots=True)

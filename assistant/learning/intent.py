@@ -166,6 +166,7 @@ class IntentEngine:
             approach=stage == "T",
             pitch_deg=None if hint is None else hint.pitch_deg,
             roll_deg=None if hint is None else hint.roll_deg,
+            offset_xy_m=None if hint is None else hint.offset_xy_m,
             next_seen=0 if pending is None else counts.get(pending.command, 0),
             next_total=sum(counts.values()),
         )

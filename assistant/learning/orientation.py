@@ -12,6 +12,16 @@ turn to during the autonomous move.
   returned in [−90, 90). A plain mean of 85° and −95° (the same grasp) would give a
   perpendicular −5°; the axial mean gives 85°. The dialogue turns the wrist by the shortest
   equivalent amount (:func:`roll_turn_deg`).
+- The roll is measured from the world's x axis, not from the turret: J1 + J5
+  (:func:`world_roll_deg`). The wrist's own J5 says nothing about the fingers without the
+  base's turn: the approach turns the base and, pointing down, turns J5 back by as much so the
+  jaw keeps its direction (``robot.trajectory.plan_line``), so only J1 + J5 survives the move. (Until issue 18's second
+  round the J5 of the final grasps was turned to *before* the approach, at the base's angle
+  there: the jaw ended off by the base's turn, 25° on the tweezers.)
+- Where: the mean offset of the tool at those closes from the object's geometric centre, seen
+  from above (``offset_xy_m``): the endpoint of the autonomous move goes above that point,
+  not above the centre, as the paper's 2.3 cm came from where study-1 grasps ended (III-B.3).
+  People hold a spoon by its handle: the centre is 2 cm from where every grasp of it ended.
 
 The final pose of a session is ``pose_after`` of its last ``C`` (close) command before the grasp
 succeeded (a lift does not change the orientation), else of its last command.
@@ -43,7 +53,9 @@ class GraspPose:
     pitch_deg: float
     """Gripper pitch from horizontal; −90 points straight down."""
     roll_deg: float
-    """Wrist roll (J5), degrees."""
+    """Wrist roll from the world's x axis (J1 + J5, :func:`world_roll_deg`), degrees."""
+    offset_xy_m: tuple[float, float] = (0.0, 0.0)
+    """The tool at the close minus the object's geometric centre, x and y, metres."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -52,16 +64,19 @@ class OrientationPrediction:
 
     pitch_deg: float
     roll_deg: float
-    """In [−90, 90): the roll modulo the gripper's half-turn symmetry."""
+    """In [−90, 90): the world roll (J1 + J5) modulo the gripper's half-turn symmetry."""
     source: str
     """``own`` (the user's grasps of the object) or ``everyone`` (all users' grasps of it)."""
     grasps: int
     """How many past grasps the prediction comes from."""
+    offset_xy_m: tuple[float, float] = (0.0, 0.0)
+    """Where above the object the grasps ended: the mean tool offset from its centre, metres."""
 
     def to_dict(self) -> dict[str, Any]:
         return {
             "pitch_deg": round(self.pitch_deg, 3),
             "roll_deg": round(self.roll_deg, 3),
+            "offset_xy_m": [round(v, 4) for v in self.offset_xy_m],
             "source": self.source,
             "grasps": self.grasps,
         }
@@ -97,14 +112,33 @@ def roll_turn_deg(current_deg: float, target_deg: float) -> float:
     return (target_deg - current_deg + 90.0) % 180.0 - 90.0 or 0.0
 
 
-def final_pose(commands: Sequence[dict[str, Any]]) -> tuple[float, float] | None:
-    """(pitch, roll) of a grasped session's last close, else of its last command; None if none."""
+def world_roll_deg(joints_deg: Sequence[float]) -> float:
+    """The wrist's roll from the world's x axis: J1 + J5, degrees (CRS joints).
+
+    It is what the approach keeps (pointing down, a turn of the base is rolled back by J5) and
+    what lines the fingers up with an object that has not moved, wherever the arm is.
+
+    >>> world_roll_deg((-30.0, 40.0, -70.0, -90.0, 100.0))
+    70.0
+    """
+    return float(joints_deg[0]) + float(joints_deg[4])
+
+
+def final_pose(
+    commands: Sequence[dict[str, Any]], object_xyz: Sequence[float] | None = None
+) -> tuple[float, float, tuple[float, float]] | None:
+    """(pitch, world roll, tool offset x/y from ``object_xyz``) of a grasped session's last
+    close, else of its last command; None if none. Without ``object_xyz`` the offset is 0."""
     closes = [c for c in commands if c.get("primitive") == "C" and c.get("pose_after")]
     chosen = closes[-1] if closes else (commands[-1] if commands else None)
     if chosen is None or not chosen.get("pose_after"):
         return None
     pose = chosen["pose_after"]
-    return float(pose["pitch_deg"]), float(pose["roll_deg"])
+    offset = (0.0, 0.0)
+    if object_xyz is not None:
+        tool = pose["tool_xyz"]
+        offset = (float(tool[0]) - float(object_xyz[0]), float(tool[1]) - float(object_xyz[1]))
+    return float(pose["pitch_deg"]), world_roll_deg(pose["joints_deg"]), offset
 
 
 def grasp_poses(sessions: Iterable[Any]) -> list[GraspPose]:
@@ -113,7 +147,7 @@ def grasp_poses(sessions: Iterable[Any]) -> list[GraspPose]:
     for s in sessions:
         if not s.grasped:
             continue
-        pose = final_pose(s.commands)
+        pose = final_pose(s.commands, s.start.get("object_xyz"))
         if pose is not None:
             out.append(GraspPose(s.user, s.object_name, *pose))
     return out
@@ -155,8 +189,16 @@ class OrientationPredictor:
         except ValueError:
             _LOGGER.info("the past rolls of %s have no mean direction; none predicted", object_name)
             return None
-        pitch = sum(p.pitch_deg for p in chosen) / len(chosen)
-        return OrientationPrediction(_rounded(pitch), _rounded(roll), source, len(chosen))
+        n = len(chosen)
+        pitch = sum(p.pitch_deg for p in chosen) / n
+        offset = tuple(round(sum(p.offset_xy_m[i] for p in chosen) / n, 4) + 0.0 for i in (0, 1))
+        return OrientationPrediction(
+            _rounded(pitch),
+            _rounded(roll),
+            source,
+            n,
+            offset,  # type: ignore[arg-type]
+        )
 
 
 def _rounded(angle_deg: float) -> float:

@@ -63,13 +63,34 @@ def test_axial_mean_and_the_shortest_turn():
     assert roll_turn_deg(150.0, -20.0) == pytest.approx(10.0)  # to 160°, not −170° the long way
 
 
-def test_final_pose_is_the_last_close():
+def _pose(pitch: float, j1: float, j5: float, xy: tuple[float, float] = (0.35, 0.0)) -> dict:
+    return {
+        "pitch_deg": pitch,
+        "roll_deg": j5,
+        "joints_deg": [j1, 40.0, -70.0, pitch, j5],
+        "tool_xyz": [*xy, 0.01],
+    }
+
+
+def test_final_pose_is_the_last_close_its_roll_from_the_world_axis_and_where_it_closed():
     commands = [
-        {"primitive": "C", "pose_after": {"pitch_deg": -70.0, "roll_deg": 5.0}},
-        {"primitive": "O", "pose_after": {"pitch_deg": -70.0, "roll_deg": 5.0}},
-        {"primitive": "C", "pose_after": {"pitch_deg": -89.0, "roll_deg": 12.0}},
-        {"primitive": "U", "pose_after": {"pitch_deg": -89.5, "roll_deg": 12.0}},
+        {"primitive": "C", "pose_after": _pose(-70.0, 0.0, 5.0)},
+        {"primitive": "O", "pose_after": _pose(-70.0, 0.0, 5.0)},
+        {"primitive": "C", "pose_after": _pose(-89.0, -20.0, 32.0, (0.33, 0.01))},
+        {"primitive": "U", "pose_after": _pose(-89.5, -20.0, 32.0)},
     ]
-    assert final_pose(commands) == (-89.0, 12.0)
-    assert final_pose(commands[3:]) == (-89.5, 12.0)
+    pitch, roll, offset = final_pose(commands, (0.35, 0.0, 0.005))
+    assert (pitch, roll) == (-89.0, 12.0)  # J1 + J5: the base turned −20°, the wrist 32°
+    assert offset == pytest.approx((-0.02, 0.01))
+    assert final_pose(commands[3:]) == (-89.5, 12.0, (0.0, 0.0))
     assert final_pose([]) is None
+
+
+def test_the_offset_where_grasps_ended_is_averaged_with_the_orientation():
+    history = [
+        GraspPose("a", "spoon", -90.0, 10.0, (-0.02, 0.004)),
+        GraspPose("b", "spoon", -88.0, 14.0, (-0.016, 0.0)),
+    ]
+    p = OrientationPredictor().fit(history).predict("c", "spoon")
+    assert p is not None and p.offset_xy_m == pytest.approx((-0.018, 0.002))
+    assert p.to_dict()["offset_xy_m"] == [-0.018, 0.002]
