@@ -359,6 +359,10 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
         or state.queued
         or state.pending is not None
         or event.robot.holding is not None
+        or (
+            config.approaches_per_session is not None
+            and state.autonomous_moves >= config.approaches_per_session
+        )
     ):
         return state, tuple(effects)
     action = approach_action(config, event.object_xyz, intent)

@@ -81,6 +81,14 @@ class DialogueConfig:
     """The target endpoint's height above the object's geometric centre (paper, III-B-3)."""
     trigger_margin_m: float = 0.015
     """An autonomous move is only worth making when the tool is this much farther away."""
+    approaches_per_session: int | None = 1
+    """How many autonomous approaches a session gets (None: no limit). Once the gripper is at
+    the endpoint the user fine-tunes it toward where they mean to hold the object, and Phase II
+    reads those small translations as the approach stage again: a second move pulls the gripper
+    back above the endpoint, undoing the user's correction (issue 18: 1.6 moves a run, unlimited,
+    in the unfiltered study). The paper's users, once it was reached, "continued issuing
+    commands to reach the object"; its learner fired again only after a move it could not make
+    (IV-C), which a refused move, not counted here, still allows."""
     max_undo: int = 50
     approach_pitch_deg: float | None = -90.0
     """The pitch an autonomous approach ends with: pointing down, from which "move down" and

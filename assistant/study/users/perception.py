@@ -59,6 +59,9 @@ class View:
     """Whether the last command was executed (False: refused, nothing moved)."""
     last_reason: str | None = None
     """The refusal reason code of the last command, if refused."""
+    own_tool_xyz: Vec3 | None = None
+    """Where the last command itself left the tool, when the arm then moved on by itself (the
+    learner's announced move); None when it did not. A person sees both motions apart."""
 
     @property
     def lifted(self) -> bool:

@@ -216,6 +216,10 @@ class SimulatedUser(GraspPhase):
         if last.command.is_translation and not view.fingers_on_object:
             self._recalibrate(last, view)
         axis = _axis_of(last.command.primitive)
+        if view.own_tool_xyz is not None:
+            # The arm moved on by itself after the command: the gap now is the move's doing, not
+            # an overshoot of the command's (the same user, learner off, never meets this).
+            return
         if axis is not None and self._last_gap is not None:
             now = self._target_gap(percept)[axis]
             if now * self._last_gap < 0 and abs(now) > APPROACH_TOLERANCE_M[axis] / 2:
@@ -232,12 +236,16 @@ class SimulatedUser(GraspPhase):
         is compared with the move they saw (judged with their perception noise); their
         ``calibration`` moves toward the ratio by the group's ``learn_rate``, and the lesson is
         kept for the next objects. Beginners learn slowly, so their overshoots persist longer.
+        The step is the command's own (``View.own_tool_xyz``): until issue 18's second round the
+        learner's autonomous move after a translation was counted as the words' doing, so users
+        of the learner-on conditions learned that "a little" goes decimetres.
         """
         if self._last_tool is None or self.params.learn_rate <= 0.0:
             return
         factor = MAGNITUDE_FACTORS[last.command.magnitude]
         expected = max(factor * self._last_distance, FLOOR_M)
-        moved = math.dist(view.tool_xyz, self._last_tool)
+        # The command's own step: an autonomous move after it is not what the words did.
+        moved = math.dist(view.own_tool_xyz or view.tool_xyz, self._last_tool)
         if moved < 0.5 * FLOOR_M:
             return
         seen = moved * math.exp(float(self.rng.normal(0.0, self.params.noise_rel)))

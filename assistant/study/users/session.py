@@ -39,6 +39,9 @@ class StepOutcome:
     reason: str | None = None
     grasped: bool = False
     """The object is physically grasped: both fingers on it and lifted with the gripper."""
+    own_tool_xyz: tuple[float, float, float] | None = None
+    """Where the command itself left the tool, when the arm then moved on by itself (an
+    autonomous move); None when it did not."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -87,6 +90,7 @@ def view_of(arm: Any, object_name: str, rest_z_m: float, last: StepOutcome | Non
         holding=bool(status.success),
         last_ok=True if last is None else last.ok,
         last_reason=None if last is None else last.reason,
+        own_tool_xyz=None if last is None else last.own_tool_xyz,
     )
 
 
@@ -272,10 +276,13 @@ class AssistantDriver:
             )
         result = reply.results[0] if reply.results else None
         grasped = reply.grasped or bool(self._arm.grasp_status().success)
+        # The user watched their command's own step before the arm moved on by itself.
+        moved_on = result is not None and any(r.ok for r in reply.results[1:])
         return StepOutcome(
             ok=bool(result is not None and result.ok),
             reason=None if result is None else result.reason,
             grasped=grasped,
+            own_tool_xyz=result.after.tool_xyz if moved_on and result is not None else None,
         )
 
     def finish(self, reason: str) -> None:
