@@ -174,6 +174,32 @@ def past_grasp_pitch(user: str, object_name: str, sessions_dir: Path | None = No
     return None
 
 
+def _orientation(
+    user: str, object_name: str, sessions_dir: Path | None, notices: list[Message]
+) -> Any:
+    """The predicted grasp orientation for a person's session (None: nobody grasped it yet),
+    noticed so the person knows the autonomous move will turn the gripper, and from what."""
+    from assistant.learning.grasp_history import predict_orientation
+
+    prediction = predict_orientation(
+        user, object_name, sessions_root(sessions_dir), paths.CORPUS_DIR
+    )
+    if prediction is not None:
+        params = {"object": object_name, **prediction.to_dict()}
+        notices.append(
+            Message(
+                "orientation_predicted", prompts.render("orientation_predicted", params), params
+            )
+        )
+    return prediction
+
+
+def _orientation_field(intent: Any) -> dict[str, Any]:
+    """The ``session_start`` field of a learner's orientation prediction, if it has one."""
+    prediction = getattr(intent, "orientation", None)
+    return {} if prediction is None else {"orientation": prediction.to_dict()}
+
+
 def save_learned(assistant: Assistant, user: str, users_dir: Path | None = None) -> Path | None:
     """Keep what an offline-learner session learned of this user (JSON, not pickle), atomically.
 
@@ -213,6 +239,7 @@ def build_assistant(
     motion: str = "toward",
     intent: Any | None = None,
     paper_approach: bool = False,
+    orient: bool = True,
 ) -> Assistant:
     """Build a ready ``Assistant``: the arm reset with ``object_name`` as the target.
 
@@ -237,6 +264,12 @@ def build_assistant(
             sessions) to use instead of loading one; only with a ``learner`` other than ``off``.
         paper_approach: the autonomous approach keeps the gripper's pitch, as the paper's did
             (the usability study's study 2), instead of ending pointing down.
+        orient: with the learner on, the autonomous approach turns the gripper to the pitch and
+            roll, and ends above the point, of this user's earlier successful grasps of the
+            object, else everyone's (the sessions root's logs and the seed corpus;
+            ``learning.grasp_history``); announced at the start and with each move. On by
+            default: in the usability study it saved a quarter of the commands. Not for
+            simulated users or a given ``intent`` (the study builds its own).
     """
     from assistant.language.parser import CommandParser
     from assistant.robot.motion import MOTION_MODES
@@ -262,9 +295,10 @@ def build_assistant(
 
         folder = learner_models_dir(user, users_dir, models_dir, simulated=simulated)
         personal = models_dir is None and folder != paths.MODELS_DIR
-        intent = _load_learner(
-            folder, learner, notices, personal=personal, settings=SETTINGS[learner_settings]
-        )
+        settings = dict(SETTINGS[learner_settings])
+        if orient and not simulated:
+            settings["orientation"] = _orientation(user, object_name, sessions_dir, notices)
+        intent = _load_learner(folder, learner, notices, personal=personal, settings=settings)
 
     writer = None
     session_id = None
@@ -296,6 +330,7 @@ def build_assistant(
         "learner_mode": learner,
         "motion": motion,
         **({"approach_pitch_deg": config.approach_pitch_deg} if learner != "off" else {}),
+        **_orientation_field(intent),
         "simulated": simulated,
         "seed": seed,
         "started_at": None if simulated else time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()),

@@ -281,6 +281,13 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
         where = _fmt_xyz(p.get("target_xyz"))
         turn = ", turning the gripper as this object is usually grasped" if p.get("turns") else ""
         return f"Heads up: I'm moving on my own to just above the object {where}{turn}. Say 'stop'."
+    if key == "orientation_predicted":
+        whose = "you" if p.get("source") == "own" else "people"
+        n = p.get("grasps", 0)
+        return (
+            f"When I move on my own, I'll turn the gripper the way {whose} grasped the "
+            f"{p.get('object', 'object')} before ({n} grasp{'s' if n != 1 else ''})."
+        )
     if key == "offer_autonomous":
         return (
             "You seem to be approaching the object. Shall I move to just above it "

@@ -99,6 +99,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "the last 3, p >= 0.7",
     )
     p.add_argument(
+        "--no-orient",
+        action="store_true",
+        help="the autonomous move keeps the gripper's turn instead of turning it the way you "
+        "(else people) grasped the object before",
+    )
+    p.add_argument(
         "--confirm", action="store_true", help="ask before an autonomous move instead of announcing"
     )
     p.add_argument("--gui", action="store_true", help="show the PyBullet window (needs a display)")
@@ -230,6 +236,7 @@ def _session_options(args: argparse.Namespace) -> dict:
         "confirm_autonomous": args.confirm,
         "users_dir": args.users_dir,
         "motion": args.motion,
+        "orient": not args.no_orient,
     }
 
 
