@@ -230,7 +230,7 @@ def test_a_damaged_personal_table_is_kept_aside_and_the_session_starts(arm, tmp_
         (own / name).write_bytes((paths.MODELS_DIR / name).read_bytes())
     (own / damaged).write_text('{"v": 1, "patterns": [[1, 2', "utf-8")  # cut short by a crash
     assistant = _session(arm, tmp_path, "spoon", learner="offline", record=False)
-    (notice,) = assistant.notices
+    (notice,) = [m for m in assistant.notices if m.key == "data_damaged"]
     assert str(own / damaged) in notice.text and "shared tables" in notice.text
     assert (own / f"{damaged}.damaged").read_text("utf-8").startswith('{"v": 1, "patterns"')
     assert assistant.handle_text("move down").results[0].ok  # the session goes on

@@ -128,6 +128,40 @@ def test_the_statistics_are_computed_from_the_runs():
     assert again["time_reduction"] < 0 < head["time_reduction"]
 
 
+def test_recorded_sessions_pair_every_session_by_its_mean_per_user_object_and_condition():
+    """``--sessions`` (issue 18): a person's several sessions of an object all count — each
+    (user, object, condition) is the mean of its sessions, then paired — not the last one."""
+    runs = [
+        _run(None, "ann", "off", 20, 80.0),
+        _run(None, "ann", "off", 16, 60.0),  # a second learner-off session of the spoon
+        _run(None, "ann", "auto", 18, 50.0),
+        _run(None, "ann", "auto", 14, 40.0),
+        _run(None, "ann", "auto", 13, 33.0),
+        _run(None, "bob", "off", 22, 90.0),
+        _run(None, "bob", "auto", 21, 81.0),
+        _run(None, "cy", "off", 30, 99.0),  # never with the learner: nothing to pair
+    ]
+    pp = usability_stats.pairs(runs, "off", "auto")
+    assert [(a.user, a.runs, b.runs) for a, b in pp] == [("ann", 2, 3), ("bob", 1, 1)]
+    (ann_off, ann_on), _ = pp
+    assert (ann_off.commands, ann_off.time_s) == (18.0, 70.0)
+    assert (ann_on.commands, ann_on.time_s) == (15.0, 41.0)
+    head = usability_stats.json_figures(usability.StudyResult(runs=runs, seeds=[None]))
+    expected = stats.ttest_rel([70.0, 90.0], [41.0, 81.0]).pvalue
+    assert head["p_time"] == pytest.approx(expected)
+    table = usability_stats.tests(runs, "off", "auto")["all"]
+    assert table["pairs"] == 2 and table["off"]["mean_time_s"] == 80.0
+
+
+def test_a_persons_session_with_a_predicted_orientation_is_auto_orient(tmp_path):
+    start = {"type": "session_start", "v": 1, "t": 0.0, "user": "ann", "object": "key",
+             "learner_mode": "offline", "simulated": False}  # fmt: skip
+    for name, extra in (("a", {}), ("b", {"orientation": {"roll_deg": 10.0}})):
+        events = [{**start, **extra}, {"type": "session_end", "v": 1, "t": 9.0, "reason": "quit"}]
+        (tmp_path / f"{name}.jsonl").write_text("".join(json.dumps(e) + "\n" for e in events))
+    assert [r.condition for r in usability.runs_of(tmp_path)] == ["auto", "auto_orient"]
+
+
 def test_json_has_exactly_the_issues_keys_and_sessions_reads_recorded_logs(small, tmp_path, capsys):
     _, out, _ = small
     parser = argparse.ArgumentParser()

@@ -89,11 +89,14 @@ class StudyResult:
 
 
 def _condition_of(start: dict[str, Any]) -> str:
-    """A log's condition: its ``study_condition``, else off/auto from its learner mode."""
+    """A log's condition: its ``study_condition``, else from its learner mode: off, auto, or
+    auto_orient when the session's learner predicted an orientation (a person's ``run``)."""
     condition = start.get("study_condition")
     if condition:
         return str(condition)
-    return "off" if start.get("learner_mode", "off") == "off" else "auto"
+    if start.get("learner_mode", "off") == "off":
+        return "off"
+    return "auto_orient" if start.get("orientation") else "auto"
 
 
 def run_of(session: Any, *, announce: str = "shown") -> Run:

@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 import statistics
 from collections.abc import Sequence
-from dataclasses import asdict
+from dataclasses import asdict, dataclass
 from typing import Any
 
 from assistant.study.experiments.usability import CONDITIONS, Run, StudyResult
@@ -60,7 +60,7 @@ def _reduction(base: float | None, other: float | None) -> float | None:
     return round(1.0 - other / base, 4)
 
 
-def in_row(run: Run, split: str) -> bool:
+def in_row(run: Run | Cell, split: str) -> bool:
     """Whether a run belongs to a row of Table IV (a group, ``nonbeginner`` or ``all``)."""
     if split == "all":
         return True
@@ -91,17 +91,55 @@ def condition_figures(runs: Sequence[Run]) -> dict[str, Any]:
     }
 
 
-def pairs(runs: Sequence[Run], a: str, b: str) -> list[tuple[Run, Run]]:
-    """Runs of conditions ``a`` and ``b`` paired by seed, user and object (both present)."""
-    key = {(r.seed, r.user, r.object_name): r for r in runs if r.condition == b}
-    out = []
+@dataclass(frozen=True, slots=True)
+class Cell:
+    """The runs of one seed, user, object and condition, as one unit of a paired test."""
+
+    seed: int | None
+    user: str
+    group: str
+    object_name: str
+    condition: str
+    runs: int
+    """How many sessions were averaged (1 in a simulated study; a person may have several)."""
+    commands: float
+    """Mean commands of those sessions."""
+    time_s: float
+    """Mean time of those sessions, seconds."""
+
+
+def cells(runs: Sequence[Run], condition: str) -> dict[tuple[Any, str, str], Cell]:
+    """The runs of ``condition`` by (seed, user, object), each key's sessions averaged.
+
+    A person may grasp an object several times with the learner off and on (``--sessions``);
+    every session counts, each key once, so the paired test pairs one mean with one mean.
+    """
+    grouped: dict[tuple[Any, str, str], list[Run]] = {}
     for r in runs:
-        if r.condition == a and (r.seed, r.user, r.object_name) in key:
-            out.append((r, key[(r.seed, r.user, r.object_name)]))
-    return out
+        if r.condition == condition:
+            grouped.setdefault((r.seed, r.user, r.object_name), []).append(r)
+    return {
+        key: Cell(
+            *key[:2],
+            group=rs[0].group,
+            object_name=key[2],
+            condition=condition,
+            runs=len(rs),
+            commands=statistics.fmean(r.commands for r in rs),
+            time_s=statistics.fmean(r.time_s for r in rs),
+        )
+        for key, rs in grouped.items()
+    }
 
 
-def _p(pairs_: Sequence[tuple[Run, Run]], what: str) -> float | None:
+def pairs(runs: Sequence[Run], a: str, b: str) -> list[tuple[Cell, Cell]]:
+    """Conditions ``a`` and ``b`` paired by seed, user and object (both present), each side the
+    mean of that key's sessions (``cells``), in the order the keys first appear in ``a``."""
+    left, right = cells(runs, a), cells(runs, b)
+    return [(cell, right[key]) for key, cell in left.items() if key in right]
+
+
+def _p(pairs_: Sequence[tuple[Cell, Cell]], what: str) -> float | None:
     from assistant.study.experiments.phase1 import paired_p
 
     values = [(getattr(x, what), getattr(y, what)) for x, y in pairs_]
