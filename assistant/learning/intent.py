@@ -19,7 +19,13 @@ passing commands "predicted with greater than 70% certainty"): ``filtered=True``
 stage only after a command that Phase I had predicted right with p > 0.7 (as the experiments
 read the filter), test window 2 (the classifier is fitted on windows of 3 by ``learn fit``), and
 ``strict=True`` (p > t, not p >= t). ``SETTINGS["unfiltered"]`` is the earlier configuration:
-the stage after every command, test window 3, p >= 0.7.
+the stage after every command, test window 3, p >= 0.7. ``SETTINGS["confident"]`` is the other
+literal reading of the filter (``filter_on="confident"``): the stage after every command Phase I
+had predicted with p > 0.7, right or wrong (the Phase II experiment's ``filtered_confident``).
+The text says which commands pass — those "that could be predicted with greater than 70%
+certainty" — not that the prediction had to come true; on the learner-off sessions of roster
+2010 it finds the approach stage in 47 of 60 sessions (median command 8, the paper's "by the
+seventh"), the ``right`` reading in 15 (median 9).
 
 Modes: ``offline`` keeps the pattern table and extends it with every observed command and every
 learned session; ``online`` starts each session (``reset()``) with an empty table of the same
@@ -43,8 +49,18 @@ MODES: tuple[str, ...] = ("offline", "online")
 SETTINGS: dict[str, dict[str, object]] = {
     "paper": {"threshold": 0.7, "strict": True, "test_window": 2, "filtered": True},
     "unfiltered": {"threshold": 0.7, "strict": False, "test_window": 3, "filtered": False},
+    "confident": {
+        "threshold": 0.7,
+        "strict": True,
+        "test_window": 2,
+        "filtered": True,
+        "filter_on": "confident",
+    },
 }
-"""Named engine configurations: the paper's (the default) and the earlier unfiltered one."""
+"""Named engine configurations: the paper's (the default), the earlier unfiltered one, and the
+paper's with the other reading of its filter (``confident``)."""
+FILTER_ON: tuple[str, ...] = ("right", "confident")
+"""Which commands the filter passes: those Phase I predicted right, or predicted at all."""
 ENDPOINT_ABOVE_M = 0.023
 """The target endpoint's height above the object's geometric centre (paper III-B.3), metres."""
 PATTERNS_FILE = "patterns.json"
@@ -70,7 +86,9 @@ class IntentEngine:
         threshold: Phase I's prediction threshold t.
         test_window: how many recent commands Phase II classifies (the paper's 2).
         mode: ``"offline"`` (keep and extend the table) or ``"online"`` (cleared per session).
-        filtered: report the stage only after a command Phase I predicted right (the paper's).
+        filtered: report the stage only after a command Phase I predicted (the paper's).
+        filter_on: ``right`` (the prediction came true) or ``confident`` (a prediction was
+            made, p > threshold, whatever came): see the module docstring.
         strict: predict only when p > threshold (the paper's "greater than"); else p >= it.
         orientation: the predicted grasp orientation for this session's user and object
             (``OrientationPredictor.predict``); None keeps the gripper's orientation.
@@ -87,7 +105,10 @@ class IntentEngine:
         filtered: bool = True,
         strict: bool = True,
         orientation: OrientationPrediction | None = None,
+        filter_on: str = "right",
     ):
+        if filter_on not in FILTER_ON:
+            raise ValueError(f"expected filter_on in {FILTER_ON}, actually: {filter_on!r}")
         if mode not in MODES:
             raise ValueError(f"expected mode in {MODES}, actually: {mode!r}")
         if test_window < 1:
@@ -100,6 +121,7 @@ class IntentEngine:
         self.filtered = filtered
         self.orientation = orientation
         self.strict = strict
+        self.filter_on = filter_on
         self._table = patterns
         self._predictor = self._new_predictor(patterns)
         self._observed: list[str] = []
@@ -147,7 +169,9 @@ class IntentEngine:
 
     def observe(self, primitive: str) -> Intent:
         """The user gave ``primitive``: learn it, then say what comes next and where we are."""
-        was_predicted = self._pending is not None and self._pending.command == primitive
+        was_predicted = self._pending is not None and (
+            self.filter_on == "confident" or self._pending.command == primitive
+        )
         self._predictor.observe(primitive)
         self._observed.append(primitive)
         self._pending = self._predictor.predict()

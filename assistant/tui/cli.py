@@ -92,11 +92,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--learner-settings",
-        choices=("paper", "unfiltered"),
+        choices=("paper", "unfiltered", "confident"),
         default="paper",
         help="paper (default): the stage after a command Phase I predicted right, from the last "
         "2 commands, predictions with p > 0.7; unfiltered: the stage after every command, from "
-        "the last 3, p >= 0.7",
+        "the last 3, p >= 0.7; confident: as paper, after every command Phase I predicted, right "
+        "or wrong",
     )
     p.add_argument(
         "--no-orient",

@@ -67,6 +67,19 @@ def test_filtered_reports_stage_only_after_a_predicted_command():
     assert engine.observe("F").stage is not None  # F was predicted after TD RL
 
 
+def test_the_confident_reading_passes_a_predicted_command_even_when_it_came_out_wrong():
+    """Issue 18: the paper's filter passes commands "predicted with greater than 70% certainty";
+    ``confident`` does not also ask that the prediction came true (``right``, the default)."""
+    for filter_on, passed in (("right", False), ("confident", True)):
+        engine = _engine(filtered=True, test_window=2, filter_on=filter_on)
+        engine.observe("TD")
+        assert engine.observe("RL").next_command == "F"  # F predicted ...
+        assert (engine.observe("B").stage is not None) is passed  # ... and B came
+    assert SETTINGS["confident"] == {**SETTINGS["paper"], "filter_on": "confident"}
+    with pytest.raises(ValueError, match="filter_on"):
+        _engine(filter_on="sometimes")
+
+
 def test_save_load_and_missing_models(tmp_path):
     engine = _engine()
     engine.save(tmp_path)

@@ -80,7 +80,8 @@ def test_the_conditions_differ_only_in_the_learner_setting(small):
             on = by_condition[condition][name]
             differ = {k for k in off.start | on.start if off.start.get(k) != on.start.get(k)}
             learner = {"learner_mode", "study_condition", "study_learner_settings"}
-            assert differ - {"approach_pitch_deg"} == learner  # the approach's pitch, if set
+            # and the approach's pitch, if set, and (auto_orient) the predicted orientation
+            assert differ - {"approach_pitch_deg", "orientation"} == learner
             assert (off.start["learner_mode"], on.start["learner_mode"]) == ("off", "offline")
             # Until the learner acts, the user says exactly the same commands.
             moved = [i for i, e in enumerate(on.events) if e["type"] == "autonomous_move"]

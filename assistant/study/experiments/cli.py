@@ -150,6 +150,14 @@ def _register_study(sub: argparse._SubParsersAction) -> None:
         "window 3, p >= 0.7), not only after one Phase I predicted (a sensitivity check)",
     )
     p.add_argument(
+        "--learner-settings",
+        choices=("paper", "unfiltered", "confident"),
+        default=None,
+        help="the learner's settings (default paper; --unfiltered is unfiltered): confident "
+        "reads the paper's filter as passing every command Phase I predicted with p > 0.7, "
+        "right or wrong",
+    )
+    p.add_argument(
         "--announce",
         choices=("shown", "spoken"),
         default="shown",
@@ -283,7 +291,11 @@ def _study(args: argparse.Namespace) -> int:
                 key="--conditions",
             )
         users = None if args.users is None else [u.strip() for u in args.users.split(",")]
-        settings = "unfiltered" if args.unfiltered else "paper"
+        settings = args.learner_settings or ("unfiltered" if args.unfiltered else "paper")
+        if args.unfiltered and settings != "unfiltered":
+            raise ConfigError(
+                f"--unfiltered contradicts --learner-settings {settings}", key="--unfiltered"
+            )
         try:
             result = usability.run_study(
                 seeds,

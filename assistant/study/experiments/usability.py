@@ -45,7 +45,7 @@ DEFAULT_SEEDS: tuple[int, ...] = (2010, 2011, 2012)
 """The rosters of simulated users the study runs by default."""
 TRAIN_WINDOW = 3
 """Phase II's training window, the paper's choice (III-B)."""
-LEARNER_SETTINGS: tuple[str, ...] = ("paper", "unfiltered")
+LEARNER_SETTINGS: tuple[str, ...] = ("paper", "unfiltered", "confident")
 """The engine configurations the study can run (``assistant.learning.intent.SETTINGS``)."""
 UNDO_MARGIN_M = 0.01
 """A translation right after an autonomous move that takes the tool this much farther from the
@@ -290,8 +290,10 @@ def run_study(
         jobs: processes (default: the CPUs).
         announce: how the time model counts announcements (``timing.ANNOUNCEMENTS``).
         settings: the engine's configuration: ``paper`` (Phase II reports a stage only after a
-            command Phase I predicted right with p > 0.7, test window 2) or ``unfiltered`` (a
-            stage after every command, test window 3, p >= 0.7: a sensitivity check).
+            command Phase I predicted right with p > 0.7, test window 2), ``unfiltered`` (a
+            stage after every command, test window 3, p >= 0.7: a sensitivity check) or
+            ``confident`` (the paper's, a stage after every command Phase I predicted with
+            p > 0.7, right or wrong: the other reading of its filter).
 
     Raises:
         ValueError: an unknown condition, user or object, or fewer than two users with the
