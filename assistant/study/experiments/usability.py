@@ -14,8 +14,11 @@ the learner setting:
   (``build_assistant(paper_approach=True)``);
 - ``auto_orient`` — as ``auto``, but the move turns the gripper to the orientation
   :class:`~assistant.learning.orientation.OrientationPredictor` predicts from the other users'
-  learner-off grasps of the object: the wrist turns to the predicted roll, then the approach
-  ends at the predicted pitch.
+  learner-off grasps of the object: the wrist turns to the predicted world roll (J1 + J5), then
+  the approach ends at the predicted pitch, 2.3 cm above where those grasps closed.
+
+In both learner-on conditions the learner makes one approach per session (the dialogue's
+``approaches_per_session``), as a person's ``run`` does.
 
 Every session is written as a log, and every figure comes from the logs (:func:`runs_of`, then
 ``usability_stats``), the same way for a folder of recorded sessions of people (``--sessions``).
