@@ -277,14 +277,16 @@ class Assistant:
                 return None
             intent = self.intent.observe(effect.primitive)
             robot, object_xyz = self.robot.state(), self.robot.object_position()
+            refusal, learned = (
+                self._approach_refusal(intent, object_xyz) if intent.approach else (None, True)
+            )
             return IntentInferred(
                 intent=intent,
                 robot=robot,
                 object_xyz=object_xyz,
                 prediction_refusal=self._refusal_of_prediction(intent, robot, object_xyz),
-                approach_refusal=self._refusal_of(approach_action(self.config, object_xyz, intent))
-                if intent.approach
-                else None,
+                approach_refusal=refusal,
+                approach_learned_height=learned,
             )
         elif isinstance(effect, Teach):
             self._teach(effect, messages)
@@ -292,6 +294,20 @@ class Assistant:
             self.end_reason = effect.reason
             self.finish(effect.reason)
         return None
+
+    def _approach_refusal(self, intent: Intent, object_xyz: Vec3) -> tuple[str | None, bool]:
+        """Why the arm would refuse the autonomous approach (None: it would not), and whether
+        it ends at the learned height: safety first, a learned endpoint the arm refuses (a
+        joint limit, the table, a finger on the object) falls back to the paper's height."""
+        refusal = self._refusal_of(approach_action(self.config, object_xyz, intent))
+        if refusal is None or intent.height_m is None:
+            return refusal, True
+        paper = approach_action(self.config, object_xyz, intent, learned_height=False)
+        fallback = self._refusal_of(paper)
+        if fallback is not None:
+            return fallback, False
+        _LOGGER.info("the learned endpoint would be refused (%s): the paper's height", refusal)
+        return None, False
 
     def _refusal_of(self, action: RobotAction) -> str | None:
         """Why the arm would refuse ``action`` from where it is now (checked whole), or None."""

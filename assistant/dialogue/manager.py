@@ -33,6 +33,7 @@ from assistant.dialogue.types import (
 from assistant.language.types import Command, ParseResult
 from assistant.learning.orientation import roll_turn_deg, world_roll_deg
 from assistant.robot.motion import plan
+from assistant.robot.trajectory import FINGERTIP_CLEARANCE_M
 from assistant.robot.types import ActionResult, RobotAction, RobotState, Vec3
 from assistant.sessions.events import (
     AutonomousMoveLogged,
@@ -365,7 +366,9 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
         )
     ):
         return state, tuple(effects)
-    action = approach_action(config, event.object_xyz, intent)
+    action = approach_action(
+        config, event.object_xyz, intent, learned_height=event.approach_learned_height
+    )
     target = action.target_xyz
     assert target is not None
     to_object = _dist(event.robot.tool_xyz, event.object_xyz)
@@ -446,13 +449,19 @@ def shown_probability(intent: Intent) -> float:
 
 
 def approach_action(
-    config: DialogueConfig, object_xyz: Vec3, intent: Intent | None = None
+    config: DialogueConfig,
+    object_xyz: Vec3,
+    intent: Intent | None = None,
+    *,
+    learned_height: bool = True,
 ) -> RobotAction:
     """The autonomous approach: to the endpoint above the object, pointing down (by default).
 
     The runner checks it whole on the arm before the manager may announce it. An orientation
-    prediction in ``intent`` sets the pitch it ends in (``pitch_deg``) and where above the
-    object it ends (``offset_xy_m``: where earlier grasps of the object ended).
+    prediction in ``intent`` sets the pitch it ends in (``pitch_deg``), where above the object
+    it ends (``offset_xy_m``: where earlier grasps of the object ended) and, unless
+    ``learned_height`` is False (the runner found that move refused), how high
+    (:func:`learned_endpoint_z`); else the paper's 2.3 cm above the centre.
 
     >>> approach_action(DialogueConfig("spoon"), (0.4, 0.0, 0.01)).pitch_deg
     -90.0
@@ -462,15 +471,42 @@ def approach_action(
     >>> held = approach_action(DialogueConfig("spoon"), (0.4, 0.0, 0.01), by_handle)
     >>> [round(v, 6) for v in held.target_xyz]
     [0.38, 0.01, 0.033]
+    >>> low = approach_action(DialogueConfig("spoon"), (0.4, 0.0, 0.004), Intent(height_m=0.0))
+    >>> low.target_xyz
+    (0.4, 0.0, 0.009)
     """
     if intent is not None and intent.offset_xy_m is not None:
         dx, dy = intent.offset_xy_m
         object_xyz = (object_xyz[0] + dx, object_xyz[1] + dy, object_xyz[2])
     target = endpoint(object_xyz, config.endpoint_offset_m)
+    if learned_height and intent is not None and intent.height_m is not None:
+        target = (target[0], target[1], learned_endpoint_z(object_xyz[2], intent.height_m))
     pitch = config.approach_pitch_deg
     if intent is not None and intent.pitch_deg is not None:
         pitch = intent.pitch_deg
     return RobotAction(kind="move_to", target_xyz=target, pitch_deg=pitch)
+
+
+OBJECT_CLEARANCE_M = FINGERTIP_CLEARANCE_M
+"""How far above an object's top an autonomous move may end, metres: the arm's own closest
+approach of the fingertips to a surface (``robot.trajectory.FINGERTIP_CLEARANCE_M``)."""
+
+
+def learned_endpoint_z(centre_z_m: float, height_m: float) -> float:
+    """The learned endpoint's height: ``height_m`` above the object's centre (where earlier
+    grasps closed), but never lower than ``OBJECT_CLEARANCE_M`` above its top.
+
+    The object rests on the table (z = 0) with its geometric centre at half its height (the
+    scene's convention), so its top is at twice the centre's height. Earlier grasps close with
+    the fingers around the object, below its top; an autonomous move stops just above it, and
+    the person closes or lowers the last millimetres (a move could not see a finger landing
+    on the object).
+
+    >>> learned_endpoint_z(0.004, 0.0), learned_endpoint_z(0.004, 0.02)
+    (0.009, 0.024)
+    """
+    top = 2.0 * centre_z_m
+    return round(max(centre_z_m + height_m, top + OBJECT_CLEARANCE_M), 6)
 
 
 def _declined(state: DialogueState) -> DialogueState:

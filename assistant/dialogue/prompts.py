@@ -32,6 +32,7 @@ REFUSALS: dict[str, str] = {
     "no_object": "There is no such object on the table.",
     "invalid": "That move is not valid.",
     "self_collision": "I can't do that: the gripper would hit the robot's own base.",
+    "object_collision": "I can't do that: the gripper would go into the object.",
     "stopped": "Stopped.",
 }
 

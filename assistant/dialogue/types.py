@@ -46,6 +46,10 @@ class Intent:
     offset_xy_m: tuple[float, float] | None = None
     """Where above the object the approach should end: x/y from its geometric centre, metres
     (where earlier grasps of it ended); None: above the centre, the paper's endpoint."""
+    height_m: float | None = None
+    """How high above the object's geometric centre the approach should end (where earlier
+    grasps of it closed, ``OrientationPrediction.height_m``), never lower than just clear of
+    its top; None: the paper's 2.3 cm (``DialogueConfig.endpoint_offset_m``)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -173,6 +177,9 @@ class IntentInferred:
     """Why the arm would refuse the predicted command now (a reason code), if it would."""
     approach_refusal: str | None = None
     """Why the arm would refuse the autonomous approach now, if it would (checked whole)."""
+    approach_learned_height: bool = True
+    """False when the approach to the learned height (``Intent.height_m``) would be refused
+    and the one to the paper's height would not: the move then ends at the paper's height."""
 
 
 Event = UtteranceHeard | ActionCompleted | IntentInferred

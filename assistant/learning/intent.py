@@ -9,11 +9,11 @@ After each primitive the user gives, :meth:`IntentEngine.observe` returns an :cl
 - ``approach``: True when that stage is T (approach/translate). The dialogue then moves the
   gripper to :func:`target_endpoint` — 2.3 cm above the object's geometric centre (paper III-B.3)
   — if the arm is farther than that and the pose is not singular; the engine never moves the arm.
-- ``pitch_deg`` / ``roll_deg`` / ``offset_xy_m``: with an ``orientation`` given (an
-  :class:`~assistant.learning.orientation.OrientationPrediction` for this user and object, beyond
-  the paper), the orientation the autonomous move should turn the gripper to (the roll as a world
-  roll, J1 + J5) and where above the object it should end (above where earlier grasps of it
-  closed, not its centre); None otherwise.
+- ``pitch_deg`` / ``roll_deg`` / ``offset_xy_m`` / ``height_m``: with an ``orientation`` given
+  (an :class:`~assistant.learning.orientation.OrientationPrediction` for this user and object,
+  beyond the paper), the orientation the autonomous move should turn the gripper to (the roll as
+  a world roll, J1 + J5) and where it should end (above where earlier grasps of it closed, not
+  its centre, and as high as they closed, not 2.3 cm); None otherwise.
 
 The defaults are the paper's configuration (III-B.5: "a testing window size of two or three
 commands coupled with a training window of three commands and the filtered method", the filter
@@ -193,6 +193,7 @@ class IntentEngine:
             pitch_deg=None if hint is None else hint.pitch_deg,
             roll_deg=None if hint is None else hint.roll_deg,
             offset_xy_m=None if hint is None else hint.offset_xy_m,
+            height_m=None if hint is None else hint.height_m,
             next_seen=0 if pending is None else counts.get(pending.command, 0),
             next_total=sum(counts.values()),
         )

@@ -22,6 +22,12 @@ turn to during the autonomous move.
   from above (``offset_xy_m``): the endpoint of the autonomous move goes above that point,
   not above the centre, as the paper's 2.3 cm came from where study-1 grasps ended (III-B.3).
   People hold a spoon by its handle: the centre is 2 cm from where every grasp of it ended.
+- How high: the height of the tool at those closes above the object's centre (``height_m``),
+  the mean plus one standard deviation of them — above where most of the earlier grasps
+  closed, derived as the paper derived its 2.3 cm (from where earlier sessions ended, III-C.3)
+  and as conservative as the earlier grasps are spread. The dialogue never ends the move lower
+  than just clear of the object's top (``dialogue.manager.approach_action``): a grasp closes
+  with the fingers around the object, which an autonomous move does not risk.
 
 The final pose of a session is ``pose_after`` of its last ``C`` (close) command before the grasp
 succeeded (a lift does not change the orientation), else of its last command.
@@ -56,6 +62,9 @@ class GraspPose:
     """Wrist roll from the world's x axis (J1 + J5, :func:`world_roll_deg`), degrees."""
     offset_xy_m: tuple[float, float] = (0.0, 0.0)
     """The tool at the close minus the object's geometric centre, x and y, metres."""
+    height_m: float | None = None
+    """The tool's height at the close above the object's geometric centre, metres (None: not
+    known, e.g. a history without the object's position)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -71,12 +80,16 @@ class OrientationPrediction:
     """How many past grasps the prediction comes from."""
     offset_xy_m: tuple[float, float] = (0.0, 0.0)
     """Where above the object the grasps ended: the mean tool offset from its centre, metres."""
+    height_m: float | None = None
+    """How high above the object's centre the move should end: the mean plus one standard
+    deviation of the closes' heights, metres; None when no grasp's height is known."""
 
     def to_dict(self) -> dict[str, Any]:
         return {
             "pitch_deg": round(self.pitch_deg, 3),
             "roll_deg": round(self.roll_deg, 3),
             "offset_xy_m": [round(v, 4) for v in self.offset_xy_m],
+            "height_m": None if self.height_m is None else round(self.height_m, 4),
             "source": self.source,
             "grasps": self.grasps,
         }
@@ -126,19 +139,22 @@ def world_roll_deg(joints_deg: Sequence[float]) -> float:
 
 def final_pose(
     commands: Sequence[dict[str, Any]], object_xyz: Sequence[float] | None = None
-) -> tuple[float, float, tuple[float, float]] | None:
-    """(pitch, world roll, tool offset x/y from ``object_xyz``) of a grasped session's last
-    close, else of its last command; None if none. Without ``object_xyz`` the offset is 0."""
+) -> tuple[float, float, tuple[float, float], float | None] | None:
+    """(pitch, world roll, tool offset x/y from ``object_xyz``, tool height above it) of a
+    grasped session's last close, else of its last command; None if none. Without
+    ``object_xyz`` the offset is 0 and the height None."""
     closes = [c for c in commands if c.get("primitive") == "C" and c.get("pose_after")]
     chosen = closes[-1] if closes else (commands[-1] if commands else None)
     if chosen is None or not chosen.get("pose_after"):
         return None
     pose = chosen["pose_after"]
-    offset = (0.0, 0.0)
+    offset, height = (0.0, 0.0), None
     if object_xyz is not None:
-        tool = pose["tool_xyz"]
-        offset = (float(tool[0]) - float(object_xyz[0]), float(tool[1]) - float(object_xyz[1]))
-    return float(pose["pitch_deg"]), world_roll_deg(pose["joints_deg"]), offset
+        tool = [float(v) for v in pose["tool_xyz"]]
+        centre = [float(v) for v in object_xyz]
+        offset = (tool[0] - centre[0], tool[1] - centre[1])
+        height = tool[2] - centre[2]
+    return float(pose["pitch_deg"]), world_roll_deg(pose["joints_deg"]), offset, height
 
 
 def grasp_poses(sessions: Iterable[Any]) -> list[GraspPose]:
@@ -198,7 +214,27 @@ class OrientationPredictor:
             source,
             n,
             offset,  # type: ignore[arg-type]
+            close_height_m([p.height_m for p in chosen if p.height_m is not None]),
         )
+
+
+def close_height_m(heights: Sequence[float]) -> float | None:
+    """How high above the object's centre to end the move: the mean plus one (population)
+    standard deviation of the earlier closes' heights, metres, to 0.1 mm; None without any.
+
+    The spread is the margin: above where most earlier grasps closed, as conservative as they
+    are scattered (one grasp gives its own height).
+
+    >>> close_height_m([0.001, 0.003])
+    0.003
+    >>> close_height_m([]) is None
+    True
+    """
+    if not heights:
+        return None
+    mean = sum(heights) / len(heights)
+    spread = math.sqrt(sum((h - mean) ** 2 for h in heights) / len(heights))
+    return round(mean + spread, 4) + 0.0
 
 
 def _rounded(angle_deg: float) -> float:

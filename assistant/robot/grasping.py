@@ -10,12 +10,16 @@ from __future__ import annotations
 
 import logging
 import math
-from dataclasses import dataclass
-from typing import Any
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 from assistant.robot import kinematics as kin
 from assistant.robot.scene import Scene
 from assistant.robot.types import GraspStatus, Vec3
+
+if TYPE_CHECKING:
+    from assistant.robot.trajectory import Box
 
 _LOGGER = logging.getLogger(__name__)
 
@@ -61,6 +65,9 @@ class ArmBodies:
     finger_links: tuple[int, ...]
     gripper: GripperConfig
     rest_z: dict[str, float]
+    _box_shapes: dict[tuple[float, ...], int] = field(default_factory=dict, repr=False)
+    """Collision shapes of the gripper's boxes (``trajectory.gripper_boxes``) by half extents,
+    made once for the queries of ``object_in``."""
 
     @classmethod
     def load(
@@ -218,6 +225,31 @@ class ArmBodies:
             acc[1] += n[1] * f
             acc[2] += n[2] * f
         return max((math.sqrt(x * x + y * y + z * z) for x, y, z in net.values()), default=0.0)
+
+    def object_in(self, boxes: Sequence[Box]) -> str | None:
+        """The first object (by name) that one of ``boxes`` would cut into, or None.
+
+        A query of the physics' own collision shapes (the objects' compound boxes) against
+        shapes placed where the boxes are: nothing in the simulation moves or changes.
+        """
+        for centre, quat, half in boxes:
+            key = tuple(round(v, 6) for v in half)
+            shape = self._box_shapes.get(key)
+            if shape is None:
+                shape = self.p.createCollisionShape(self.p.GEOM_BOX, halfExtents=list(half))
+                self._box_shapes[key] = shape
+            for name, body in self.objects.items():
+                hits = self.p.getClosestPoints(
+                    bodyA=body,
+                    bodyB=-1,
+                    distance=0.0,
+                    collisionShapeB=shape,
+                    collisionShapePositionB=list(centre),
+                    collisionShapeOrientationB=list(quat),
+                )
+                if any(h[8] < 0.0 for h in hits):
+                    return name
+        return None
 
     def object_bounds(self, name: str) -> tuple[Vec3, Vec3]:
         """An object's axis-aligned bounding box now: (lowest corner, highest corner), metres."""

@@ -305,6 +305,8 @@ class PyBulletArm:
                 path = None
             else:
                 path = traj.Refusal("invalid", f"unknown action kind {action.kind!r}")
+            if action.kind == "move_to" and isinstance(path, traj.JointPath):
+                path = self._clear_of_objects(path, before.opening_m)
             refusal = path if isinstance(path, traj.Refusal) else None
             return ActionResult(
                 ok=refusal is None,
@@ -314,6 +316,22 @@ class PyBulletArm:
                 detail="" if refusal is None else refusal.detail,
                 extra={} if refusal is None else refusal.extra(),
             )
+
+    def _clear_of_objects(
+        self, path: traj.JointPath, opening_m: float
+    ) -> traj.JointPath | traj.Refusal:
+        """``path``, or ``object_collision`` if the gripper would cut into an object on it.
+
+        Asked of a ``move_to`` (the autonomous approach) only: the arm moves on its own, so it
+        must not end inside an object or land a finger on one on the way. At every waypoint the
+        fingers and the palm (``trajectory.gripper_boxes``) are tested against the objects'
+        collision shapes. A person's own commands may touch the object; a grasp is made so.
+        """
+        for q in path.waypoints:
+            hit = self._bodies.object_in(traj.gripper_boxes(q, opening_m))
+            if hit is not None:
+                return traj.Refusal("object_collision", f"the gripper would go into the {hit}")
+        return path
 
     def _plan_translation(
         self, action: RobotAction, before: RobotState

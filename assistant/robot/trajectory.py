@@ -163,6 +163,72 @@ def gripper_points(
     return tips, others
 
 
+Box = tuple[Vec3, tuple[float, float, float, float], Vec3]
+"""An oriented box: centre (metres), orientation (quaternion x, y, z, w), half extents."""
+
+
+def gripper_boxes(joints_deg: tuple[float, ...], opening_m: float) -> tuple[Box, ...]:
+    """The two fingers and the palm as oriented boxes in the world, for a query of the physics'
+    collision shapes (the same corners as :func:`gripper_points`, whole rather than sampled).
+
+    >>> [tuple(round(v, 4) for v in half) for _, _, half in gripper_boxes((0, 90, 0, -90, 0), 0.06)]
+    [(0.009, 0.003, 0.03), (0.009, 0.003, 0.03), (0.015, 0.045, 0.015)]
+    """
+    pose = kin.forward(joints_deg)
+    a, j, s = pose.axis, pose.jaw, pose.side
+    if _det(s, j, a) < 0:  # a right-handed frame for the quaternion; a box does not care
+        s = (-s[0], -s[1], -s[2])
+    w = pose.wrist_xyz
+    quat = _quaternion(s, j, a)
+
+    def centre(hy: float, hz: float) -> Vec3:
+        return (
+            w[0] + hy * j[0] + hz * a[0],
+            w[1] + hy * j[1] + hz * a[1],
+            w[2] + hy * j[2] + hz * a[2],
+        )
+
+    root = kin.WRIST_TO_FLANGE_M + kin.PALM_LENGTH_M
+    finger_mid = (root + kin.TOOL_LENGTH_M) / 2.0
+    finger_half = (
+        kin.FINGER_WIDTH_M / 2.0,
+        kin.FINGER_THICKNESS_M / 2.0,
+        (kin.TOOL_LENGTH_M - root) / 2.0,
+    )
+    across = opening_m / 2.0 + kin.FINGER_THICKNESS_M / 2.0
+    palm_half = (0.015, 0.045, kin.PALM_LENGTH_M / 2.0)
+    return (
+        (centre(-across, finger_mid), quat, finger_half),
+        (centre(across, finger_mid), quat, finger_half),
+        (centre(0.0, (kin.WRIST_TO_FLANGE_M + root) / 2.0), quat, palm_half),
+    )
+
+
+def _det(x: Vec3, y: Vec3, z: Vec3) -> float:
+    return (
+        x[0] * (y[1] * z[2] - y[2] * z[1])
+        - y[0] * (x[1] * z[2] - x[2] * z[1])
+        + z[0] * (x[1] * y[2] - x[2] * y[1])
+    )
+
+
+def _quaternion(x: Vec3, y: Vec3, z: Vec3) -> tuple[float, float, float, float]:
+    """The rotation whose matrix has columns x, y, z (orthonormal, right-handed), as x, y, z, w."""
+    m = ((x[0], y[0], z[0]), (x[1], y[1], z[1]), (x[2], y[2], z[2]))
+    trace = m[0][0] + m[1][1] + m[2][2]
+    if trace > 0.0:
+        k = 2.0 * math.sqrt(trace + 1.0)
+        return ((m[2][1] - m[1][2]) / k, (m[0][2] - m[2][0]) / k, (m[1][0] - m[0][1]) / k, k / 4.0)
+    i = max(range(3), key=lambda n: m[n][n])
+    jj, kk = (i + 1) % 3, (i + 2) % 3
+    k = 2.0 * math.sqrt(1.0 + m[i][i] - m[jj][jj] - m[kk][kk])
+    q = [0.0, 0.0, 0.0, (m[kk][jj] - m[jj][kk]) / k]
+    q[i] = k / 4.0
+    q[jj] = (m[jj][i] + m[i][jj]) / k
+    q[kk] = (m[kk][i] + m[i][kk]) / k
+    return (q[0], q[1], q[2], q[3])
+
+
 def check_pose(joints_deg: tuple[float, ...], opening_m: float) -> Refusal | None:
     """None when the pose is clear of the table and of the robot's base, else the refusal."""
     tips, others = gripper_points(joints_deg, opening_m)

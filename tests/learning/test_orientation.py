@@ -79,10 +79,11 @@ def test_final_pose_is_the_last_close_its_roll_from_the_world_axis_and_where_it_
         {"primitive": "C", "pose_after": _pose(-89.0, -20.0, 32.0, (0.33, 0.01))},
         {"primitive": "U", "pose_after": _pose(-89.5, -20.0, 32.0)},
     ]
-    pitch, roll, offset = final_pose(commands, (0.35, 0.0, 0.005))
+    pitch, roll, offset, height = final_pose(commands, (0.35, 0.0, 0.005))
     assert (pitch, roll) == (-89.0, 12.0)  # J1 + J5: the base turned −20°, the wrist 32°
     assert offset == pytest.approx((-0.02, 0.01))
-    assert final_pose(commands[3:]) == (-89.5, 12.0, (0.0, 0.0))
+    assert height == pytest.approx(0.005)  # the tool closed at 1 cm, the centre at 5 mm
+    assert final_pose(commands[3:]) == (-89.5, 12.0, (0.0, 0.0), None)
     assert final_pose([]) is None
 
 
@@ -94,3 +95,23 @@ def test_the_offset_where_grasps_ended_is_averaged_with_the_orientation():
     p = OrientationPredictor().fit(history).predict("c", "spoon")
     assert p is not None and p.offset_xy_m == pytest.approx((-0.018, 0.002))
     assert p.to_dict()["offset_xy_m"] == [-0.018, 0.002]
+
+
+def test_the_height_is_above_most_earlier_closes_by_their_spread():
+    """Issue 18: the endpoint's height is learned from where earlier grasps closed, as the
+    paper's 2.3 cm was, with their spread as the margin (mean + one standard deviation)."""
+    history = [
+        GraspPose("a", "clip", -90.0, 0.0, (0.0, 0.0), 0.001),
+        GraspPose("b", "clip", -90.0, 0.0, (0.0, 0.0), 0.003),
+        GraspPose("c", "clip", -90.0, 0.0, (0.0, 0.0), None),  # no object position logged
+        GraspPose("a", "key", -90.0, 0.0, (0.0, 0.0), -0.002),
+    ]
+    p = OrientationPredictor().fit(history).predict("d", "clip")
+    assert p is not None and p.height_m == pytest.approx(0.003)  # 2 mm ± 1 mm
+    assert p.to_dict()["height_m"] == 0.003
+    own = OrientationPredictor().fit(history).predict("a", "key")
+    assert own is not None and own.height_m == pytest.approx(-0.002)  # one grasp: its own
+    unknown = OrientationPredictor().fit(history[2:3]).predict("d", "clip")
+    assert (
+        unknown is not None and unknown.height_m is None and unknown.to_dict()["height_m"] is None
+    )

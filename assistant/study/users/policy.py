@@ -118,6 +118,9 @@ class SimulatedUser(GraspPhase):
         self._lift_first = False
         self._lifting_clear = False
         self._pitch_settled = False
+        self._placed_height: float | None = None
+        """The fingertip height (as judged) at which the arm's own move (an autonomous approach)
+        left the gripper on this object; None before any."""
         self._grasp_height = self.habits.grasp_height_m
         if self.rng.random() < self.params.p_hasty:
             # Today this user will close before the fingers are down around the object.
@@ -219,6 +222,7 @@ class SimulatedUser(GraspPhase):
         if view.own_tool_xyz is not None:
             # The arm moved on by itself after the command: the gap now is the move's doing, not
             # an overshoot of the command's (the same user, learner off, never meets this).
+            self._placed_height = percept.height_m
             return
         if axis is not None and self._last_gap is not None:
             now = self._target_gap(percept)[axis]
@@ -272,7 +276,15 @@ class SimulatedUser(GraspPhase):
                 # As low as the arm went last time: no use asking for lower.
                 gz = 0.0
             return gx, gy, gz
-        return gx, gy, gz + self.habits.hover_m
+        up = gz + self.habits.hover_m
+        if self._placed_height is not None:
+            # The arm brought the gripper down below the height where this user slows down
+            # before the grasp: nobody raises it back to that height only to come down again
+            # (issue 18: the learned endpoint, 4-6 mm above the objects' tops, was followed by
+            # "up, up, down"); the arm's height stands in for it. A user's own overshoot stays
+            # an overshoot (_learn_from_last), and what they lowered themselves they may raise.
+            up = min(up, self._placed_height - percept.height_m)
+        return gx, gy, up
 
     # --- phases ---------------------------------------------------------------------------
 
