@@ -33,7 +33,6 @@ from assistant.dialogue.types import (
 from assistant.language.types import Command, ParseResult
 from assistant.learning.orientation import roll_turn_deg, world_roll_deg
 from assistant.robot.motion import plan
-from assistant.robot.trajectory import FINGERTIP_CLEARANCE_M
 from assistant.robot.types import ActionResult, RobotAction, RobotState, Vec3
 from assistant.sessions.events import (
     AutonomousMoveLogged,
@@ -460,8 +459,10 @@ def approach_action(
     The runner checks it whole on the arm before the manager may announce it. An orientation
     prediction in ``intent`` sets the pitch it ends in (``pitch_deg``), where above the object
     it ends (``offset_xy_m``: where earlier grasps of the object ended) and, unless
-    ``learned_height`` is False (the runner found that move refused), how high
-    (:func:`learned_endpoint_z`); else the paper's 2.3 cm above the centre.
+    ``learned_height`` is False (the runner found that move refused), how high above its
+    centre (``height_m``: as high as they closed, the fingers around the object); else the
+    paper's 2.3 cm. The arm's check refuses a move whose gripper would come within 1 mm of an
+    object on the way (``object_collision``), and the runner then falls back to 2.3 cm.
 
     >>> approach_action(DialogueConfig("spoon"), (0.4, 0.0, 0.01)).pitch_deg
     -90.0
@@ -473,40 +474,19 @@ def approach_action(
     [0.38, 0.01, 0.033]
     >>> low = approach_action(DialogueConfig("spoon"), (0.4, 0.0, 0.004), Intent(height_m=0.0))
     >>> low.target_xyz
-    (0.4, 0.0, 0.009)
+    (0.4, 0.0, 0.004)
     """
     if intent is not None and intent.offset_xy_m is not None:
         dx, dy = intent.offset_xy_m
         object_xyz = (object_xyz[0] + dx, object_xyz[1] + dy, object_xyz[2])
-    target = endpoint(object_xyz, config.endpoint_offset_m)
+    offset = config.endpoint_offset_m
     if learned_height and intent is not None and intent.height_m is not None:
-        target = (target[0], target[1], learned_endpoint_z(object_xyz[2], intent.height_m))
+        offset = intent.height_m
+    target = endpoint(object_xyz, offset)
     pitch = config.approach_pitch_deg
     if intent is not None and intent.pitch_deg is not None:
         pitch = intent.pitch_deg
     return RobotAction(kind="move_to", target_xyz=target, pitch_deg=pitch)
-
-
-OBJECT_CLEARANCE_M = FINGERTIP_CLEARANCE_M
-"""How far above an object's top an autonomous move may end, metres: the arm's own closest
-approach of the fingertips to a surface (``robot.trajectory.FINGERTIP_CLEARANCE_M``)."""
-
-
-def learned_endpoint_z(centre_z_m: float, height_m: float) -> float:
-    """The learned endpoint's height: ``height_m`` above the object's centre (where earlier
-    grasps closed), but never lower than ``OBJECT_CLEARANCE_M`` above its top.
-
-    The object rests on the table (z = 0) with its geometric centre at half its height (the
-    scene's convention), so its top is at twice the centre's height. Earlier grasps close with
-    the fingers around the object, below its top; an autonomous move stops just above it, and
-    the person closes or lowers the last millimetres (a move could not see a finger landing
-    on the object).
-
-    >>> learned_endpoint_z(0.004, 0.0), learned_endpoint_z(0.004, 0.02)
-    (0.009, 0.024)
-    """
-    top = 2.0 * centre_z_m
-    return round(max(centre_z_m + height_m, top + OBJECT_CLEARANCE_M), 6)
 
 
 def _declined(state: DialogueState) -> DialogueState:

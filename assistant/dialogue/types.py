@@ -48,8 +48,8 @@ class Intent:
     (where earlier grasps of it ended); None: above the centre, the paper's endpoint."""
     height_m: float | None = None
     """How high above the object's geometric centre the approach should end (where earlier
-    grasps of it closed, ``OrientationPrediction.height_m``), never lower than just clear of
-    its top; None: the paper's 2.3 cm (``DialogueConfig.endpoint_offset_m``)."""
+    grasps of it closed, ``OrientationPrediction.height_m``), if the arm's check of the whole
+    move passes; None: the paper's 2.3 cm (``DialogueConfig.endpoint_offset_m``)."""
 
 
 @dataclass(frozen=True, slots=True)

@@ -25,9 +25,10 @@ turn to during the autonomous move.
 - How high: the height of the tool at those closes above the object's centre (``height_m``),
   the mean plus one standard deviation of them — above where most of the earlier grasps
   closed, derived as the paper derived its 2.3 cm (from where earlier sessions ended, III-C.3)
-  and as conservative as the earlier grasps are spread. The dialogue never ends the move lower
-  than just clear of the object's top (``dialogue.manager.approach_action``): a grasp closes
-  with the fingers around the object, which an autonomous move does not risk.
+  and as conservative as the earlier grasps are spread: the move ends with the open fingers
+  around the object, where a close grasps it. The arm checks the whole move first and refuses
+  one that would bring a finger within 1 mm of an object (``object_collision``); the dialogue
+  then falls back to the paper's 2.3 cm (``dialogue.assistant``).
 
 The final pose of a session is ``pose_after`` of its last ``C`` (close) command before the grasp
 succeeded (a lift does not change the orientation), else of its last command.

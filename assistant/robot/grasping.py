@@ -67,7 +67,7 @@ class ArmBodies:
     rest_z: dict[str, float]
     _box_shapes: dict[tuple[float, ...], int] = field(default_factory=dict, repr=False)
     """Collision shapes of the gripper's boxes (``trajectory.gripper_boxes``) by half extents,
-    made once for the queries of ``object_in``."""
+    made once for the queries of ``object_near``."""
 
     @classmethod
     def load(
@@ -226,8 +226,9 @@ class ArmBodies:
             acc[2] += n[2] * f
         return max((math.sqrt(x * x + y * y + z * z) for x, y, z in net.values()), default=0.0)
 
-    def object_in(self, boxes: Sequence[Box]) -> str | None:
-        """The first object (by name) that one of ``boxes`` would cut into, or None.
+    def object_near(self, boxes: Sequence[Box], clearance_m: float) -> str | None:
+        """The first object (by name) that one of ``boxes`` comes within ``clearance_m`` of
+        (or cuts into), or None.
 
         A query of the physics' own collision shapes (the objects' compound boxes) against
         shapes placed where the boxes are: nothing in the simulation moves or changes.
@@ -242,12 +243,12 @@ class ArmBodies:
                 hits = self.p.getClosestPoints(
                     bodyA=body,
                     bodyB=-1,
-                    distance=0.0,
+                    distance=clearance_m,
                     collisionShapeB=shape,
                     collisionShapePositionB=list(centre),
                     collisionShapeOrientationB=list(quat),
                 )
-                if any(h[8] < 0.0 for h in hits):
+                if any(h[8] < clearance_m for h in hits):
                     return name
         return None
 

@@ -320,17 +320,20 @@ class PyBulletArm:
     def _clear_of_objects(
         self, path: traj.JointPath, opening_m: float
     ) -> traj.JointPath | traj.Refusal:
-        """``path``, or ``object_collision`` if the gripper would cut into an object on it.
+        """``path``, or ``object_collision`` if the gripper would touch an object on it.
 
         Asked of a ``move_to`` (the autonomous approach) only: the arm moves on its own, so it
         must not end inside an object or land a finger on one on the way. At every waypoint the
-        fingers and the palm (``trajectory.gripper_boxes``) are tested against the objects'
-        collision shapes. A person's own commands may touch the object; a grasp is made so.
+        fingers and the palm (``trajectory.gripper_boxes``) must stay ``FINGERTIP_CLEARANCE_M``
+        (the margin the fingertips keep from the table) from every object's collision shapes;
+        open fingers may end around an object, as a grasp does. A person's own commands may
+        touch the object: that is how they grasp it.
         """
         for q in path.waypoints:
-            hit = self._bodies.object_in(traj.gripper_boxes(q, opening_m))
+            boxes = traj.gripper_boxes(q, opening_m)
+            hit = self._bodies.object_near(boxes, traj.FINGERTIP_CLEARANCE_M)
             if hit is not None:
-                return traj.Refusal("object_collision", f"the gripper would go into the {hit}")
+                return traj.Refusal("object_collision", f"the gripper would touch the {hit}")
         return path
 
     def _plan_translation(

@@ -22,7 +22,7 @@ REASONS: dict[str, str] = {
     "singular": "the target is at or too near a singular pose",
     "table_collision": "the move would hit the table",
     "self_collision": "the move would hit the robot's own base",
-    "object_collision": "the move would put the gripper into an object",
+    "object_collision": "the move would put the gripper on or into an object",
     "stopped": "the motion was stopped",
     "blocked": "the arm was blocked before reaching the target",
     "no_object": "there is no such object in the scene",

@@ -179,3 +179,40 @@ def test_after_an_overshoot_the_way_back_takes_a_smaller_word(voice):
     user._last_gap = 0.05
     user.next_command(view(0.35))  # went 5 cm past the object
     assert ("B", Magnitude.MORE) in user._refused
+
+
+def test_a_gripper_the_arm_brought_below_the_hover_height_is_not_raised_again(voice):
+    """Issue 18: after the learner's move left the open gripper around the object (below the
+    height where the user slows down before the grasp), the user went "up, up, down"; the arm's
+    height now stands in for the hover height. Without the move the same user goes up to it."""
+    from dataclasses import replace
+
+    from assistant.language.types import Command, Magnitude
+    from assistant.study.users import View, perceive
+    from assistant.study.users.voice import Utterance
+
+    def view(own: tuple[float, float, float] | None) -> View:
+        return View(
+            tool_xyz=(0.30, 0.0, 0.005),
+            object_xyz=(0.30, 0.0, 0.004),
+            object_yaw_deg=90.0,
+            object_rest_z_m=0.004,
+            pitch_deg=-90.0,
+            roll_error_deg=0.0,
+            opening_m=0.06,
+            fingers_on_object=False,
+            holding=False,
+            own_tool_xyz=own,
+        )
+
+    said = Utterance("move down", Command("D", Magnitude.DEFAULT, 0.3), "T")
+    codes = {}
+    for label, own in (("moved by the arm", (0.26, 0.0, 0.05)), ("own move", None)):
+        user = make_user(roster(2010)[0], 2010, voice)
+        user.begin("comb", np.random.default_rng(0))
+        user.plan = ("T", "G")
+        user.habits = replace(user.habits, hover_m=0.025)
+        user._remember(said, perceive(view(None), user.params, np.random.default_rng(1)))
+        codes[label] = user.next_command(view(own)).command.primitive
+    assert codes["own move"] == "U"  # 2.5 cm below their hover point: back up to it
+    assert codes["moved by the arm"] != "U"

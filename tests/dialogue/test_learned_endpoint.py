@@ -1,0 +1,94 @@
+"""Issue 18: the autonomous move with orientation ends as high as earlier grasps closed, the
+fingers around the object, checked whole on the real arm; refused, it ends at the paper's 2.3 cm."""
+
+from __future__ import annotations
+
+import pytest
+
+from assistant.dialogue.assistant import Assistant
+from assistant.dialogue.manager import approach_action
+from assistant.dialogue.types import DialogueConfig, Intent
+from assistant.language.parser import CommandParser
+from assistant.learning.orientation import GraspPose, OrientationPredictor
+from assistant.robot.pybullet_arm import PyBulletArm
+from assistant.robot.types import ActionResult, RobotAction
+from tests.fakes import FakeRobot, ScriptedIntent
+
+CLIP = (0.34, -0.10, 0.003)
+"""The clip's geometric centre on the table (``sim/scene.toml``): 6 mm tall."""
+
+
+def _approach(**hint: object) -> Intent:
+    return Intent(stage="T", stage_probability=0.9, approach=True, **hint)  # type: ignore[arg-type]
+
+
+def _history_of_closes(*heights: float) -> list[GraspPose]:
+    return [GraspPose(f"u{i}", "clip", -90.0, 0.0, (0.0, 0.0), h) for i, h in enumerate(heights)]
+
+
+def test_the_height_comes_from_where_earlier_grasps_closed():
+    """A hand-made history: closes 1 mm below to 1 mm above the centre; the move ends above
+    where most of them closed (mean + one SD), not the paper's 2.3 cm."""
+    history = _history_of_closes(-0.001, 0.0, 0.001)
+    prediction = OrientationPredictor().fit(history).predict("me", "clip")
+    assert prediction is not None and prediction.height_m == pytest.approx(0.0008)
+    move = approach_action(DialogueConfig("clip"), CLIP, _approach(height_m=prediction.height_m))
+    assert move.target_xyz == pytest.approx((0.34, -0.10, 0.0038))
+    # The learner without orientation (study 2, ``auto``) keeps the paper's 2.3 cm.
+    assert approach_action(DialogueConfig("clip"), CLIP, _approach()).target_xyz[2] == 0.026
+    # As does a runner that found the learned move refused.
+    paper = approach_action(
+        DialogueConfig("clip"), CLIP, _approach(height_m=0.0), learned_height=False
+    )
+    assert paper.target_xyz[2] == 0.026
+
+
+def test_the_real_arm_lets_open_fingers_end_around_the_object_but_not_on_it():
+    with PyBulletArm() as arm:
+        arm.reset(object_name="clip")
+        assert arm.execute(RobotAction("rotate", joint="pitch", delta_deg=-45.0)).ok
+        centre = arm.object_position()
+        around = arm.check(RobotAction("move_to", target_xyz=centre, pitch_deg=-90.0))
+        assert around.ok, around.detail  # the open fingers either side of the 4 cm clip
+        assert arm.execute(RobotAction("close")).ok
+        on = arm.check(RobotAction("move_to", target_xyz=centre, pitch_deg=-90.0))
+        assert (on.ok, on.reason) == (False, "object_collision") and "clip" in on.detail
+        assert arm.state().tool_xyz[2] > 0.05  # checked, not moved
+        # Closed fingers 1.5 mm above the clip's 6 mm top: clear by more than the 1 mm margin.
+        above = (*centre[:2], 0.0075)
+        assert arm.check(RobotAction("move_to", target_xyz=above, pitch_deg=-90.0)).ok
+        # A person's own move may touch the object (that is how a grasp is made).
+        assert arm.check(RobotAction("translate", delta_xyz=(0.0, 0.0, -0.01))).ok
+
+
+class _RefusesLow(FakeRobot):
+    """Refuses any approach ending lower than 2 cm (as the arm would one touching the object)."""
+
+    def check(self, action: RobotAction) -> ActionResult:
+        if action.kind == "move_to" and action.target_xyz and action.target_xyz[2] < 0.02:
+            return ActionResult(False, self._state, self._state, reason="object_collision")
+        return super().check(action)
+
+
+def test_a_refused_learned_endpoint_falls_back_to_the_papers_height():
+    robot = _RefusesLow(object_xyz=CLIP, object_name="clip")
+    intent = ScriptedIntent([_approach(height_m=0.0)])
+    assistant = Assistant(
+        robot=robot, parser=CommandParser(), config=DialogueConfig("clip"), intent=intent
+    )
+    assistant.handle_text("move down")
+    moves = [a for a in robot.actions if a.kind == "move_to"]
+    assert [m.target_xyz for m in moves] == [pytest.approx((0.34, -0.10, 0.026))]
+
+
+def test_no_move_when_the_papers_endpoint_is_refused_too():
+    robot = FakeRobot(object_xyz=CLIP, object_name="clip")
+    robot.refuse["move_to"] = "joint_limit"
+    assistant = Assistant(
+        robot=robot,
+        parser=CommandParser(),
+        config=DialogueConfig("clip"),
+        intent=ScriptedIntent([_approach(height_m=0.0)]),
+    )
+    assistant.handle_text("move down")
+    assert [a.kind for a in robot.actions] == ["translate"]
