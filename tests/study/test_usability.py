@@ -209,3 +209,40 @@ def test_a_missing_folder_is_a_message(tmp_path):
 def test_unknown_conditions_are_refused():
     with pytest.raises(ValueError, match="conditions"):
         usability.run_study([1], conditions=["sometimes"])
+
+
+def test_a_lift_after_closing_where_the_move_ended_does_not_undo_it(tmp_path):
+    """Issue 18: the satisfaction proxy counted the lift after a close as undoing the move."""
+    pose = {"tool_xyz": [0.34, -0.1, 0.004]}
+    start = {
+        "type": "session_start",
+        "v": 1,
+        "t": 0.0,
+        "user": "ann",
+        "object": "clip",
+        "learner_mode": "offline",
+        "simulated": False,
+        "object_xyz": [0.34, -0.1, 0.003],
+    }
+    move = {
+        "type": "autonomous_move",
+        "v": 1,
+        "t": 3.0,
+        "reason": "approach_stage",
+        "accepted": True,
+        "ok": True,
+        "pose_after": pose,
+    }
+    lift = {
+        "type": "command",
+        "v": 1,
+        "t": 5.0,
+        "primitive": "U",
+        "ok": True,
+        "pose_after": {"tool_xyz": [0.34, -0.1, 0.03]},
+    }
+    close = {"type": "command", "v": 1, "t": 4.0, "primitive": "C", "ok": True, "pose_after": pose}
+    end = {"type": "session_end", "v": 1, "t": 9.0, "reason": "quit"}  # fmt: skip
+    for name, events in (("a", [start, move, close, lift, end]), ("b", [start, move, lift, end])):
+        (tmp_path / f"{name}.jsonl").write_text("".join(json.dumps(e) + "\n" for e in events))
+    assert [(r.approaches, r.undone) for r in usability.runs_of(tmp_path)] == [(1, 0), (1, 1)]
