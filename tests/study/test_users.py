@@ -151,33 +151,38 @@ def test_a_user_who_misjudges_the_words_learns_how_far_they_go(parser, voice):
     assert abs(np.log(user.habits.calibration)) < 0.5 * abs(np.log(0.5))
 
 
+def _view(tool_xyz: tuple[float, float, float], own: tuple[float, float, float] | None = None):
+    """The open gripper pointing down near the comb (at x = 0.30), fingers off it."""
+    from assistant.study.users import View
+
+    return View(
+        tool_xyz=tool_xyz,
+        object_xyz=(0.30, 0.0, 0.004),
+        object_yaw_deg=90.0,
+        object_rest_z_m=0.004,
+        pitch_deg=-90.0,
+        roll_error_deg=0.0,
+        opening_m=0.06,
+        fingers_on_object=False,
+        holding=False,
+        own_tool_xyz=own,
+    )
+
+
 def test_after_an_overshoot_the_way_back_takes_a_smaller_word(voice):
     from assistant.language.types import Command, Magnitude
-    from assistant.study.users import View, perceive
+    from assistant.study.users import perceive
     from assistant.study.users.voice import Utterance
 
     user = make_user(roster(2010)[2], 2010, voice)
     user.begin("comb", np.random.default_rng(0))
     user.plan = ("T", "G")
 
-    def view(x: float) -> View:
-        return View(
-            tool_xyz=(x, 0.0, 0.03),
-            object_xyz=(0.30, 0.0, 0.004),
-            object_yaw_deg=90.0,
-            object_rest_z_m=0.004,
-            pitch_deg=-90.0,
-            roll_error_deg=0.0,
-            opening_m=0.06,
-            fingers_on_object=False,
-            holding=False,
-        )
-
-    before = perceive(view(0.25), user.params, np.random.default_rng(1))
+    before = perceive(_view((0.25, 0.0, 0.03)), user.params, np.random.default_rng(1))
     said = Utterance("move forward more", Command("F", Magnitude.MORE, 0.6), "T")
     user._remember(said, before)
     user._last_gap = 0.05
-    user.next_command(view(0.35))  # went 5 cm past the object
+    user.next_command(_view((0.35, 0.0, 0.03)))  # went 5 cm past the object
     assert ("B", Magnitude.MORE) in user._refused
 
 
@@ -188,22 +193,11 @@ def test_a_gripper_the_arm_brought_below_the_hover_height_is_not_raised_again(vo
     from dataclasses import replace
 
     from assistant.language.types import Command, Magnitude
-    from assistant.study.users import View, perceive
+    from assistant.study.users import perceive
     from assistant.study.users.voice import Utterance
 
-    def view(own: tuple[float, float, float] | None) -> View:
-        return View(
-            tool_xyz=(0.30, 0.0, 0.005),
-            object_xyz=(0.30, 0.0, 0.004),
-            object_yaw_deg=90.0,
-            object_rest_z_m=0.004,
-            pitch_deg=-90.0,
-            roll_error_deg=0.0,
-            opening_m=0.06,
-            fingers_on_object=False,
-            holding=False,
-            own_tool_xyz=own,
-        )
+    def view(own: tuple[float, float, float] | None):
+        return _view((0.30, 0.0, 0.005), own)
 
     said = Utterance("move down", Command("D", Magnitude.DEFAULT, 0.3), "T")
     codes = {}
