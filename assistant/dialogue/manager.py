@@ -395,6 +395,8 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
     params = {
         **_target_params(first, tuple(rest)),
         "stage_probability": round(intent.stage_probability or 0.0, 3),
+        # Said so: the move ends with the open fingers around the object, not above it.
+        "around": event.approach_learned_height and intent.height_m is not None,
     }
     if config.confirm_autonomous:
         if _backing_off(config, state, intent.stage):

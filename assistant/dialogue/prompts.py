@@ -281,6 +281,11 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
     if key == "announce_autonomous":
         where = _fmt_xyz(p.get("target_xyz"))
         turn = ", turning the gripper as this object is usually grasped" if p.get("turns") else ""
+        if p.get("around"):
+            return (
+                f"Heads up: I'm moving on my own down around the object {where}, the fingers "
+                f"either side of it{turn}. Say 'stop'."
+            )
         return f"Heads up: I'm moving on my own to just above the object {where}{turn}. Say 'stop'."
     if key == "orientation_predicted":
         whose = "you" if p.get("source") == "own" else "people"
@@ -290,8 +295,9 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
             f"{p.get('object', 'object')} before ({n} grasp{'s' if n != 1 else ''})."
         )
     if key == "offer_autonomous":
+        place = "down around it" if p.get("around") else "to just above it"
         return (
-            "You seem to be approaching the object. Shall I move to just above it "
+            f"You seem to be approaching the object. Shall I move {place} "
             f"{_fmt_xyz(p.get('target_xyz'))}? (yes/no)"
         )
     if key == "taught":

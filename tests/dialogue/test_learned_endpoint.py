@@ -76,9 +76,25 @@ def test_a_refused_learned_endpoint_falls_back_to_the_papers_height():
     assistant = Assistant(
         robot=robot, parser=CommandParser(), config=DialogueConfig("clip"), intent=intent
     )
-    assistant.handle_text("move down")
+    reply = assistant.handle_text("move down")
     moves = [a for a in robot.actions if a.kind == "move_to"]
     assert [m.target_xyz for m in moves] == [pytest.approx((0.34, -0.10, 0.026))]
+    said = next(m.text for m in reply.messages if m.key == "announce_autonomous")
+    assert "just above the object" in said  # not "around": the move stops above it
+
+
+def test_a_move_to_the_learned_height_says_it_goes_down_around_the_object():
+    robot = FakeRobot(object_xyz=CLIP, object_name="clip")
+    assistant = Assistant(
+        robot=robot,
+        parser=CommandParser(),
+        config=DialogueConfig("clip"),
+        intent=ScriptedIntent([_approach(height_m=0.0)]),
+    )
+    reply = assistant.handle_text("move down")
+    assert [a.target_xyz for a in robot.actions if a.kind == "move_to"] == [(0.34, -0.10, 0.003)]
+    said = next(m.text for m in reply.messages if m.key == "announce_autonomous")
+    assert "down around the object" in said and "either side" in said
 
 
 def test_no_move_when_the_papers_endpoint_is_refused_too():
