@@ -105,15 +105,29 @@ def speaking_s(text: str) -> float:
     return words(text) / SPEAKING_RATE_WPS
 
 
-def announcement(event: dict[str, Any], *, turns: bool = False) -> str:
+def announcement(event: dict[str, Any], *, turns: bool = False, around: bool = False) -> str:
     """The sentence said before an autonomous move (its ``autonomous_move`` event).
 
     ``turns``: the move began by turning the gripper (``orientation`` events before it).
+    ``around``: it went down around the object, to a learned height (:func:`went_around`).
     """
     from assistant.dialogue import prompts
 
-    params = {"target_xyz": event.get("target_xyz"), "turns": turns}
+    params = {"target_xyz": event.get("target_xyz"), "turns": turns, "around": around}
     return prompts.render("announce_autonomous", params)
+
+
+def went_around(start: dict[str, Any], event: dict[str, Any]) -> bool:
+    """Whether an approach went to the learned height (announced as "down around the object"):
+    the session's orientation prediction had a height, and the move did not end at the paper's
+    2.3 cm above the object (the fallback when the learned endpoint was refused)."""
+    from assistant.learning.intent import ENDPOINT_ABOVE_M
+
+    orientation = start.get("orientation") or {}
+    target, centre = event.get("target_xyz"), start.get("object_xyz")
+    if orientation.get("height_m") is None or not target or not centre:
+        return False
+    return abs(float(target[2]) - float(centre[2]) - ENDPOINT_ABOVE_M) > 5e-4
 
 
 def session_time(session: Any, *, announce: str = "shown") -> SessionTime:
@@ -146,7 +160,7 @@ def session_time(session: Any, *, announce: str = "shown") -> SessionTime:
             turning = True
             moving += _motion_s(e)
         elif kind == "autonomous_move" and e.get("reason") == "approach_stage":
-            said = announcement(e, turns=turning)
+            said = announcement(e, turns=turning, around=went_around(session.start, e))
             if announce == "spoken":
                 announce_s += speaking_s(said)
             else:

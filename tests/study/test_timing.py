@@ -56,3 +56,15 @@ def test_the_constants_follow_the_code_they_cite():
     assert EndpointerConfig().end_silence_ms / 1000 == timing.ENDPOINT_SILENCE_S
     assert set(timing.THINK_S) == {"beginner", "intermediate", "advanced"}
     assert pytest.approx(150 / 60) == timing.SPEAKING_RATE_WPS
+
+
+def test_a_move_to_the_learned_height_is_announced_as_going_down_around_the_object():
+    """Issue 18: the longer announcement of a move that ends around the object is charged."""
+    start = {"orientation": {"height_m": 0.001}, "object_xyz": [0.3, 0.0, 0.004]}
+    learned = {"target_xyz": [0.3, 0.0, 0.005]}
+    fallback = {"target_xyz": [0.3, 0.0, 0.027]}  # the paper's 2.3 cm: the learned was refused
+    assert timing.went_around(start, learned) and not timing.went_around(start, fallback)
+    assert not timing.went_around({"object_xyz": [0.3, 0.0, 0.004]}, learned)  # no learned height
+    around = timing.announcement(learned, around=True)
+    assert "down around the object" in around
+    assert timing.words(around) > timing.words(timing.announcement(learned))
