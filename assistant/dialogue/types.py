@@ -41,7 +41,15 @@ class Intent:
     """The pitch the autonomous approach should end in (an orientation prediction); None: the
     dialogue's own ``approach_pitch_deg``."""
     roll_deg: float | None = None
-    """The roll (modulo 180°) to turn the wrist to before the approach; None keeps it."""
+    """The world roll (J1 + J5, modulo 180°) to turn the wrist to before the approach; None
+    keeps it."""
+    offset_xy_m: tuple[float, float] | None = None
+    """Where above the object the approach should end: x/y from its geometric centre, metres
+    (where earlier grasps of it ended); None: above the centre, the paper's endpoint."""
+    height_m: float | None = None
+    """How high above the object's geometric centre the approach should end (where earlier
+    grasps of it closed, ``OrientationPrediction.height_m``), if the arm's check of the whole
+    move passes; None: the paper's 2.3 cm (``DialogueConfig.endpoint_offset_m``)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -77,6 +85,14 @@ class DialogueConfig:
     """The target endpoint's height above the object's geometric centre (paper, III-B-3)."""
     trigger_margin_m: float = 0.015
     """An autonomous move is only worth making when the tool is this much farther away."""
+    approaches_per_session: int | None = 1
+    """How many autonomous approaches a session gets (None: no limit). Once the gripper is at
+    the endpoint the user fine-tunes it toward where they mean to hold the object, and Phase II
+    reads those small translations as the approach stage again: a second move pulls the gripper
+    back above the endpoint, undoing the user's correction (issue 18: 1.6 moves a run, unlimited,
+    in the unfiltered study). The paper's users, once it was reached, "continued issuing
+    commands to reach the object"; its learner fired again only after a move it could not make
+    (IV-C), which a refused move, not counted here, still allows."""
     max_undo: int = 50
     approach_pitch_deg: float | None = -90.0
     """The pitch an autonomous approach ends with: pointing down, from which "move down" and
@@ -161,6 +177,9 @@ class IntentInferred:
     """Why the arm would refuse the predicted command now (a reason code), if it would."""
     approach_refusal: str | None = None
     """Why the arm would refuse the autonomous approach now, if it would (checked whole)."""
+    approach_learned_height: bool = True
+    """False when the approach to the learned height (``Intent.height_m``) would be refused
+    and the one to the paper's height would not: the move then ends at the paper's height."""
 
 
 Event = UtteranceHeard | ActionCompleted | IntentInferred

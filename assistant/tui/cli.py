@@ -92,11 +92,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--learner-settings",
-        choices=("paper", "unfiltered"),
+        choices=("paper", "unfiltered", "confident"),
         default="paper",
         help="paper (default): the stage after a command Phase I predicted right, from the last "
         "2 commands, predictions with p > 0.7; unfiltered: the stage after every command, from "
-        "the last 3, p >= 0.7",
+        "the last 3, p >= 0.7; confident: as paper, after every command Phase I predicted, right "
+        "or wrong",
+    )
+    p.add_argument(
+        "--no-orient",
+        action="store_true",
+        help="the autonomous move keeps the gripper's turn instead of turning it the way you "
+        "(else people) grasped the object before",
     )
     p.add_argument(
         "--confirm", action="store_true", help="ask before an autonomous move instead of announcing"
@@ -230,6 +237,7 @@ def _session_options(args: argparse.Namespace) -> dict:
         "confirm_autonomous": args.confirm,
         "users_dir": args.users_dir,
         "motion": args.motion,
+        "orient": not args.no_orient,
     }
 
 

@@ -80,7 +80,8 @@ def test_the_conditions_differ_only_in_the_learner_setting(small):
             on = by_condition[condition][name]
             differ = {k for k in off.start | on.start if off.start.get(k) != on.start.get(k)}
             learner = {"learner_mode", "study_condition", "study_learner_settings"}
-            assert differ - {"approach_pitch_deg"} == learner  # the approach's pitch, if set
+            # and the approach's pitch, if set, and (auto_orient) the predicted orientation
+            assert differ - {"approach_pitch_deg", "orientation"} == learner
             assert (off.start["learner_mode"], on.start["learner_mode"]) == ("off", "offline")
             # Until the learner acts, the user says exactly the same commands.
             moved = [i for i, e in enumerate(on.events) if e["type"] == "autonomous_move"]
@@ -126,6 +127,40 @@ def test_the_statistics_are_computed_from_the_runs():
               for r in runs]  # fmt: skip
     again = usability_stats.json_figures(usability.StudyResult(runs=slower, seeds=[1]))
     assert again["time_reduction"] < 0 < head["time_reduction"]
+
+
+def test_recorded_sessions_pair_every_session_by_its_mean_per_user_object_and_condition():
+    """``--sessions`` (issue 18): a person's several sessions of an object all count — each
+    (user, object, condition) is the mean of its sessions, then paired — not the last one."""
+    runs = [
+        _run(None, "ann", "off", 20, 80.0),
+        _run(None, "ann", "off", 16, 60.0),  # a second learner-off session of the spoon
+        _run(None, "ann", "auto", 18, 50.0),
+        _run(None, "ann", "auto", 14, 40.0),
+        _run(None, "ann", "auto", 13, 33.0),
+        _run(None, "bob", "off", 22, 90.0),
+        _run(None, "bob", "auto", 21, 81.0),
+        _run(None, "cy", "off", 30, 99.0),  # never with the learner: nothing to pair
+    ]
+    pp = usability_stats.pairs(runs, "off", "auto")
+    assert [(a.user, a.runs, b.runs) for a, b in pp] == [("ann", 2, 3), ("bob", 1, 1)]
+    (ann_off, ann_on), _ = pp
+    assert (ann_off.commands, ann_off.time_s) == (18.0, 70.0)
+    assert (ann_on.commands, ann_on.time_s) == (15.0, 41.0)
+    head = usability_stats.json_figures(usability.StudyResult(runs=runs, seeds=[None]))
+    expected = stats.ttest_rel([70.0, 90.0], [41.0, 81.0]).pvalue
+    assert head["p_time"] == pytest.approx(expected)
+    table = usability_stats.tests(runs, "off", "auto")["all"]
+    assert table["pairs"] == 2 and table["off"]["mean_time_s"] == 80.0
+
+
+def test_a_persons_session_with_a_predicted_orientation_is_auto_orient(tmp_path):
+    start = {"type": "session_start", "v": 1, "t": 0.0, "user": "ann", "object": "key",
+             "learner_mode": "offline", "simulated": False}  # fmt: skip
+    for name, extra in (("a", {}), ("b", {"orientation": {"roll_deg": 10.0}})):
+        events = [{**start, **extra}, {"type": "session_end", "v": 1, "t": 9.0, "reason": "quit"}]
+        (tmp_path / f"{name}.jsonl").write_text("".join(json.dumps(e) + "\n" for e in events))
+    assert [r.condition for r in usability.runs_of(tmp_path)] == ["auto", "auto_orient"]
 
 
 def test_json_has_exactly_the_issues_keys_and_sessions_reads_recorded_logs(small, tmp_path, capsys):
@@ -174,3 +209,40 @@ def test_a_missing_folder_is_a_message(tmp_path):
 def test_unknown_conditions_are_refused():
     with pytest.raises(ValueError, match="conditions"):
         usability.run_study([1], conditions=["sometimes"])
+
+
+def test_a_lift_after_closing_where_the_move_ended_does_not_undo_it(tmp_path):
+    """Issue 18: the satisfaction proxy counted the lift after a close as undoing the move."""
+    pose = {"tool_xyz": [0.34, -0.1, 0.004]}
+    start = {
+        "type": "session_start",
+        "v": 1,
+        "t": 0.0,
+        "user": "ann",
+        "object": "clip",
+        "learner_mode": "offline",
+        "simulated": False,
+        "object_xyz": [0.34, -0.1, 0.003],
+    }
+    move = {
+        "type": "autonomous_move",
+        "v": 1,
+        "t": 3.0,
+        "reason": "approach_stage",
+        "accepted": True,
+        "ok": True,
+        "pose_after": pose,
+    }
+    lift = {
+        "type": "command",
+        "v": 1,
+        "t": 5.0,
+        "primitive": "U",
+        "ok": True,
+        "pose_after": {"tool_xyz": [0.34, -0.1, 0.03]},
+    }
+    close = {"type": "command", "v": 1, "t": 4.0, "primitive": "C", "ok": True, "pose_after": pose}
+    end = {"type": "session_end", "v": 1, "t": 9.0, "reason": "quit"}  # fmt: skip
+    for name, events in (("a", [start, move, close, lift, end]), ("b", [start, move, lift, end])):
+        (tmp_path / f"{name}.jsonl").write_text("".join(json.dumps(e) + "\n" for e in events))
+    assert [(r.approaches, r.undone) for r in usability.runs_of(tmp_path)] == [(1, 0), (1, 1)]

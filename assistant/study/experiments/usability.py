@@ -14,8 +14,11 @@ the learner setting:
   (``build_assistant(paper_approach=True)``);
 - ``auto_orient`` — as ``auto``, but the move turns the gripper to the orientation
   :class:`~assistant.learning.orientation.OrientationPredictor` predicts from the other users'
-  learner-off grasps of the object: the wrist turns to the predicted roll, then the approach
-  ends at the predicted pitch.
+  learner-off grasps of the object: the wrist turns to the predicted world roll (J1 + J5), then
+  the approach ends at the predicted pitch, 2.3 cm above where those grasps closed.
+
+In both learner-on conditions the learner makes one approach per session (the dialogue's
+``approaches_per_session``), as a person's ``run`` does.
 
 Every session is written as a log, and every figure comes from the logs (:func:`runs_of`, then
 ``usability_stats``), the same way for a folder of recorded sessions of people (``--sessions``).
@@ -45,7 +48,7 @@ DEFAULT_SEEDS: tuple[int, ...] = (2010, 2011, 2012)
 """The rosters of simulated users the study runs by default."""
 TRAIN_WINDOW = 3
 """Phase II's training window, the paper's choice (III-B)."""
-LEARNER_SETTINGS: tuple[str, ...] = ("paper", "unfiltered")
+LEARNER_SETTINGS: tuple[str, ...] = ("paper", "unfiltered", "confident")
 """The engine configurations the study can run (``assistant.learning.intent.SETTINGS``)."""
 UNDO_MARGIN_M = 0.01
 """A translation right after an autonomous move that takes the tool this much farther from the
@@ -89,11 +92,14 @@ class StudyResult:
 
 
 def _condition_of(start: dict[str, Any]) -> str:
-    """A log's condition: its ``study_condition``, else off/auto from its learner mode."""
+    """A log's condition: its ``study_condition``, else from its learner mode: off, auto, or
+    auto_orient when the session's learner predicted an orientation (a person's ``run``)."""
     condition = start.get("study_condition")
     if condition:
         return str(condition)
-    return "off" if start.get("learner_mode", "off") == "off" else "auto"
+    if start.get("learner_mode", "off") == "off":
+        return "off"
+    return "auto_orient" if start.get("orientation") else "auto"
 
 
 def run_of(session: Any, *, announce: str = "shown") -> Run:
@@ -121,6 +127,11 @@ def run_of(session: Any, *, announce: str = "shown") -> Run:
             watching = None
         elif kind == "command":
             commands += 1
+            if watching is not None and e.get("primitive") == "C":
+                # Closing where the move left the gripper keeps it; the lift that follows is
+                # the grasp's, not an undoing (issue 18: a move ending around the object was
+                # counted undone by the lift after the close).
+                watching = None
             if watching is not None and e.get("primitive") in TRANSLATIONS and e.get("ok"):
                 tool = e["pose_after"]["tool_xyz"]
                 rose = tool[2] > watching[0] + 1e-3
@@ -287,8 +298,10 @@ def run_study(
         jobs: processes (default: the CPUs).
         announce: how the time model counts announcements (``timing.ANNOUNCEMENTS``).
         settings: the engine's configuration: ``paper`` (Phase II reports a stage only after a
-            command Phase I predicted right with p > 0.7, test window 2) or ``unfiltered`` (a
-            stage after every command, test window 3, p >= 0.7: a sensitivity check).
+            command Phase I predicted right with p > 0.7, test window 2), ``unfiltered`` (a
+            stage after every command, test window 3, p >= 0.7: a sensitivity check) or
+            ``confident`` (the paper's, a stage after every command Phase I predicted with
+            p > 0.7, right or wrong: the other reading of its filter).
 
     Raises:
         ValueError: an unknown condition, user or object, or fewer than two users with the
