@@ -18,7 +18,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any, Protocol
 
 from assistant.dialogue import prompts
-from assistant.dialogue.manager import approach_action, transition
+from assistant.dialogue.manager import approach_action, roll_turns, transition
 from assistant.dialogue.types import (
     ActionCompleted,
     DialogueConfig,
@@ -299,22 +299,24 @@ class Assistant:
         """Why the arm would refuse the autonomous approach (None: it would not), and whether
         it ends at the learned height: safety first, a learned endpoint the arm refuses (a
         joint limit, the table, a finger on the object) falls back to the paper's height."""
-        refusal = self._refusal_of(approach_action(self.config, object_xyz, intent))
+        turns = roll_turns(self.robot.state(), intent)
+        refusal = self._refusal_of(approach_action(self.config, object_xyz, intent), after=turns)
         if refusal is None or intent.height_m is None:
             return refusal, True
         paper = approach_action(self.config, object_xyz, intent, learned_height=False)
-        fallback = self._refusal_of(paper)
+        fallback = self._refusal_of(paper, after=turns)
         if fallback is not None:
             return fallback, False
         _LOGGER.info("the learned endpoint would be refused (%s): the paper's height", refusal)
         return None, False
 
-    def _refusal_of(self, action: RobotAction) -> str | None:
-        """Why the arm would refuse ``action`` from where it is now (checked whole), or None."""
+    def _refusal_of(self, action: RobotAction, after: tuple[RobotAction, ...] = ()) -> str | None:
+        """Why the arm would refuse ``action`` from where it is now, or after the actions
+        ``after`` (checked whole), or None."""
         check = getattr(self.robot, "check", None)
         if check is None:
             return None
-        result = check(action)
+        result = check(action, after=after) if after else check(action)
         return None if result.ok else result.reason or "invalid"
 
     def _refusal_of_prediction(

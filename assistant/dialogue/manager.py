@@ -391,7 +391,7 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
             )
         )
         return state, tuple(effects)
-    first, *rest = (*_roll_turns(event.robot, intent), action)
+    first, *rest = (*roll_turns(event.robot, intent), action)
     params = {
         **_target_params(first, tuple(rest)),
         "stage_probability": round(intent.stage_probability or 0.0, 3),
@@ -416,7 +416,7 @@ ORIENT_TOLERANCE_DEG = 1.0
 """A predicted roll this close to the wrist's own is not worth a turn, degrees."""
 
 
-def _roll_turns(robot: RobotState, intent: Intent) -> tuple[RobotAction, ...]:
+def roll_turns(robot: RobotState, intent: Intent) -> tuple[RobotAction, ...]:
     """The wrist turn to a predicted roll, made before the approach (none without a prediction).
 
     Turning first, while the gripper is still far from the object, keeps the fingers' sweep away
@@ -425,7 +425,7 @@ def _roll_turns(robot: RobotState, intent: Intent) -> tuple[RobotAction, ...]:
     down, rolls J5 back by as much, so J1 + J5 set now is J1 + J5 at the endpoint.
 
     >>> r = RobotState((0, 0, 0, -45, 10), (0.3, 0, 0.16), -45.0, 10.0, 0.06)
-    >>> [(a.joint, a.delta_deg) for a in _roll_turns(r, Intent(roll_deg=-150.0))]
+    >>> [(a.joint, a.delta_deg) for a in roll_turns(r, Intent(roll_deg=-150.0))]
     [('roll', 20.0)]
     """
     if intent.roll_deg is None:

@@ -15,7 +15,7 @@ import logging
 import math
 import threading
 import time
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -288,25 +288,30 @@ class PyBulletArm:
             _LOGGER.debug("%s -> %s %s", action.kind, reason or "ok", detail)
             return result
 
-    def check(self, action: RobotAction) -> ActionResult:
+    def check(self, action: RobotAction, *, after: Sequence[RobotAction] = ()) -> ActionResult:
         """Plan ``action`` whole, as ``execute`` would, and say whether it could be made.
 
         Nothing moves: ``ok`` with ``after`` equal to ``before``, or the refusal ``execute``
         would give. The dialogue asks this before it announces an autonomous move and before it
-        shows a prediction, so neither offers what the arm would refuse.
+        shows a prediction, so neither offers what the arm would refuse. ``after``: actions made
+        first (the wrist's turn before the approach), from whose end ``action`` is planned: a
+        turn moves the fingers, so an approach checked from before it is not the one made.
         """
         with self._sim():
             before = self._read_state()
-            if action.kind in ("translate", "move_to"):
-                path = self._plan_translation(action, before)
-            elif action.kind == "rotate":
-                path = self._plan_rotation(action)
-            elif action.kind in ("open", "close"):
-                path = None
-            else:
-                path = traj.Refusal("invalid", f"unknown action kind {action.kind!r}")
-            if action.kind == "move_to" and isinstance(path, traj.JointPath):
-                path = self._clear_of_objects(path, before.opening_m)
+            start = self._q_cmd
+            try:
+                path: traj.JointPath | traj.Refusal | None = None
+                for first in after:
+                    path = self._plan(first, before)
+                    if isinstance(path, traj.Refusal):
+                        break
+                    if path is not None:
+                        self._q_cmd = path.waypoints[-1]
+                else:
+                    path = self._plan(action, before)
+            finally:
+                self._q_cmd = start
             refusal = path if isinstance(path, traj.Refusal) else None
             return ActionResult(
                 ok=refusal is None,
@@ -316,6 +321,22 @@ class PyBulletArm:
                 detail="" if refusal is None else refusal.detail,
                 extra={} if refusal is None else refusal.extra(),
             )
+
+    def _plan(
+        self, action: RobotAction, before: RobotState
+    ) -> traj.JointPath | traj.Refusal | None:
+        """``action``'s checked path from the commanded joints (None: a gripper action)."""
+        if action.kind in ("translate", "move_to"):
+            path = self._plan_translation(action, before)
+        elif action.kind == "rotate":
+            path = self._plan_rotation(action)
+        elif action.kind in ("open", "close"):
+            return None
+        else:
+            return traj.Refusal("invalid", f"unknown action kind {action.kind!r}")
+        if action.kind == "move_to" and isinstance(path, traj.JointPath):
+            path = self._clear_of_objects(path, before.opening_m)
+        return path
 
     def _clear_of_objects(
         self, path: traj.JointPath, opening_m: float

@@ -108,3 +108,25 @@ def test_no_move_when_the_papers_endpoint_is_refused_too():
     )
     assistant.handle_text("move down")
     assert [a.kind for a in robot.actions] == ["translate"]
+
+
+def test_a_persons_autonomous_move_never_knocks_the_object(tmp_path):
+    """Tried as a person (`run --learner offline --learner-settings unfiltered`, the spoon):
+    the approach was checked from before the wrist's turn, so the turned fingers came down on
+    the handle and pushed the spoon 4 cm away. Checked after the turn, that move is refused, the
+    paper's height taken, and the spoon stays where it was."""
+    from assistant.app import build_assistant
+
+    a = build_assistant(object_name="spoon", user="pat", learner="offline",
+                        learner_settings="unfiltered", sessions_dir=tmp_path / "s",
+                        users_dir=tmp_path / "u")  # fmt: skip
+    try:
+        where = a.robot.object_position()
+        moved = []
+        for line in ("move left a lot", "move back a little", "move down a lot"):
+            reply = a.handle_text(line)
+            moved += [m for m in reply.messages if m.key == "announce_autonomous"]
+        assert moved, "the learner moved the arm on its own"
+        assert a.robot.object_position() == pytest.approx(where, abs=1e-3)
+    finally:
+        a.robot.close()
