@@ -292,12 +292,22 @@ def _say_result(config: DialogueConfig, event: ActionCompleted) -> Say:
         "possible": result.extra.get("possible"),
         "grasp": result.extra.get("grasp"),
         "object": config.object_name,
+        "around": event.autonomous and _ends_around(config, event),
     }
     if result.ok:
         return Say("moved", params)
     if result.reason == "stopped":
         return Say("halted", params)
     return Say("refused", params)
+
+
+def _ends_around(config: DialogueConfig, event: ActionCompleted) -> bool:
+    """True when an autonomous approach ended lower than the paper's endpoint: at the learned
+    height, the open fingers either side of the object."""
+    target = event.action.target_xyz
+    if event.action.kind != "move_to" or target is None:
+        return False
+    return target[2] < event.object_xyz[2] + config.endpoint_offset_m - 0.001
 
 
 def _inverse(action: RobotAction, result: ActionResult) -> RobotAction | None:

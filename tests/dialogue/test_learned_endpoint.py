@@ -95,6 +95,8 @@ def test_a_move_to_the_learned_height_says_it_goes_down_around_the_object():
     assert [a.target_xyz for a in robot.actions if a.kind == "move_to"] == [(0.34, -0.10, 0.003)]
     said = next(m.text for m in reply.messages if m.key == "announce_autonomous")
     assert "down around the object" in said and "either side" in said
+    done = [m.text for m in reply.messages if m.key == "moved" and m.params.get("autonomous")]
+    assert done and "around the object" in done[-1] and "'move down'" not in done[-1]
 
 
 def test_no_move_when_the_papers_endpoint_is_refused_too():
