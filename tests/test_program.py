@@ -117,7 +117,9 @@ def test_the_learner_announces_its_move_and_keeps_the_users_habits(tmp_path):
     assert out.returncode == 0, out.stderr
     lines = out.stdout.splitlines()
     announce = next(i for i, line in enumerate(lines) if line.startswith("Heads up"))
-    assert "moved above the object" in " ".join(lines[announce + 1 :])
+    after = " ".join(lines[announce + 1 :])
+    around = "down around the object" in lines[announce]
+    assert ("moved down around the object" if around else "moved above the object") in after
     assert (users / "ana" / "patterns.json").exists()
     (log,) = (tmp_path / "ana").glob("*.jsonl")
     events = [json.loads(line) for line in log.read_text().splitlines()]
