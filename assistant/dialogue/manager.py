@@ -301,13 +301,28 @@ def _say_result(config: DialogueConfig, event: ActionCompleted) -> Say:
     return Say("refused", params)
 
 
+AROUND_TOLERANCE_M = 0.0005
+"""An approach ending this much below the paper's endpoint went to a learned height."""
+
+
+def ends_around(target_xyz: Vec3, object_xyz: Vec3, endpoint_offset_m: float = 0.023) -> bool:
+    """True when an approach to ``target_xyz`` ends below the paper's endpoint over the object
+    (``endpoint``): at a learned height, the open fingers either side of it. What the
+    announcement, the message after the move and the study's time model all say of a move.
+
+    >>> spoon = (0.4, 0.0, 0.004)
+    >>> ends_around((0.4, 0.0, 0.004), spoon), ends_around((0.4, 0.0, 0.027), spoon)
+    (True, False)
+    """
+    return target_xyz[2] - object_xyz[2] < endpoint_offset_m - AROUND_TOLERANCE_M
+
+
 def _ends_around(config: DialogueConfig, event: ActionCompleted) -> bool:
-    """True when an autonomous approach ended lower than the paper's endpoint: at the learned
-    height, the open fingers either side of the object."""
+    """True when the completed action was an approach that ended around the object."""
     target = event.action.target_xyz
     if event.action.kind != "move_to" or target is None:
         return False
-    return target[2] < event.object_xyz[2] + config.endpoint_offset_m - 0.001
+    return ends_around(target, event.object_xyz, config.endpoint_offset_m)
 
 
 def _inverse(action: RobotAction, result: ActionResult) -> RobotAction | None:
@@ -406,7 +421,7 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
         **_target_params(first, tuple(rest)),
         "stage_probability": round(intent.stage_probability or 0.0, 3),
         # Said so: the move ends with the open fingers around the object, not above it.
-        "around": event.approach_learned_height and intent.height_m is not None,
+        "around": ends_around(target, event.object_xyz, config.endpoint_offset_m),
     }
     if config.confirm_autonomous:
         if _backing_off(config, state, intent.stage):

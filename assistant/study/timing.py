@@ -121,13 +121,14 @@ def went_around(start: dict[str, Any], event: dict[str, Any]) -> bool:
     """Whether an approach went to the learned height (announced as "down around the object"):
     the session's orientation prediction had a height, and the move did not end at the paper's
     2.3 cm above the object (the fallback when the learned endpoint was refused)."""
+    from assistant.dialogue.manager import ends_around
     from assistant.learning.intent import ENDPOINT_ABOVE_M
 
     orientation = start.get("orientation") or {}
     target, centre = event.get("target_xyz"), start.get("object_xyz")
     if orientation.get("height_m") is None or not target or not centre:
         return False
-    return abs(float(target[2]) - float(centre[2]) - ENDPOINT_ABOVE_M) > 5e-4
+    return ends_around(tuple(target), tuple(centre), ENDPOINT_ABOVE_M)
 
 
 def session_time(session: Any, *, announce: str = "shown") -> SessionTime:
