@@ -153,24 +153,12 @@ def past_grasp_pitch(user: str, object_name: str, sessions_dir: Path | None = No
 
     Reads at most ``PAST_GRASPS_READ`` recent logs; an unreadable one is skipped.
     """
-    from assistant.errors import SessionFormatError
-    from assistant.sessions.store import load_session
+    from assistant.learning.grasp_history import folder_grasps
 
     folder = user_sessions_dir(sessions_root(sessions_dir), user)
-    if not folder.is_dir():
-        return None
-    for path in sorted(folder.glob("*.jsonl"), reverse=True)[:PAST_GRASPS_READ]:
-        try:
-            session = load_session(path)
-        except (OSError, ValueError, SessionFormatError):
-            continue
-        if session.object_name != object_name or not session.grasped:
-            continue
-        closes = [c for c in session.commands if c.get("primitive") == "C" and c.get("ok")]
-        if closes:
-            pitch = closes[-1].get("pose_before", {}).get("pitch_deg")
-            if isinstance(pitch, int | float):
-                return float(pitch)
+    for pose in folder_grasps(folder, limit=PAST_GRASPS_READ):  # newest first
+        if pose.object_name == object_name:
+            return pose.pitch_deg
     return None
 
 

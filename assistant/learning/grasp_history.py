@@ -33,10 +33,11 @@ CORPUS_PREFIX = "corpus/"
 """Prefixed to the seed corpus' user ids, which are nobody's own."""
 
 
-def _folder_grasps(
+def folder_grasps(
     folder: Path, *, prefix: str = "", limit: int | None = SESSIONS_READ
 ) -> list[GraspPose]:
-    """The successful grasps among ``folder``'s ``limit`` most recent logs (not subfolders)."""
+    """The successful grasps among ``folder``'s ``limit`` most recent logs (not subfolders),
+    the newest first."""
     from assistant.errors import SessionFormatError
     from assistant.sessions.store import load_session
 
@@ -62,9 +63,9 @@ def recorded_grasps(
     if sessions_root is not None and Path(sessions_root).is_dir():
         folders = sorted(p for p in Path(sessions_root).iterdir() if p.is_dir())
     for folder in folders:
-        poses += _folder_grasps(folder)
+        poses += folder_grasps(folder)
     if corpus_dir is not None:
-        poses += _folder_grasps(Path(corpus_dir), prefix=CORPUS_PREFIX, limit=None)
+        poses += folder_grasps(Path(corpus_dir), prefix=CORPUS_PREFIX, limit=None)
     return [p for p in poses if p.object_name == object_name]
 
 
