@@ -35,7 +35,9 @@ def raised(frame: np.ndarray, floor_db: float) -> np.ndarray:
     is otherwise not heard as speech at all; the recognizer still hears the audio as it is.
     """
     gain_db = min(MAX_GAIN_DB, MAX_NOISE_OUT_DBFS - floor_db)
-    peak = int(np.max(np.abs(frame.astype(np.int32)))) if len(frame) else 0
+    if gain_db <= 0.0 or not len(frame):
+        return frame  # a room loud enough already: the common case costs nothing
+    peak = int(np.max(np.abs(frame.astype(np.int32))))
     if peak:
         gain_db = min(gain_db, 20.0 * np.log10(32767.0 / peak))
     if gain_db <= 0.0:

@@ -47,8 +47,7 @@ class StopCheck:
         s, stops = self.share(utterance)
         if s <= 0.0:
             return transcript
-        mixed = [Hypothesis(h.text, (1.0 - s) * h.confidence) for h in transcript.nbest]
-        by_text = {h.text: h.confidence for h in mixed}
+        by_text = {h.text: (1.0 - s) * h.confidence for h in transcript.nbest}
         for h in stops:
             by_text[h.text] = by_text.get(h.text, 0.0) + h.confidence
         nbest = tuple(
