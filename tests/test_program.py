@@ -118,7 +118,7 @@ def test_the_learner_announces_its_move_and_keeps_the_users_habits(tmp_path):
     lines = out.stdout.splitlines()
     announce = next(i for i, line in enumerate(lines) if line.startswith("Heads up"))
     after = " ".join(lines[announce + 1 :])
-    around = "down around the object" in lines[announce]
+    around = "down around the spoon" in lines[announce]
     assert ("moved down around the object" if around else "moved above the object") in after
     assert (users / "ana" / "patterns.json").exists()
     (log,) = (tmp_path / "ana").glob("*.jsonl")

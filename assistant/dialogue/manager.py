@@ -181,8 +181,13 @@ def _on_meta(config: DialogueConfig, state: DialogueState, event: UtteranceHeard
             return state, (_record_autonomous(pending, accepted=False), Say("declined"))
         state = replace(state, pending=None)
         state = replace(state, in_flight=state.in_flight + 1, autonomous_rest=pending.rest)
+        params = {
+            **_target_params(pending.action, pending.rest),
+            "around": pending.around,
+            "object": config.object_name,
+        }
         return state, (
-            Say("announce_autonomous", _target_params(pending.action, pending.rest)),
+            Say("announce_autonomous", params),
             Execute(pending.action, autonomous=True),
         )
     return state, (Say("help"),)
@@ -419,6 +424,7 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
     first, *rest = (*roll_turns(event.robot, intent), action)
     params = {
         **_target_params(first, tuple(rest)),
+        "object": config.object_name,
         "stage_probability": round(intent.stage_probability or 0.0, 3),
         # Said so: the move ends with the open fingers around the object, not above it.
         "around": ends_around(target, event.object_xyz, config.endpoint_offset_m),
@@ -427,7 +433,11 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
         if _backing_off(config, state, intent.stage):
             return state, tuple(effects)
         pending = PendingMove(
-            action=first, reason="approach_stage", stage=intent.stage, rest=tuple(rest)
+            action=first,
+            reason="approach_stage",
+            stage=intent.stage,
+            rest=tuple(rest),
+            around=bool(params["around"]),
         )
         state = replace(state, pending=pending)
         effects.append(Say("offer_autonomous", params))

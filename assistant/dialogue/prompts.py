@@ -212,10 +212,9 @@ COMMAND_WORD_EXAMPLES: dict[str, str] = {
 """A built-in command that shows a word in use, for the refusal to teach that word."""
 
 
-def _fmt_xyz(xyz: Any) -> str:
-    if not xyz:
-        return "?"
-    return "(" + ", ".join(f"{v * 100:.1f}" for v in xyz) + ") cm"
+def _the(p: dict[str, Any]) -> str:
+    """The object a message is about: "the spoon" (or "the object" when unnamed)."""
+    return f"the {p.get('object') or 'object'}"
 
 
 def render(key: str, params: dict[str, Any] | None = None) -> str:
@@ -284,14 +283,10 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
             return f"Undoing '{PRIMITIVE_NAMES.get(p['primitive'], p['primitive'])}'."
         return "Undoing the last move."
     if key == "announce_autonomous":
-        where = _fmt_xyz(p.get("target_xyz"))
-        turn = ", turning the gripper as this object is usually grasped" if p.get("turns") else ""
-        if p.get("around"):
-            return (
-                f"Heads up: I'm moving on my own down around the object {where}, the fingers "
-                f"either side of it{turn}. Say 'stop'."
-            )
-        return f"Heads up: I'm moving on my own to just above the object {where}{turn}. Say 'stop'."
+        # The object, not coordinates: the sentence is read during the move, or spoken.
+        turn = ", turning the gripper as it is usually grasped" if p.get("turns") else ""
+        where = "down around" if p.get("around") else "to just above"
+        return f"Heads up: I'm moving on my own {where} {_the(p)}{turn}. Say 'stop'."
     if key == "orientation_predicted":
         whose = "you" if p.get("source") == "own" else "people"
         n = p.get("grasps", 0)
@@ -300,11 +295,8 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
             f"{p.get('object', 'object')} before ({n} grasp{'s' if n != 1 else ''})."
         )
     if key == "offer_autonomous":
-        place = "down around it" if p.get("around") else "to just above it"
-        return (
-            f"You seem to be approaching the object. Shall I move {place} "
-            f"{_fmt_xyz(p.get('target_xyz'))}? (yes/no)"
-        )
+        place = "down around" if p.get("around") else "to just above"
+        return f"You seem to be approaching {_the(p)}. Shall I move {place} it? (yes/no)"
     if key == "taught":
         return f"Got it: '{p.get('phrase')}' means '{p.get('meaning')}'."
     if key == "teach_refused" and p.get("reason") == "teach_builtin":

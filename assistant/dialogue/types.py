@@ -63,6 +63,8 @@ class PendingMove:
     rest: tuple[RobotAction, ...] = ()
     """The actions that follow ``action`` in the same autonomous move (the approach after
     turning the wrist to a predicted roll)."""
+    around: bool = False
+    """The move ends with the open fingers around the object (said so when it starts)."""
 
 
 @dataclass(frozen=True, slots=True)

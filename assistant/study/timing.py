@@ -14,8 +14,8 @@ session log this module adds, per utterance:
   English speakers (National Center for Voice and Speech);
 - **recognition** — the endpointer's closing silence (``EndpointerConfig.end_silence_ms``, 500 ms:
   the wait after the last word before the utterance is known to have ended) plus the default
-  recognizer's measured live latency from the end of speech to the command (PocketSphinx, 4.2 ms
-  median; README "What we measured");
+  recognizer's measured live latency from the close to the command (Whisper tiny.en, 1.9 ms
+  median: the decode finishes on the draft, before the close; ``docs/speech.md``, Figures);
 
 and per autonomous move of the learner, its **announcement**. The assistant shows the sentence
 ("Heads up: I'm moving on my own ...") and starts the move at once, so by default (``shown``) the
@@ -51,8 +51,8 @@ SPEAKING_RATE_WPS = 150.0 / 60.0
 """Words spoken per second (150 words a minute, NCVS)."""
 ENDPOINT_SILENCE_S = 0.5
 """The endpointer's closing silence, seconds (``EndpointerConfig.end_silence_ms``)."""
-RECOGNIZER_LATENCY_S = 0.0042
-"""End of speech to the parsed command, live, PocketSphinx, median, seconds (README)."""
+RECOGNIZER_LATENCY_S = 0.0019
+"""The close to the parsed command, live, the default engine (Whisper), median, seconds."""
 READING_RATE_WPS = 238.0 / 60.0
 """Words read per second (238 words a minute, Brysbaert 2019)."""
 ANNOUNCEMENTS: tuple[str, ...] = ("shown", "spoken")
@@ -105,15 +105,19 @@ def speaking_s(text: str) -> float:
     return words(text) / SPEAKING_RATE_WPS
 
 
-def announcement(event: dict[str, Any], *, turns: bool = False, around: bool = False) -> str:
+def announcement(
+    event: dict[str, Any], *, turns: bool = False, around: bool = False, object_name: str = ""
+) -> str:
     """The sentence said before an autonomous move (its ``autonomous_move`` event).
 
     ``turns``: the move began by turning the gripper (``orientation`` events before it).
     ``around``: it went down around the object, to a learned height (:func:`went_around`).
+    ``object_name``: the session's object, which the sentence names.
     """
     from assistant.dialogue import prompts
 
-    params = {"target_xyz": event.get("target_xyz"), "turns": turns, "around": around}
+    params = {"target_xyz": event.get("target_xyz"), "turns": turns, "around": around,
+              "object": object_name}  # fmt: skip
     return prompts.render("announce_autonomous", params)
 
 
@@ -161,7 +165,10 @@ def session_time(session: Any, *, announce: str = "shown") -> SessionTime:
             turning = True
             moving += _motion_s(e)
         elif kind == "autonomous_move" and e.get("reason") == "approach_stage":
-            said = announcement(e, turns=turning, around=went_around(session.start, e))
+            around = went_around(session.start, e)
+            said = announcement(
+                e, turns=turning, around=around, object_name=str(session.start.get("object", ""))
+            )
             if announce == "spoken":
                 announce_s += speaking_s(said)
             else:

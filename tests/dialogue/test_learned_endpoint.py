@@ -80,7 +80,7 @@ def test_a_refused_learned_endpoint_falls_back_to_the_papers_height():
     moves = [a for a in robot.actions if a.kind == "move_to"]
     assert [m.target_xyz for m in moves] == [pytest.approx((0.34, -0.10, 0.026))]
     said = next(m.text for m in reply.messages if m.key == "announce_autonomous")
-    assert "just above the object" in said  # not "around": the move stops above it
+    assert "just above the clip" in said  # not "around": the move stops above it
 
 
 def test_a_move_to_the_learned_height_says_it_goes_down_around_the_object():
@@ -94,7 +94,7 @@ def test_a_move_to_the_learned_height_says_it_goes_down_around_the_object():
     reply = assistant.handle_text("move down")
     assert [a.target_xyz for a in robot.actions if a.kind == "move_to"] == [(0.34, -0.10, 0.003)]
     said = next(m.text for m in reply.messages if m.key == "announce_autonomous")
-    assert "down around the object" in said and "either side" in said
+    assert "down around the clip" in said and "(" not in said  # the object, no coordinates
     done = [m.text for m in reply.messages if m.key == "moved" and m.params.get("autonomous")]
     assert done and "around the object" in done[-1] and "'move down'" not in done[-1]
 
@@ -132,3 +132,22 @@ def test_a_persons_autonomous_move_never_knocks_the_object(tmp_path):
         assert a.robot.object_position() == pytest.approx(where, abs=1e-3)
     finally:
         a.robot.close()
+
+
+def test_a_move_offered_and_accepted_is_announced_as_the_move_it_makes():
+    """Confirm mode: the offer and, after "yes", the announcement both say "down around the
+    clip" (the announcement after "yes" had said "just above" for every move)."""
+    robot = FakeRobot(object_xyz=CLIP, object_name="clip")
+    assistant = Assistant(
+        robot=robot,
+        parser=CommandParser(),
+        config=DialogueConfig("clip", confirm_autonomous=True),
+        intent=ScriptedIntent([_approach(height_m=0.0)]),
+    )
+    offer = assistant.handle_text("move down")
+    offered = next(m.text for m in offer.messages if m.key == "offer_autonomous")
+    assert "Shall I move down around it?" in offered and "the clip" in offered
+    reply = assistant.handle_text("yes")
+    said = next(m.text for m in reply.messages if m.key == "announce_autonomous")
+    assert said == "Heads up: I'm moving on my own down around the clip. Say 'stop'."
+    assert [a.target_xyz for a in robot.actions if a.kind == "move_to"] == [(0.34, -0.10, 0.003)]

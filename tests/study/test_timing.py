@@ -35,7 +35,7 @@ def test_a_simulated_session_is_thinking_speaking_recognition_announcement_and_m
     assert "turning the gripper" in said
     assert t.think_s == pytest.approx(2 * 1.35)
     assert t.speak_s == pytest.approx(5 / 2.5)
-    assert t.recognize_s == pytest.approx(2 * (0.5 + 0.0042))
+    assert t.recognize_s == pytest.approx(2 * (0.5 + 0.0019))
     # Shown: read while the arm turns and moves (0.5 s of it); only the rest adds time.
     assert t.announce_s == pytest.approx(len(said.split()) / (238 / 60) - 0.5)
     assert t.motion_s == pytest.approx(3.25)
@@ -59,12 +59,12 @@ def test_the_constants_follow_the_code_they_cite():
 
 
 def test_a_move_to_the_learned_height_is_announced_as_going_down_around_the_object():
-    """Issue 18: the longer announcement of a move that ends around the object is charged."""
+    """Issue 18: the time model charges the sentence the assistant says, naming the object."""
     start = {"orientation": {"height_m": 0.001}, "object_xyz": [0.3, 0.0, 0.004]}
     learned = {"target_xyz": [0.3, 0.0, 0.005]}
     fallback = {"target_xyz": [0.3, 0.0, 0.027]}  # the paper's 2.3 cm: the learned was refused
     assert timing.went_around(start, learned) and not timing.went_around(start, fallback)
     assert not timing.went_around({"object_xyz": [0.3, 0.0, 0.004]}, learned)  # no learned height
-    around = timing.announcement(learned, around=True)
-    assert "down around the object" in around
-    assert timing.words(around) > timing.words(timing.announcement(learned))
+    around = timing.announcement(learned, around=True, object_name="spoon")
+    assert around == "Heads up: I'm moving on my own down around the spoon. Say 'stop'."
+    assert "just above the spoon" in timing.announcement(learned, object_name="spoon")
