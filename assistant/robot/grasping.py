@@ -66,8 +66,8 @@ class ArmBodies:
     gripper: GripperConfig
     rest_z: dict[str, float]
     _box_shapes: dict[tuple[float, ...], int] = field(default_factory=dict, repr=False)
-    """Collision shapes of the gripper's boxes (``trajectory.gripper_boxes``) by half extents,
-    made once for the queries of ``object_near``."""
+    """Collision shapes of the query boxes (``trajectory.gripper_boxes``, the jaws' footprint)
+    by half extents, made once for the queries of ``object_near`` and ``gap_to``."""
 
     @classmethod
     def load(
@@ -233,24 +233,35 @@ class ArmBodies:
         A query of the physics' own collision shapes (the objects' compound boxes) against
         shapes placed where the boxes are: nothing in the simulation moves or changes.
         """
-        for centre, quat, half in boxes:
-            key = tuple(round(v, 6) for v in half)
-            shape = self._box_shapes.get(key)
-            if shape is None:
-                shape = self.p.createCollisionShape(self.p.GEOM_BOX, halfExtents=list(half))
-                self._box_shapes[key] = shape
+        for box in boxes:
             for name, body in self.objects.items():
-                hits = self.p.getClosestPoints(
-                    bodyA=body,
-                    bodyB=-1,
-                    distance=clearance_m,
-                    collisionShapeB=shape,
-                    collisionShapePositionB=list(centre),
-                    collisionShapeOrientationB=list(quat),
-                )
-                if any(h[8] < clearance_m for h in hits):
+                if self._distance(body, box, clearance_m) < clearance_m:
                     return name
         return None
+
+    def gap_to(self, name: str, box: Box, within_m: float) -> float:
+        """How far one object is from ``box`` (0 when they touch or cut), at most ``within_m``.
+
+        The same query of the collision shapes as :meth:`object_near`.
+        """
+        return self._distance(self._body(name), box, within_m)
+
+    def _distance(self, body: int, box: Box, within_m: float) -> float:
+        centre, quat, half = box
+        key = tuple(round(v, 6) for v in half)
+        shape = self._box_shapes.get(key)
+        if shape is None:
+            shape = self.p.createCollisionShape(self.p.GEOM_BOX, halfExtents=list(half))
+            self._box_shapes[key] = shape
+        hits = self.p.getClosestPoints(
+            bodyA=body,
+            bodyB=-1,
+            distance=within_m,
+            collisionShapeB=shape,
+            collisionShapePositionB=list(centre),
+            collisionShapeOrientationB=list(quat),
+        )
+        return max(0.0, min((h[8] for h in hits), default=within_m))
 
     def object_bounds(self, name: str) -> tuple[Vec3, Vec3]:
         """An object's axis-aligned bounding box now: (lowest corner, highest corner), metres."""
@@ -295,8 +306,9 @@ def jaw_yaw_deg(joints_deg: tuple[float, ...]) -> float:
 
 ALONG_AXIS_DEG = 45.0
 """Jaws within this of an object's long axis close along it, not across it."""
-ABOVE_M = 0.003
-"""Fingertips this far above an object's top closed over it, not on it."""
+ABOVE_M = 0.0005
+"""Fingertips this far above the object's top under the jaws closed over it, not on it (the
+grasp guidance's height tolerance: the arm's moves are not finer)."""
 BESIDE_M = 0.008
 """A tool centre this far outside an object's outline seen from above closed beside it."""
 
@@ -308,6 +320,7 @@ def grasp_check(
     bounds: tuple[Vec3, Vec3],
     tool_xyz: Vec3,
     yaw_error_deg: float,
+    top_z: float | None = None,
 ) -> dict[str, object]:
     """After a close: is the object between the pads, and if not, the likeliest reason.
 
@@ -318,6 +331,8 @@ def grasp_check(
         tool_xyz: the tool centre point.
         yaw_error_deg: how far to roll so the jaw crosses the object's long axis
             (``PyBulletArm.grasp_yaw_error_deg``; positive = rotate left).
+        top_z: the object's top under the jaws (a spoon's handle is lower than its bowl);
+            None: the top of its bounding box.
 
     Returns ``{"held": bool, "miss": code | None, "by": number | None, "toward": primitive |
     None}``: ``miss`` is ``beside`` (the tool centre was ``by`` metres off the object seen from
@@ -332,10 +347,14 @@ def grasp_check(
     >>> grasp_check(gripping=False, tips_z=0.005, bounds=box, tool_xyz=(0.25, 0.0, 0.005),
     ...             yaw_error_deg=0.0)["toward"]
     'L'
+    >>> grasp_check(gripping=False, tips_z=0.006, bounds=box, tool_xyz=(0.25, 0.17, 0.006),
+    ...             yaw_error_deg=0.0, top_z=0.002)["by"]  # over a part lower than the top
+    0.004
     """
     if gripping:
         return {"held": True, "miss": None, "by": None, "toward": None}
-    (x0, y0, _), (x1, y1, top_z) = bounds
+    (x0, y0, _), (x1, y1, box_top) = bounds
+    top_z = box_top if top_z is None else top_z
     x, y = tool_xyz[0], tool_xyz[1]
     ox = (x0 - x) if x < x0 else (x1 - x) if x > x1 else 0.0  # from the tool to the object
     oy = (y0 - y) if y < y0 else (y1 - y) if y > y1 else 0.0

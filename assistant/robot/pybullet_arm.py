@@ -480,14 +480,21 @@ class PyBulletArm:
     def _grasp_check(self, after: RobotState) -> dict[str, object]:
         """Whether the closed fingers hold the target, and if not why (``grasp_check``)."""
         tips, _ = traj.gripper_points(after.joints_deg, after.opening_m)
+        tips_z = min(p[2] for p in tips)
         yaw = self._bodies.object_pose(self._target)[1]
         yaw_error = (yaw + 90.0 - jaw_yaw_deg(after.joints_deg) + 90.0) % 180.0 - 90.0
+        # The object's top under the jaws: the slab of their footprint at the tips, and how far
+        # below it the object is (a close over a spoon's handle is judged by the handle).
+        slab = traj.jaw_footprint(after.joints_deg, tips_z)
+        within = tips_z + 0.01
+        gap = self._bodies.gap_to(self._target, slab, within_m=within)
         return grasp_check(
             gripping=after.gripping == self._target,
-            tips_z=min(p[2] for p in tips),
+            tips_z=tips_z,
             bounds=self._bodies.object_bounds(self._target),
             tool_xyz=after.tool_xyz,
             yaw_error_deg=yaw_error,
+            top_z=None if gap >= within else tips_z - traj.FOOTPRINT_THICKNESS_M - gap,
         )
 
     # -- internals ---------------------------------------------------------------------------

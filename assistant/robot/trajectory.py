@@ -167,6 +167,27 @@ Box = tuple[Vec3, tuple[float, float, float, float], Vec3]
 """An oriented box: centre (metres), orientation (quaternion x, y, z, w), half extents."""
 
 
+FOOTPRINT_THICKNESS_M = 0.001
+"""The jaws' footprint (``jaw_footprint``) is a slab this thin."""
+
+
+def jaw_footprint(joints_deg: tuple[float, ...], top_z: float) -> Box:
+    """The ground the open jaws span, as a flat box whose top is at ``top_z``: what lies under
+    it is what a close could have caught (the object's own top there, not its highest point).
+
+    >>> centre, quat, half = jaw_footprint((0, 90, 0, -90, 0), 0.01)
+    >>> round(centre[2], 4), tuple(round(v, 4) for v in half)
+    (0.0095, (0.036, 0.009, 0.0005))
+    """
+    pose = kin.forward(joints_deg)
+    yaw = math.atan2(pose.jaw[1], pose.jaw[0])
+    half = (kin.MAX_OPENING_M / 2 + kin.FINGER_THICKNESS_M, kin.FINGER_WIDTH_M / 2,
+            FOOTPRINT_THICKNESS_M / 2)  # fmt: skip
+    x, y, _ = pose.xyz
+    quat = (0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2))
+    return ((x, y, top_z - half[2]), quat, half)
+
+
 def gripper_boxes(joints_deg: tuple[float, ...], opening_m: float) -> tuple[Box, ...]:
     """The two fingers and the palm as oriented boxes in the world, for a query of the physics'
     collision shapes (the same corners as :func:`gripper_points`, whole rather than sampled).

@@ -93,3 +93,24 @@ def test_grasps_tolerate_a_users_imprecision(arm: PyBulletArm, name: str) -> Non
         assert say(arm, "C").ok
         assert say(arm, "U:20").ok
         assert arm.grasp_status().success, (dx, dy, dyaw, grasp_z)
+
+
+@pytest.mark.parametrize(
+    ("along_m", "tips_z", "above_m"),
+    [(-0.04, 0.0085, 0.0039), (0.05, 0.012, 0.0040), (-0.04, 0.006, 0.0014)],
+)
+def test_a_close_over_the_object_says_how_far_above_the_part_under_the_jaws(
+    arm: PyBulletArm, along_m: float, tips_z: float, above_m: float
+) -> None:
+    """Over the spoon's handle (4.3 mm high there), lower than its bowl (8 mm): the fingertips
+    closed above the handle, not "it slipped out" (the bounding box's top, the bowl's, had
+    judged a close 8.5 mm up over the handle as on the spoon); over the bowl, by the bowl."""
+    arm.reset(object_name="spoon")
+    assert say(arm, "TD:45").ok
+    assert arm.execute(RobotAction("rotate", joint="roll", delta_deg=arm.grasp_yaw_error_deg())).ok
+    (x, y, _), yaw = arm.object_position(), np.radians(arm.object_yaw_deg())
+    point = (x + along_m * np.cos(yaw), y + along_m * np.sin(yaw), tips_z)
+    assert arm.move_to(point).ok
+    grasp = arm.execute(RobotAction("close")).extra["grasp"]
+    assert grasp["held"] is False and grasp["miss"] == "above"
+    assert grasp["by"] == pytest.approx(above_m, abs=0.0005)
