@@ -119,7 +119,7 @@ def test_the_learner_announces_its_move_and_keeps_the_users_habits(tmp_path):
     announce = next(i for i, line in enumerate(lines) if line.startswith("Heads up"))
     after = " ".join(lines[announce + 1 :])
     around = "down around the spoon" in lines[announce]
-    assert ("moved down around the object" if around else "moved above the object") in after
+    assert ("moved down around the spoon" if around else "moved above the spoon") in after
     assert (users / "ana" / "patterns.json").exists()
     (log,) = (tmp_path / "ana").glob("*.jsonl")
     events = [json.loads(line) for line in log.read_text().splitlines()]

@@ -253,12 +253,12 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
             return "I turned the gripper the way this object is usually grasped."
         if p.get("autonomous") and p.get("around"):
             return (
-                "I moved down around the object, the fingers either side of it, turned the way "
+                f"I moved down around {_the(p)}, the fingers either side of it, turned the way "
                 "it is usually grasped. Line them up if need be, then 'close the gripper'."
             )
         if p.get("autonomous"):
             return (
-                "I moved above the object, pointing down. Line the fingers up, then "
+                f"I moved above {_the(p)}, pointing down. Line the fingers up, then "
                 "'move down' and 'close the gripper'."
             )
         if p.get("primitive"):

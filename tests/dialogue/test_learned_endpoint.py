@@ -96,7 +96,7 @@ def test_a_move_to_the_learned_height_says_it_goes_down_around_the_object():
     said = next(m.text for m in reply.messages if m.key == "announce_autonomous")
     assert "down around the clip" in said and "(" not in said  # the object, no coordinates
     done = [m.text for m in reply.messages if m.key == "moved" and m.params.get("autonomous")]
-    assert done and "around the object" in done[-1] and "'move down'" not in done[-1]
+    assert done and "around the clip" in done[-1] and "'move down'" not in done[-1]
 
 
 def test_no_move_when_the_papers_endpoint_is_refused_too():
