@@ -335,7 +335,10 @@ def _inverse(action: RobotAction, result: ActionResult) -> RobotAction | None:
     before, after = result.before, result.after
     if action.kind in ("translate", "move_to"):
         pitch = None if action.pitch_deg is None else before.pitch_deg
-        return RobotAction(kind="move_to", target_xyz=before.tool_xyz, pitch_deg=pitch)
+        # Back the way it came: up to the point it came down from, if any, then back.
+        return RobotAction(
+            kind="move_to", target_xyz=before.tool_xyz, pitch_deg=pitch, via_xyz=action.via_xyz
+        )
     if action.kind == "rotate":
         if action.joint == "roll":
             return RobotAction(
@@ -498,7 +501,8 @@ def approach_action(
     it ends (``offset_xy_m``: where earlier grasps of the object ended) and, unless
     ``learned_height`` is False (the runner found that move refused), how high above its
     centre (``height_m``: as high as they closed, the fingers around the object); else the
-    paper's 2.3 cm. The arm's check refuses a move whose gripper would come within 1 mm of an
+    paper's 2.3 cm; a move to a learned height passes that point first (``via_xyz``) and comes
+    straight down. The arm's check refuses a move whose gripper would come within 1 mm of an
     object on the way (``object_collision``), and the runner then falls back to 2.3 cm.
 
     >>> approach_action(DialogueConfig("spoon"), (0.4, 0.0, 0.01)).pitch_deg
@@ -510,8 +514,8 @@ def approach_action(
     >>> [round(v, 6) for v in held.target_xyz]
     [0.38, 0.01, 0.033]
     >>> low = approach_action(DialogueConfig("spoon"), (0.4, 0.0, 0.004), Intent(height_m=0.0))
-    >>> low.target_xyz
-    (0.4, 0.0, 0.004)
+    >>> low.target_xyz, low.via_xyz  # down onto it from the paper's height
+    ((0.4, 0.0, 0.004), (0.4, 0.0, 0.027))
     """
     if intent is not None and intent.offset_xy_m is not None:
         dx, dy = intent.offset_xy_m
@@ -520,10 +524,17 @@ def approach_action(
     if learned_height and intent is not None and intent.height_m is not None:
         offset = intent.height_m
     target = endpoint(object_xyz, offset)
+    # Below the paper's height, the open fingers come straight down onto the target from
+    # there, as a hand does: a slanting line from afar would sweep them through the object.
+    via = (
+        endpoint(object_xyz, config.endpoint_offset_m)
+        if offset < config.endpoint_offset_m
+        else None
+    )
     pitch = config.approach_pitch_deg
     if intent is not None and intent.pitch_deg is not None:
         pitch = intent.pitch_deg
-    return RobotAction(kind="move_to", target_xyz=target, pitch_deg=pitch)
+    return RobotAction(kind="move_to", target_xyz=target, pitch_deg=pitch, via_xyz=via)
 
 
 def _declined(state: DialogueState) -> DialogueState:

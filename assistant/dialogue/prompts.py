@@ -278,7 +278,7 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
         )
     if key == "undoing":
         if p.get("autonomous"):
-            return "Undoing my move above the object: back to where you had the gripper."
+            return "Undoing my own move: back to where you had the gripper."
         if p.get("primitive"):
             return f"Undoing '{PRIMITIVE_NAMES.get(p['primitive'], p['primitive'])}'."
         return "Undoing the last move."

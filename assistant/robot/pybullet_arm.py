@@ -16,6 +16,7 @@ import math
 import threading
 import time
 from collections.abc import Iterator, Sequence
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -360,6 +361,24 @@ class PyBulletArm:
     def _plan_translation(
         self, action: RobotAction, before: RobotState
     ) -> traj.JointPath | traj.Refusal:
+        if action.kind == "move_to" and action.via_xyz is not None:
+            # Two lines, checked as one motion: to the point above, then down onto the target.
+            # The line straight above the target keeps the pitch: the fingers go down (or, undone,
+            # up) around the object without swinging; the other line turns it.
+            rising = math.dist(before.tool_xyz[:2], action.via_xyz[:2]) < 1e-3
+            to_via = replace(action, target_xyz=action.via_xyz, via_xyz=None,
+                             pitch_deg=None if rising else action.pitch_deg)  # fmt: skip
+            first = self._plan_translation(to_via, before)
+            if isinstance(first, traj.Refusal):
+                return first
+            start = self._q_cmd
+            self._q_cmd = first.waypoints[-1]
+            try:
+                at_via = replace(before, tool_xyz=action.via_xyz)
+                second = self._plan_translation(replace(action, via_xyz=None), at_via)
+            finally:
+                self._q_cmd = start
+            return second if isinstance(second, traj.Refusal) else traj.joined(first, second)
         if action.kind == "move_to":
             if action.target_xyz is None:
                 return traj.Refusal("invalid", "move_to without a target")

@@ -69,6 +69,20 @@ class JointPath:
         return tuple(x + (y - x) * u for x, y in zip(a, b, strict=True))
 
 
+def joined(first: JointPath, second: JointPath) -> JointPath:
+    """One motion through ``first`` then ``second`` (which starts where ``first`` ends).
+
+    >>> a = JointPath(((0.0,), (1.0,)), (0.0, 1.0))
+    >>> joined(a, JointPath(((1.0,), (3.0,)), (0.0, 2.0))).times_s
+    (0.0, 1.0, 3.0)
+    """
+    end = first.times_s[-1]
+    return JointPath(
+        first.waypoints + second.waypoints[1:],
+        first.times_s + tuple(end + t for t in second.times_s[1:]),
+    )
+
+
 @dataclass(frozen=True, slots=True)
 class Refusal:
     """Why a motion cannot be made; nothing has moved."""

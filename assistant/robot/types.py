@@ -95,6 +95,9 @@ class RobotAction:
     """For ``move_to``: the tool target, metres, world frame (orientation kept)."""
     pitch_deg: float | None = None
     """For ``move_to``: the pitch to end with, turned evenly along the line; None keeps it."""
+    via_xyz: Vec3 | None = None
+    """For ``move_to``: a point the tool passes first, the pitch already turned there (the
+    autonomous approach comes down onto a low target from above it); None: one straight line."""
 
     def to_dict(self) -> dict[str, Any]:
         out: dict[str, Any] = {
@@ -108,6 +111,8 @@ class RobotAction:
         }
         if self.pitch_deg is not None:
             out["pitch_deg"] = round(self.pitch_deg, 4)
+        if self.via_xyz is not None:
+            out["via_xyz"] = [round(v, 5) for v in self.via_xyz]
         return out
 
 

@@ -115,8 +115,10 @@ def test_no_move_when_the_papers_endpoint_is_refused_too():
 def test_a_persons_autonomous_move_never_knocks_the_object(tmp_path):
     """Tried as a person (`run --learner offline --learner-settings unfiltered`, the spoon):
     the approach was checked from before the wrist's turn, so the turned fingers came down on
-    the handle and pushed the spoon 4 cm away. Checked after the turn, that move is refused, the
-    paper's height taken, and the spoon stays where it was."""
+    the handle and pushed the spoon 4 cm away; checked after the turn, the slanting line to the
+    learned height swept the fingers through the spoon, so the paper's 2.3 cm was taken. Coming
+    straight down from 2.3 cm above the learned point, the open fingers end around the spoon,
+    which stays where it was, and a close holds it."""
     from assistant.app import build_assistant
 
     a = build_assistant(object_name="spoon", user="pat", learner="offline",
@@ -127,9 +129,11 @@ def test_a_persons_autonomous_move_never_knocks_the_object(tmp_path):
         moved = []
         for line in ("move left a lot", "move back a little", "move down a lot"):
             reply = a.handle_text(line)
-            moved += [m for m in reply.messages if m.key == "announce_autonomous"]
-        assert moved, "the learner moved the arm on its own"
+            moved += [m.text for m in reply.messages if m.key == "announce_autonomous"]
+        assert moved and "down around the spoon" in moved[0]
         assert a.robot.object_position() == pytest.approx(where, abs=1e-3)
+        closed = a.handle_text("close the gripper")
+        assert closed.results[0].extra["grasp"]["held"] is True
     finally:
         a.robot.close()
 
@@ -151,3 +155,27 @@ def test_a_move_offered_and_accepted_is_announced_as_the_move_it_makes():
     said = next(m.text for m in reply.messages if m.key == "announce_autonomous")
     assert said == "Heads up: I'm moving on my own down around the clip. Say 'stop'."
     assert [a.target_xyz for a in robot.actions if a.kind == "move_to"] == [(0.34, -0.10, 0.003)]
+
+
+def test_undoing_the_move_around_the_object_goes_back_up_the_way_it_came(tmp_path):
+    """The move down around the spoon came straight down from 2.3 cm above it; "undo" goes back
+    up that line before turning the gripper back (turning it on the way up swung the fingers
+    into the spoon: "Something blocked the arm")."""
+    from assistant.app import build_assistant
+
+    a = build_assistant(object_name="spoon", user="pat", learner="offline",
+                        learner_settings="unfiltered", sessions_dir=tmp_path / "s",
+                        users_dir=tmp_path / "u")  # fmt: skip
+    try:
+        for line in ("move left a lot", "move back a little"):
+            a.handle_text(line)
+        before = a.robot.state()
+        where = a.robot.object_position()
+        a.handle_text("move down a lot")
+        undone = a.handle_text("undo")
+        assert undone.results and undone.results[-1].ok
+        assert "Undoing my own move" in " ".join(undone.lines)
+        assert a.robot.object_position() == pytest.approx(where, abs=1e-3)
+        assert a.robot.state().pitch_deg == pytest.approx(before.pitch_deg, abs=1.0)
+    finally:
+        a.robot.close()

@@ -139,7 +139,7 @@ def test_undo_after_an_autonomous_move_says_what_it_undoes(arm, tmp_path):
     assistant.intent = ScriptedIntent([_approach()])
     before = assistant.handle_text("move left a lot").results[0].after
     reply = assistant.handle_text("undo")
-    assert "my move above the object" in " ".join(reply.lines)
+    assert "Undoing my own move" in " ".join(reply.lines)
     assert reply.results[0].ok
     assert arm.state().tool_xyz == pytest.approx(before.tool_xyz, abs=0.002)
     assert arm.state().pitch_deg == pytest.approx(before.pitch_deg, abs=0.5)
