@@ -362,6 +362,8 @@ class PyBulletArm:
         self, action: RobotAction, before: RobotState
     ) -> traj.JointPath | traj.Refusal:
         if action.kind == "move_to" and action.via_xyz is not None:
+            if math.dist(before.tool_xyz, action.via_xyz) < 1e-4:  # already there: one line
+                return self._plan_translation(replace(action, via_xyz=None), before)
             # Two lines, checked as one motion: to the point above, then down onto the target.
             # The line straight above the target keeps the pitch: the fingers go down (or, undone,
             # up) around the object without swinging; the other line turns it.

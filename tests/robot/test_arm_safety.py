@@ -166,3 +166,30 @@ def test_two_arms_coexist() -> None:
         assert a.execute(RobotAction("translate", (0.0, 0.0, -0.03))).ok
         assert b.state().tool_xyz == pytest.approx((0.30, 0.0, 0.16), abs=0.0005)
         assert a.state().tool_xyz[2] == pytest.approx(0.13, abs=0.0005)
+
+
+def test_an_approach_through_a_point_above_comes_down_without_touching_the_object(
+    arm: PyBulletArm,
+) -> None:
+    """From a person's tilted pose beside the spoon, the slanting line down to a learned grasp
+    height sweeps the open fingers through the spoon; through 2.3 cm above that point, then
+    straight down, it does not, and the spoon stays put. From the point above, it is one line."""
+    arm.reset(object_name="spoon")
+    for action in (
+        RobotAction("translate", delta_xyz=(-0.005, 0.153, -0.14)),  # beside and low, at -45°
+        RobotAction("rotate", joint="roll", delta_deg=45.57),
+    ):
+        assert arm.execute(action).ok
+    low = (0.26, 0.1842, 0.0043)
+    above = (0.26, 0.1842, 0.027)
+    slanting = RobotAction("move_to", target_xyz=low, pitch_deg=-89.4)
+    assert arm.check(slanting).reason == "object_collision"
+    down = RobotAction("move_to", target_xyz=low, pitch_deg=-89.4, via_xyz=above)
+    assert arm.check(down).ok
+    where = arm.object_position()
+    assert arm.execute(down).ok
+    assert arm.state().tool_xyz == pytest.approx(low, abs=0.002)
+    assert arm.object_position() == pytest.approx(where, abs=0.001)
+    arm.reset(object_name="spoon")
+    assert arm.execute(RobotAction("move_to", target_xyz=above, pitch_deg=-89.4)).ok
+    assert arm.check(down).ok  # already above: the descent alone
