@@ -181,11 +181,7 @@ def _on_meta(config: DialogueConfig, state: DialogueState, event: UtteranceHeard
             return state, (_record_autonomous(pending, accepted=False), Say("declined"))
         state = replace(state, pending=None)
         state = replace(state, in_flight=state.in_flight + 1, autonomous_rest=pending.rest)
-        params = {
-            **_target_params(pending.action, pending.rest),
-            "around": pending.around,
-            "object": config.object_name,
-        }
+        params = _announced(config, pending.action, pending.rest, around=pending.around)
         return state, (
             Say("announce_autonomous", params),
             Execute(pending.action, autonomous=True),
@@ -425,12 +421,11 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
         )
         return state, tuple(effects)
     first, *rest = (*roll_turns(event.robot, intent), action)
+    # Said so: the move ends with the open fingers around the object, not above it.
+    around = ends_around(target, event.object_xyz, config.endpoint_offset_m)
     params = {
-        **_target_params(first, tuple(rest)),
-        "object": config.object_name,
+        **_announced(config, first, tuple(rest), around=around),
         "stage_probability": round(intent.stage_probability or 0.0, 3),
-        # Said so: the move ends with the open fingers around the object, not above it.
-        "around": ends_around(target, event.object_xyz, config.endpoint_offset_m),
     }
     if config.confirm_autonomous:
         if _backing_off(config, state, intent.stage):
@@ -440,7 +435,7 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
             reason="approach_stage",
             stage=intent.stage,
             rest=tuple(rest),
-            around=bool(params["around"]),
+            around=around,
         )
         state = replace(state, pending=pending)
         effects.append(Say("offer_autonomous", params))
@@ -572,6 +567,14 @@ def _target_params(action: RobotAction, rest: tuple[RobotAction, ...] = ()) -> d
     moves = [a for a in (action, *rest) if a.kind == "move_to"]
     turns = any(a.kind == "rotate" for a in (action, *rest))
     return {"target_xyz": _list(moves[-1].target_xyz if moves else None), "turns": turns}
+
+
+def _announced(
+    config: DialogueConfig, action: RobotAction, rest: tuple[RobotAction, ...], *, around: bool
+) -> dict[str, object]:
+    """What an autonomous move's offer and announcement say: its facts, the object, and
+    whether it ends around the object."""
+    return {**_target_params(action, rest), "object": config.object_name, "around": around}
 
 
 def _list(xyz: Vec3 | None) -> list[float] | None:

@@ -217,6 +217,11 @@ def _the(p: dict[str, Any]) -> str:
     return f"the {p.get('object') or 'object'}"
 
 
+def _place(p: dict[str, Any]) -> str:
+    """Where an autonomous move ends, said of the object: around it, or just above it."""
+    return "down around" if p.get("around") else "to just above"
+
+
 def render(key: str, params: dict[str, Any] | None = None) -> str:
     """The sentence for a message key and its parameters.
 
@@ -285,8 +290,7 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
     if key == "announce_autonomous":
         # The object, not coordinates: the sentence is read during the move, or spoken.
         turn = ", turning the gripper as it is usually grasped" if p.get("turns") else ""
-        where = "down around" if p.get("around") else "to just above"
-        return f"Heads up: I'm moving on my own {where} {_the(p)}{turn}. Say 'stop'."
+        return f"Heads up: I'm moving on my own {_place(p)} {_the(p)}{turn}. Say 'stop'."
     if key == "orientation_predicted":
         whose = "you" if p.get("source") == "own" else "people"
         n = p.get("grasps", 0)
@@ -295,8 +299,7 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
             f"{p.get('object', 'object')} before ({n} grasp{'s' if n != 1 else ''})."
         )
     if key == "offer_autonomous":
-        place = "down around" if p.get("around") else "to just above"
-        return f"You seem to be approaching {_the(p)}. Shall I move {place} it? (yes/no)"
+        return f"You seem to be approaching {_the(p)}. Shall I move {_place(p)} it? (yes/no)"
     if key == "taught":
         return f"Got it: '{p.get('phrase')}' means '{p.get('meaning')}'."
     if key == "teach_refused" and p.get("reason") == "teach_builtin":

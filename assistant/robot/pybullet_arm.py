@@ -300,8 +300,7 @@ class PyBulletArm:
         """
         with self._sim():
             before = self._read_state()
-            start = self._q_cmd
-            try:
+            with self._planning_from(self._q_cmd):
                 path: traj.JointPath | traj.Refusal | None = None
                 for first in after:
                     path = self._plan(first, before)
@@ -311,8 +310,6 @@ class PyBulletArm:
                         self._q_cmd = path.waypoints[-1]
                 else:
                     path = self._plan(action, before)
-            finally:
-                self._q_cmd = start
             refusal = path if isinstance(path, traj.Refusal) else None
             return ActionResult(
                 ok=refusal is None,
@@ -322,6 +319,17 @@ class PyBulletArm:
                 detail="" if refusal is None else refusal.detail,
                 extra={} if refusal is None else refusal.extra(),
             )
+
+    @contextlib.contextmanager
+    def _planning_from(self, joints_deg: tuple[float, ...]) -> Iterator[None]:
+        """Plan from ``joints_deg`` (where an earlier part of the motion ends) instead of the
+        commanded joints, which are back as they were afterwards: planning moves nothing."""
+        start = self._q_cmd
+        self._q_cmd = joints_deg
+        try:
+            yield
+        finally:
+            self._q_cmd = start
 
     def _plan(
         self, action: RobotAction, before: RobotState
@@ -373,13 +381,9 @@ class PyBulletArm:
             first = self._plan_translation(to_via, before)
             if isinstance(first, traj.Refusal):
                 return first
-            start = self._q_cmd
-            self._q_cmd = first.waypoints[-1]
-            try:
+            with self._planning_from(first.waypoints[-1]):
                 at_via = replace(before, tool_xyz=action.via_xyz)
                 second = self._plan_translation(replace(action, via_xyz=None), at_via)
-            finally:
-                self._q_cmd = start
             return second if isinstance(second, traj.Refusal) else traj.joined(first, second)
         if action.kind == "move_to":
             if action.target_xyz is None:

@@ -105,10 +105,8 @@ def speaking_s(text: str) -> float:
     return words(text) / SPEAKING_RATE_WPS
 
 
-def announcement(
-    event: dict[str, Any], *, turns: bool = False, around: bool = False, object_name: str = ""
-) -> str:
-    """The sentence said before an autonomous move (its ``autonomous_move`` event).
+def announcement(*, turns: bool = False, around: bool = False, object_name: str = "") -> str:
+    """The sentence said before an autonomous move (the assistant's own, ``prompts``).
 
     ``turns``: the move began by turning the gripper (``orientation`` events before it).
     ``around``: it went down around the object, to a learned height (:func:`went_around`).
@@ -116,8 +114,7 @@ def announcement(
     """
     from assistant.dialogue import prompts
 
-    params = {"target_xyz": event.get("target_xyz"), "turns": turns, "around": around,
-              "object": object_name}  # fmt: skip
+    params = {"turns": turns, "around": around, "object": object_name}
     return prompts.render("announce_autonomous", params)
 
 
@@ -165,9 +162,10 @@ def session_time(session: Any, *, announce: str = "shown") -> SessionTime:
             turning = True
             moving += _motion_s(e)
         elif kind == "autonomous_move" and e.get("reason") == "approach_stage":
-            around = went_around(session.start, e)
             said = announcement(
-                e, turns=turning, around=around, object_name=str(session.start.get("object", ""))
+                turns=turning,
+                around=went_around(session.start, e),
+                object_name=str(session.start.get("object", "")),
             )
             if announce == "spoken":
                 announce_s += speaking_s(said)

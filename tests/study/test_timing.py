@@ -31,7 +31,7 @@ def _session(simulated: bool, group: str = "beginner") -> Session:
 
 def test_a_simulated_session_is_thinking_speaking_recognition_announcement_and_motion():
     t = timing.session_time(_session(True))
-    said = timing.announcement({"target_xyz": [0.3, 0.0, 0.03]}, turns=True)
+    said = timing.announcement(turns=True)
     assert "turning the gripper" in said
     assert t.think_s == pytest.approx(2 * 1.35)
     assert t.speak_s == pytest.approx(5 / 2.5)
@@ -65,6 +65,6 @@ def test_a_move_to_the_learned_height_is_announced_as_going_down_around_the_obje
     fallback = {"target_xyz": [0.3, 0.0, 0.027]}  # the paper's 2.3 cm: the learned was refused
     assert timing.went_around(start, learned) and not timing.went_around(start, fallback)
     assert not timing.went_around({"object_xyz": [0.3, 0.0, 0.004]}, learned)  # no learned height
-    around = timing.announcement(learned, around=True, object_name="spoon")
+    around = timing.announcement(around=True, object_name="spoon")
     assert around == "Heads up: I'm moving on my own down around the spoon. Say 'stop'."
-    assert "just above the spoon" in timing.announcement(learned, object_name="spoon")
+    assert "just above the spoon" in timing.announcement(object_name="spoon")
