@@ -91,10 +91,10 @@ class DialogueConfig:
     """How many autonomous approaches a session gets (None: no limit). Once the gripper is at
     the endpoint the user fine-tunes it toward where they mean to hold the object, and Phase II
     reads those small translations as the approach stage again: a second move pulls the gripper
-    back above the endpoint, undoing the user's correction (issue 18: 1.6 moves a run, unlimited,
-    in the unfiltered study). The paper's users, once it was reached, "continued issuing
-    commands to reach the object"; its learner fired again only after a move it could not make
-    (IV-C), which a refused move, not counted here, still allows."""
+    back above the endpoint, undoing the user's correction (``docs/study.md``). The paper's
+    users, once it was reached, "continued issuing commands to reach the object"; its learner
+    fired again only after a move it could not make (IV-C), which a refused move, not counted
+    here, still allows."""
     max_undo: int = 50
     approach_pitch_deg: float | None = -90.0
     """The pitch an autonomous approach ends with: pointing down, from which "move down" and

@@ -16,8 +16,6 @@ turn to during the autonomous move.
   (:func:`world_roll_deg`). The wrist's own J5 says nothing about the fingers without the
   base's turn: the approach turns the base and, pointing down, turns J5 back by as much so the
   jaw keeps its direction (``robot.trajectory.plan_line``), so only J1 + J5 survives the move.
-  (Until issue 18's second round the final grasps' J5 was turned to *before* the approach, at
-  the base's angle there: the jaw ended off by the base's turn, 25° on the tweezers.)
 - Where: the mean offset of the tool at those closes from the object's geometric centre, seen
   from above (``offset_xy_m``): the endpoint of the autonomous move goes above that point,
   not above the centre, as the paper's 2.3 cm came from where study-1 grasps ended (III-B.3).

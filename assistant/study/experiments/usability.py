@@ -129,8 +129,7 @@ def run_of(session: Any, *, announce: str = "shown") -> Run:
             commands += 1
             if watching is not None and e.get("primitive") == "C":
                 # Closing where the move left the gripper keeps it; the lift that follows is
-                # the grasp's, not an undoing (issue 18: a move ending around the object was
-                # counted undone by the lift after the close).
+                # the grasp's, not an undoing.
                 watching = None
             if watching is not None and e.get("primitive") in TRANSLATIONS and e.get("ok"):
                 tool = e["pose_after"]["tool_xyz"]

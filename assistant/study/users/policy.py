@@ -240,9 +240,9 @@ class SimulatedUser(GraspPhase):
         is compared with the move they saw (judged with their perception noise); their
         ``calibration`` moves toward the ratio by the group's ``learn_rate``, and the lesson is
         kept for the next objects. Beginners learn slowly, so their overshoots persist longer.
-        The step is the command's own (``View.own_tool_xyz``): until issue 18's second round the
-        learner's autonomous move after a translation was counted as the words' doing, so users
-        of the learner-on conditions learned that "a little" goes decimetres.
+        The step is the command's own (``View.own_tool_xyz``): an autonomous move after a
+        translation is not the words' doing, and counting it would teach a user that "a little"
+        goes decimetres.
         """
         if self._last_tool is None or self.params.learn_rate <= 0.0:
             return
@@ -279,9 +279,8 @@ class SimulatedUser(GraspPhase):
         up = gz + self.habits.hover_m
         if self._placed_height is not None:
             # The arm brought the gripper down below the height where this user slows down
-            # before the grasp: nobody raises it back to that height only to come down again
-            # (issue 18: the learned endpoint, 4-6 mm above the objects' tops, was followed by
-            # "up, up, down"); the arm's height stands in for it. A user's own overshoot stays
+            # before the grasp: nobody raises it back to that height only to come down again;
+            # the arm's height stands in for it. A user's own overshoot stays
             # an overshoot (_learn_from_last), and what they lowered themselves they may raise.
             up = min(up, self._placed_height - percept.height_m)
         return gx, gy, up
