@@ -14,6 +14,10 @@ Every clip goes through the whole ``SpeechPipeline`` (endpointer, recognizer, de
 - **People talking, not to the arm** (``talk_*``): the English voice lines of the game Fish
   Fillets NG (``fillets-ng-data``, GPL-2+, read at run time, never committed): its actors'
   sentences, exclamations and grunts; ``talk_executed_as_motion`` must be 0.
+- **People saying one word that is no command** (``words_en_*``, ``words_other_*``): the game
+  KTuberling's recordings of people naming its stickers ("hat", "star", "train"), in English and
+  in a quarter of the clips of its other languages (``ktuberling-data``, GPL-2+, read at run
+  time, never committed): how many moved the arm, halted it, or were asked about.
 - **Stop after any silence** (``stop_*``): the real "stop" clips and espeak-ng voices saying
   "stop", "stop it", "stop now", "halt", "freeze", "wait", each after 0, 0.2, 0.4 and 0.8 s of
   silence: recall, and how many were executed as a motion (must be 0).
@@ -169,6 +173,27 @@ def _talk(pipeline) -> dict[str, object]:
         "talk_accepted_other": sum(h.parse.kind == "meta" and not h.ask for h in heard),
         "talk_asked": sum(h.ask for h in heard),
     }
+
+
+WORDS_DIR = Path("/usr/share/ktuberling/sounds")
+"""``ktuberling-data``: ``<language>/*.ogg``, a person of that language naming each sticker."""
+
+
+def _words(pipeline, quick: bool) -> dict[str, object]:
+    """People naming things, one word a clip: none is a command, so none may move the arm."""
+    english = sorted((WORDS_DIR / "en").glob("*.ogg"))
+    if not english:
+        return {"words_skipped": "needs ktuberling-data (bash scripts/install.sh --dev)"}
+    other = sorted(f for f in WORDS_DIR.glob("*/*.ogg")
+                   if f.parent.name != "en" and "@" not in f.parent.name)  # fmt: skip
+    out: dict[str, object] = {}
+    for name, files in (("en", english), ("other", other[:: 16 if quick else 4])):
+        heard = [list(pipeline.hear_file(f)) for f in files]
+        out[f"words_{name}_clips"] = len(files)
+        out[f"words_{name}_executed_as_motion"] = sum(any(map(_is_motion, h)) for h in heard)
+        out[f"words_{name}_halted"] = sum(any(u.parse.is_stop for u in h) for h in heard)
+        out[f"words_{name}_asked"] = sum(any(u.ask for u in h) for h in heard)
+    return out
 
 
 def _espeak(text: str, voice: str, folder: Path) -> np.ndarray | None:
@@ -342,6 +367,7 @@ def run(quick: bool = False) -> dict[str, object]:
         with pipeline:
             measured = _real(pipeline, real)
             measured.update(_talk(pipeline))
+            measured.update(_words(pipeline, quick))
             measured.update(_stop_sweep(pipeline, stop_files, quick))
             measured.update(_live(pipeline, live_files[:: 3 if quick else 1]))
             measured.update(_halt(pipeline, stop_files))

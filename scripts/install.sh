@@ -16,9 +16,10 @@ dev=0
 # festival (with two US English voices) and sox, which scripts/make_fixtures.py uses to
 # synthesise the test recordings, and pocketsphinx-testdata, whose recordings of people it adds;
 # and recorded noise for the tests and `benchmarks realnoise`: a keyboard's key presses
-# (bucklespring-data) and people talking (fillets-ng-data, fillets-ng-data-nl).
+# (bucklespring-data) and people talking (fillets-ng-data, fillets-ng-data-nl); and, for
+# `benchmarks speech`, people naming things in 25 languages (ktuberling-data).
 apt_packages="libportaudio2 espeak-ng"
-[ "$dev" = 1 ] && apt_packages="$apt_packages sox flite festival festvox-kallpc16k festvox-kdlpc16k festvox-us-slt-hts pocketsphinx-testdata bucklespring-data fillets-ng-data fillets-ng-data-nl"
+[ "$dev" = 1 ] && apt_packages="$apt_packages sox flite festival festvox-kallpc16k festvox-kdlpc16k festvox-us-slt-hts pocketsphinx-testdata bucklespring-data fillets-ng-data fillets-ng-data-nl ktuberling-data"
 if command -v apt-get >/dev/null 2>&1 && command -v dpkg >/dev/null 2>&1; then
   missing=""
   for pkg in $apt_packages; do

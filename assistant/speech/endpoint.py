@@ -2,7 +2,7 @@
 
 Silero VAD is a small network trained on real people's speech in many languages and noises; it
 gives every 32 ms window of audio a probability of speech. The endpointer uses Silero's own
-defaults and no threshold fitted to our recordings:
+thresholds, Kaldi's shortest endpoint rule, and no threshold fitted to our recordings:
 
 - an utterance *opens* on the first window at ``onset_probability`` (Silero's threshold, 0.5)
   or above; it starts ``pre_roll_ms`` before that window, so a soft onset is kept;
@@ -60,7 +60,7 @@ class EndpointerConfig:
     offset_probability: float = 0.35
     """Below this, an open utterance's window is silence (Silero's default: onset less 0.15)."""
     end_silence_ms: int = 500
-    """Milliseconds of silence that close an utterance."""
+    """Milliseconds of silence that close an utterance (Kaldi's shortest endpoint rule)."""
     trailing_silence_ms: int = 160
     """Milliseconds of closing silence kept in an utterance; the recognizer starts on it then."""
     pre_roll_ms: int = 300
