@@ -254,3 +254,19 @@ def test_a_corrupt_recording_is_refused_by_name(tmp_path):
     )
     assert out.returncode == 1
     assert "broken.wav" in out.stderr and "Traceback" not in out.stderr
+
+
+def test_a_recording_with_no_speech_in_it_says_so_and_moves_nothing(tmp_path):
+    """A silent (or wrong) file is not a session that silently ends: the user is told."""
+    import numpy as np
+    import soundfile as sf
+
+    quiet = tmp_path / "quiet.wav"
+    sf.write(quiet, np.zeros(32_000, dtype=np.int16), 16_000, subtype="PCM_16")
+    out = run(
+        "run", "--speech", str(quiet), "--object", "key", "--fast", "--learner", "off",
+        "--no-record", "--users-dir", str(tmp_path),
+    )  # fmt: skip
+    assert out.returncode == 0 and "Traceback" not in out.stderr, out.stderr
+    assert "No speech was heard in the audio." in out.stdout
+    assert "Done:" not in out.stdout

@@ -434,6 +434,7 @@ APP_LINES: dict[str, str] = {
     "once_ready": "(once I'm ready)",
     "failed": "Something went wrong handling that: {error}",
     "no_speech": "No speech input: {error}",
+    "nothing_heard": "No speech was heard in the audio.",
     "no_voice_out": "Spoken replies are off (--voice-out needs espeak-ng).",
     "muted": "Spoken replies muted.",
     "unmuted": "Spoken replies on.",

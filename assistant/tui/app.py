@@ -399,6 +399,8 @@ class GraspApp(App[int]):
         panel = self.query_one(VoicePanel)
         if isinstance(event, vf.ListeningChanged):
             panel.listening(event.state, event.detail)
+            if event.detail == vf.NO_SPEECH:  # the panel is narrow: say it where it is read
+                self.query_one(Transcript).note(render_app("nothing_heard"), style="yellow")
         elif isinstance(event, vf.LevelMeasured):
             panel.level(event.db)
         elif isinstance(event, vf.NoiseWarned):

@@ -118,7 +118,7 @@ def speech_conversation(
         console: where to print what was heard.
         audio_dir: when set, each utterance is saved there as a WAV and logged with its path.
     """
-    from assistant.dialogue.prompts import noise_hint
+    from assistant.dialogue.prompts import noise_hint, render_app
 
     def events() -> Iterator[Any]:
         number = 0
@@ -140,6 +140,8 @@ def speech_conversation(
             if hint:
                 console.print(hint, style="yellow")
             yield heard
+        if number == 0:
+            console.print(render_app("nothing_heard"), style="yellow")
 
     def handle(item: Any) -> Reply:
         if isinstance(item, SpeechStarted):

@@ -30,6 +30,8 @@ _LOGGER = logging.getLogger(__name__)
 ListeningState = Literal["off", "listening", "hearing", "deciding", "paused"]
 LEVEL_EVERY_S = 0.05
 """At most this often a level is reported (20 a second: the meter looks live)."""
+NO_SPEECH = "the audio ended, no speech in it"
+"""The Voice panel's word when a source ended with nothing said (a silent or wrong file)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -137,6 +139,7 @@ class VoiceFeed:
             if hasattr(stream, "press"):
                 self._listening = stream
             emit(ListeningChanged("listening", pipeline.name))
+            heard_any = False
             for event in pipeline.events(self._metered(stream, emit), source=source):
                 if self._closed.is_set():
                     break
@@ -146,6 +149,7 @@ class VoiceFeed:
                     emit(ListeningChanged("hearing"))
                     continue
                 heard = event
+                heard_any = True
                 ignored = not heard.parse.is_stop and (
                     self.spoke_recently() or self.paused.is_set()
                 )
@@ -156,7 +160,7 @@ class VoiceFeed:
                     if hint:
                         emit(NoiseWarned(hint))
                 emit(ListeningChanged("paused" if self.paused.is_set() else "listening"))
-        emit(ListeningChanged("off", "the audio ended"))
+        emit(ListeningChanged("off", "the audio ended" if heard_any else NO_SPEECH))
 
     def _metered(self, stream: Any, emit: Callable[[VoiceEvent], None]) -> Any:
         """The stream as it is, reporting the level of its blocks ``LEVEL_EVERY_S`` apart."""

@@ -8,7 +8,7 @@ import time
 from pathlib import Path
 
 from assistant import paths
-from assistant.tui.voice_feed import VoiceFeed
+from assistant.tui.voice_feed import NO_SPEECH, VoiceFeed
 from assistant.tui.widgets import Transcript, VoicePanel
 
 MOVE_DOWN = paths.FIXTURES_DIR / "cmd-011-tune-clean.flac"
@@ -73,5 +73,25 @@ def test_leaving_while_the_voice_still_reports_raises_nothing(app_factory):
             await pilot.press("ctrl+c")  # idle: quits
             await pilot.pause(0.3)
         assert app.return_code == 0
+
+    asyncio.run(run())
+
+
+def test_a_recording_with_no_speech_in_it_says_so_in_the_voice_panel(app_factory, tmp_path):
+    import numpy as np
+    import soundfile as sf
+
+    quiet = tmp_path / "quiet.wav"
+    sf.write(quiet, np.zeros(16_000, dtype=np.int16), 16_000, subtype="PCM_16")
+
+    async def run() -> None:
+        app = app_factory(voice=feed(quiet))
+        async with app.run_test(size=(80, 24)) as pilot:
+            panel = app.query_one(VoicePanel)
+            await until(pilot, lambda: panel.state == "off")
+            await pilot.pause(0.1)
+            assert panel.detail == NO_SPEECH
+            assert "No speech was heard in the audio." in app.query_one(Transcript).lines_written
+            assert app.assistant.state.commands_executed == 0
 
     asyncio.run(run())
