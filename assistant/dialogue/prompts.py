@@ -353,6 +353,11 @@ GUIDANCE_MAGNITUDES: dict[str, str] = {
 """How a suggested command says its magnitude."""
 
 
+def _length(cm: float) -> str:
+    """A short length as a person reads it: millimetres under a centimetre."""
+    return f"{cm * 10:.0f} mm" if cm < 1 else f"{cm:.1f} cm"
+
+
 def _say_turn(command: str, p: dict[str, Any]) -> str:
     words = GUIDANCE_MAGNITUDES.get(str(p.get("magnitude")), "")
     phrase = f"{command} {words}".strip()
@@ -366,10 +371,11 @@ def render_guidance(key: str, params: dict[str, Any] | None = None) -> str:
     ...                          "along": True, "magnitude": "more", "turn": 54.0})
     "Say 'rotate right more' (54°): the jaws would close along the spoon (50° off)."
 
+    >>> render_guidance("above", {"object": "spoon", "height_cm": 0.93, "landing": None,
+    ...                           "magnitude": "more", "step_cm": 0.72})
+    "Fingers 9 mm above the spoon: say 'move down more' (7 mm)."
     >>> render_guidance("above", {"object": "spoon", "height_cm": 1.23, "landing": None})
     'Fingers 1.2 cm above the spoon: move down.'
-    >>> render_guidance("above", {"object": "spoon", "height_cm": 0.31, "landing": None})
-    'Fingers 3 mm above the spoon: move down.'
     """
     p = params or {}
     obj = p.get("object", "object")
@@ -412,9 +418,11 @@ def render_guidance(key: str, params: dict[str, Any] | None = None) -> str:
                 parts.append(f"{abs(value):.1f} cm {pos if value > 0 else neg}")
         return f"Fingers beside the {obj}; it is " + ", ".join(parts or ["right here"]) + "."
     if key == "above":
-        height = float(p.get("height_cm", 0))
-        how_far = f"{height * 10:.0f} mm" if height < 1 else f"{height:.1f} cm"
-        text = f"Fingers {how_far} above the {obj}: move down."
+        do = "move down"
+        if p.get("step_cm") is not None:  # the magnitude whose step does not overshoot
+            phrase = f"move down {GUIDANCE_MAGNITUDES.get(str(p.get('magnitude')), '')}".strip()
+            do = f"say '{phrase}' ({_length(float(p['step_cm']))})"
+        text = f"Fingers {_length(float(p.get('height_cm', 0)))} above the {obj}: {do}."
         if p.get("landing"):
             text += f" The {p['landing']} finger would land on it."
         return text

@@ -13,10 +13,10 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from assistant.language.types import MAGNITUDE_FACTORS, Magnitude
+from assistant.language.types import MAGNITUDE_FACTORS, Command, Magnitude
 from assistant.robot import kinematics as kin
-from assistant.robot.motion import QUARTER_TURN_DEG
-from assistant.robot.types import RobotState
+from assistant.robot.motion import QUARTER_TURN_DEG, translation_distance
+from assistant.robot.types import RobotState, Vec3
 from assistant.tui.geometry import GripperView, ObjectView
 
 ROLL_OK_DEG = 12.0
@@ -48,6 +48,25 @@ def turn_for(degrees: float) -> tuple[str, float]:
         turn = factor * QUARTER_TURN_DEG
         if turn <= abs(degrees) + 4.0:
             best = (magnitude.value, round(turn, 1))
+    return best
+
+
+def step_down_for(height_m: float, tool_xyz: Vec3, object_xyz: Vec3) -> tuple[str, float]:
+    """The largest magnitude whose "move down" (eq. 1, as the arm will make it) does not go
+    more than ``HEIGHT_TOLERANCE_M`` past ``height_m`` (a little, when even that does):
+    (``Magnitude`` value, its step in metres).
+
+    >>> step_down_for(0.009, (0.3, 0.0, 0.016), (0.3, 0.0, 0.004))  # 12 mm over the centre
+    ('more', 0.0072)
+    >>> step_down_for(0.001, (0.3, 0.0, 0.008), (0.3, 0.0, 0.004))  # every step is 3 mm or more
+    ('very_small', 0.003)
+    """
+    best: tuple[str, float] | None = None
+    for magnitude, factor in sorted(MAGNITUDE_FACTORS.items(), key=lambda item: item[1]):
+        step = translation_distance(Command("D", magnitude, factor), tool_xyz, object_xyz)
+        if best is None or step <= height_m + HEIGHT_TOLERANCE_M:
+            best = (magnitude.value, step)
+    assert best is not None
     return best
 
 
@@ -130,7 +149,9 @@ def _where(gripper: GripperView, obj: ObjectView) -> Hint:
     reach = top - min(PINCH_M, (top - bottom) / 2)
     height = tip[2] - reach
     if height > HEIGHT_TOLERANCE_M:
-        return Hint("above", {"object": name, "height_cm": height * 100, "landing": landing})
+        magnitude, step = step_down_for(height, tip, obj.xyz)
+        return Hint("above", {"object": name, "height_cm": height * 100, "landing": landing,
+                              "magnitude": magnitude, "step_cm": step * 100})  # fmt: skip
     if landing is not None:
         return Hint("pad_on", {"object": name, "side": landing})
     return Hint("around", {"object": name})

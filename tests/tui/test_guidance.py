@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import pytest
 
+from assistant.dialogue.prompts import render_guidance
 from assistant.language.parser import CommandParser
 from assistant.robot.motion import plan
 from assistant.robot.pybullet_arm import PyBulletArm
@@ -61,6 +62,30 @@ def test_the_readme_approach_is_above_then_around_then_gripping_then_holding(arm
     assert [h.key for h in grasp_guidance(arm.state(), spoon)] == ["gripping"]
     drive(arm, "move up")
     assert [h.key for h in grasp_guidance(arm.state(), view_of(arm, "spoon"))] == ["holding"]
+
+
+def test_the_move_down_it_suggests_is_the_one_the_arm_makes_and_reaches_around(arm):
+    """Tried in tmux: "Fingers 9 mm above the spoon: move down" took three "move down"s of 3-4 mm;
+    the hint now names the magnitude whose step (eq. 1, as the arm makes it) does not overshoot."""
+    arm.reset(object_name="spoon")
+    drive(arm, "tilt down", "tilt down a little", "tilt down a little", "rotate left more")
+    drive(arm, "move left a lot", "move forward", "move right a little", "move forward a little")
+    drive(arm, "move right a little", "move down a lot")
+    spoon = view_of(arm, "spoon")
+    said = []
+    for _ in range(4):
+        (where,) = [h for h in grasp_guidance(arm.state(), spoon) if h.key != "roll_ok"]
+        if where.key != "above":
+            break
+        phrase = render_guidance("above", where.params).split("'")[1]
+        said.append(phrase)
+        before = arm.state().tool_xyz[2]
+        drive(arm, phrase)
+        assert before - arm.state().tool_xyz[2] == pytest.approx(
+            where.params["step_cm"] / 100, abs=5e-4
+        )
+    assert where.key == "around", said
+    assert said[0] != "move down" and len(said) <= 2, said
 
 
 def test_a_close_beside_the_object_is_a_miss_that_says_why(arm):
