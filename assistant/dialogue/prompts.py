@@ -358,6 +358,12 @@ def _length(cm: float) -> str:
     return f"{cm * 10:.0f} mm" if cm < 1 else f"{cm:.1f} cm"
 
 
+def _say_move(primitive: str, p: dict[str, Any]) -> str:
+    """The translation to say, with the magnitude whose step does not overshoot, and its size."""
+    phrase = f"{PRIMITIVE_NAMES[primitive]} {GUIDANCE_MAGNITUDES.get(str(p.get('magnitude')), '')}"
+    return f"say '{phrase.strip()}' ({_length(float(p['step_cm']))})"
+
+
 def _say_turn(command: str, p: dict[str, Any]) -> str:
     words = GUIDANCE_MAGNITUDES.get(str(p.get("magnitude")), "")
     phrase = f"{command} {words}".strip()
@@ -376,6 +382,10 @@ def render_guidance(key: str, params: dict[str, Any] | None = None) -> str:
     "Fingers 9 mm above the spoon: say 'move down more' (7 mm)."
     >>> render_guidance("above", {"object": "spoon", "height_cm": 1.23, "landing": None})
     'Fingers 1.2 cm above the spoon: move down.'
+    >>> beside = {"object": "spoon", "ahead_cm": -5.0, "left_cm": 17.0, "move": "L",
+    ...           "magnitude": "a_lot", "step_cm": 15.3}
+    >>> render_guidance("beside", beside).split(": ")[1]
+    "say 'move left a lot' (15.3 cm)."
     """
     p = params or {}
     obj = p.get("object", "object")
@@ -416,16 +426,26 @@ def render_guidance(key: str, params: dict[str, Any] | None = None) -> str:
         ):
             if abs(value) >= 0.5:
                 parts.append(f"{abs(value):.1f} cm {pos if value > 0 else neg}")
-        return f"Fingers beside the {obj}; it is " + ", ".join(parts or ["right here"]) + "."
+        where = f"Fingers beside the {obj}; it is " + ", ".join(parts or ["right here"])
+        return f"{where}: {_say_move(str(p['move']), p)}." if p.get("move") else f"{where}."
     if key == "above":
-        do = "move down"
-        if p.get("step_cm") is not None:  # the magnitude whose step does not overshoot
-            phrase = f"move down {GUIDANCE_MAGNITUDES.get(str(p.get('magnitude')), '')}".strip()
-            do = f"say '{phrase}' ({_length(float(p['step_cm']))})"
+        do = _say_move("D", p) if p.get("step_cm") is not None else "move down"
         text = f"Fingers {_length(float(p.get('height_cm', 0)))} above the {obj}: {do}."
         if p.get("landing"):
             text += f" The {p['landing']} finger would land on it."
         return text
+    if key == "table_tilt":
+        say = _say_turn("tilt down", p)
+        return (
+            f"The table stops the fingers {_length(float(p.get('height_cm', 0)))} short of "
+            f"pinching the {obj}: {say[0].lower()}{say[1:]} to point straight down."
+        )
+    if key == "table_close":
+        return (
+            f"The fingers are as low as the table lets them, "
+            f"{_length(float(p.get('height_cm', 0)))} short of pinching the {obj}: "
+            "close the gripper."
+        )
     if key == "pad_on":
         return f"The {p.get('side')} finger is on the {obj}: move up and across."
     if key == "around":

@@ -264,8 +264,9 @@ def _quaternion(x: Vec3, y: Vec3, z: Vec3) -> tuple[float, float, float, float]:
     return (q[0], q[1], q[2], q[3])
 
 
-def check_pose(joints_deg: tuple[float, ...], opening_m: float) -> Refusal | None:
-    """None when the pose is clear of the table and of the robot's base, else the refusal."""
+def table_heights(joints_deg: tuple[float, ...], opening_m: float) -> tuple[float, float]:
+    """The lowest fingertip corner and the lowest other part of the arm above the table, metres
+    (the first may go down to ``FINGERTIP_CLEARANCE_M``, the second to ``BODY_CLEARANCE_M``)."""
     tips, others = gripper_points(joints_deg, opening_m)
     pose = kin.forward(joints_deg)
     wrist = pose.wrist_xyz
@@ -273,17 +274,28 @@ def check_pose(joints_deg: tuple[float, ...], opening_m: float) -> Refusal | Non
         (wrist[0] + k * pose.side[0], wrist[1] + k * pose.side[1], wrist[2] + k * pose.side[2])
         for k in (-0.03, 0.03)
     ]
-    low_tip = min(p[2] for p in tips)
+    low_body = min(p[2] for p in others + housing)
+    return min(p[2] for p in tips), min(low_body, wrist[2] - FOREARM_HALF_THICKNESS_M)
+
+
+def room_below(joints_deg: tuple[float, ...], opening_m: float) -> float:
+    """How far the gripper can go straight down (orientation kept) before the table stops it."""
+    low_tip, low_body = table_heights(joints_deg, opening_m)
+    return min(low_tip - FINGERTIP_CLEARANCE_M, low_body - BODY_CLEARANCE_M)
+
+
+def check_pose(joints_deg: tuple[float, ...], opening_m: float) -> Refusal | None:
+    """None when the pose is clear of the table and of the robot's base, else the refusal."""
+    low_tip, low_body = table_heights(joints_deg, opening_m)
     if low_tip < FINGERTIP_CLEARANCE_M - 1e-9:
         return Refusal("table_collision", f"fingertips {low_tip * 1000:.1f} mm above the table")
-    low_body = min(p[2] for p in others + housing)
-    low_body = min(low_body, wrist[2] - FOREARM_HALF_THICKNESS_M)
     if low_body < BODY_CLEARANCE_M:
         return Refusal(
             "table_collision", f"the wrist or hand {low_body * 1000:.1f} mm above the table"
         )
     # The wrist housing itself may pass close in front of the turret (the singular zone is
     # reachable within the soft limits and refused as such); the hand and fingers may not.
+    tips, others = gripper_points(joints_deg, opening_m)
     for p in tips + others:
         if p[2] < BASE_KEEP_OUT_HEIGHT_M and math.hypot(p[0], p[1]) < BASE_KEEP_OUT_RADIUS_M:
             return Refusal("self_collision", "the gripper would hit the robot's base")

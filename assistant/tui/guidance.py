@@ -15,6 +15,7 @@ from typing import Any
 
 from assistant.language.types import MAGNITUDE_FACTORS, Command, Magnitude
 from assistant.robot import kinematics as kin
+from assistant.robot import trajectory
 from assistant.robot.motion import QUARTER_TURN_DEG, translation_distance
 from assistant.robot.types import RobotState, Vec3
 from assistant.tui.geometry import GripperView, ObjectView
@@ -23,6 +24,8 @@ ROLL_OK_DEG = 12.0
 """The jaws cross the object's long axis well enough within this (a pad's grip survives it)."""
 DOWN_PITCH_DEG = -75.0
 """Steeper than this the gripper counts as pointing down (the roll then turns the jaws flat)."""
+STRAIGHT_DOWN_DEG = -88.0
+"""Steeper than this the fingers hang level: no tilt brings their corners lower."""
 PINCH_M = 0.0015
 """The pads must reach this far below the object's top to pinch it (or half its thickness,
 if it is thinner): a close with less overlap slides over the top (seen on the spoon's handle)."""
@@ -51,20 +54,21 @@ def turn_for(degrees: float) -> tuple[str, float]:
     return best
 
 
-def step_down_for(height_m: float, tool_xyz: Vec3, object_xyz: Vec3) -> tuple[str, float]:
-    """The largest magnitude whose "move down" (eq. 1, as the arm will make it) does not go
-    more than ``HEIGHT_TOLERANCE_M`` past ``height_m`` (a little, when even that does):
-    (``Magnitude`` value, its step in metres).
+def step_for(primitive: str, gap_m: float, tool_xyz: Vec3, object_xyz: Vec3) -> tuple[str, float]:
+    """The largest magnitude whose ``primitive`` move (eq. 1, as the arm will make it) is no
+    longer than ``gap_m`` (a little, when even that is): (``Magnitude`` value, its step in metres).
 
-    >>> step_down_for(0.009, (0.3, 0.0, 0.016), (0.3, 0.0, 0.004))  # 12 mm over the centre
+    >>> step_for("D", 0.0095, (0.3, 0.0, 0.016), (0.3, 0.0, 0.004))  # 12 mm over the centre
     ('more', 0.0072)
-    >>> step_down_for(0.001, (0.3, 0.0, 0.008), (0.3, 0.0, 0.004))  # every step is 3 mm or more
+    >>> step_for("D", 0.001, (0.3, 0.0, 0.008), (0.3, 0.0, 0.004))  # every step is 3 mm or more
     ('very_small', 0.003)
+    >>> step_for("L", 0.17, (0.3, 0.0, 0.16), (0.25, 0.17, 0.004))  # "a lot" is 0.9 of the way
+    ('a_lot', 0.153)
     """
     best: tuple[str, float] | None = None
     for magnitude, factor in sorted(MAGNITUDE_FACTORS.items(), key=lambda item: item[1]):
-        step = translation_distance(Command("D", magnitude, factor), tool_xyz, object_xyz)
-        if best is None or step <= height_m + HEIGHT_TOLERANCE_M:
+        step = translation_distance(Command(primitive, magnitude, factor), tool_xyz, object_xyz)
+        if best is None or step <= gap_m + 1e-9:
             best = (magnitude.value, step)
     assert best is not None
     return best
@@ -96,7 +100,8 @@ def grasp_guidance(state: RobotState, obj: ObjectView) -> tuple[Hint, ...]:
     if state.gripping == name:
         return (Hint("gripping", {"object": name}),)
     gripper = GripperView.of(state)
-    where = _where(gripper, obj)
+    room = trajectory.room_below(state.joints_deg, state.opening_m)
+    where = _where(gripper, obj, room_m=room, pitch_deg=state.pitch_deg)
     if state.opening_m < OPEN_M:
         if state.opening_m < CLOSED_M:
             # Why it missed: where the jaws were, judged as they were before closing.
@@ -132,15 +137,22 @@ def grasp_guidance(state: RobotState, obj: ObjectView) -> tuple[Hint, ...]:
     return tuple(hints)
 
 
-def _where(gripper: GripperView, obj: ObjectView) -> Hint:
-    """Fingers around, above, beside (and which way) or on the object."""
+def _where(
+    gripper: GripperView, obj: ObjectView, *, room_m: float = math.inf, pitch_deg: float = -90.0
+) -> Hint:
+    """Fingers around, above, beside (and which way) or on the object; above it with the table
+    in the way (``room_m``: how far the gripper can still go down)."""
     tip = gripper.pose.xyz
     local = obj.to_local(tip)
     name = obj.name
     if obj.top_at(local[0], local[1]) is None:
         # Beside it: say where its centre is from the fingertips, on the user's axes.
         dx, dy = obj.xyz[0] - tip[0], obj.xyz[1] - tip[1]
-        return Hint("beside", {"object": name, "ahead_cm": dx * 100, "left_cm": dy * 100})
+        code = ("F" if dx > 0 else "B") if abs(dx) > abs(dy) else ("L" if dy > 0 else "R")
+        magnitude, step = step_for(code, max(abs(dx), abs(dy)) + HEIGHT_TOLERANCE_M, tip, obj.xyz)
+        offsets = {"ahead_cm": dx * 100, "left_cm": dy * 100}
+        return Hint("beside", {"object": name, **offsets, "move": code, "magnitude": magnitude,
+                               "step_cm": step * 100})  # fmt: skip
     left, right = (obj.top_at(*obj.to_local(p)[:2]) is not None for p in gripper.pads())
     landing = "left" if left else "right" if right else None
     span = obj.span_at(local[0], local[1])
@@ -149,7 +161,13 @@ def _where(gripper: GripperView, obj: ObjectView) -> Hint:
     reach = top - min(PINCH_M, (top - bottom) / 2)
     height = tip[2] - reach
     if height > HEIGHT_TOLERANCE_M:
-        magnitude, step = step_down_for(height, tip, obj.xyz)
+        magnitude, step = step_for("D", min(height + HEIGHT_TOLERANCE_M, room_m), tip, obj.xyz)
+        if step > room_m + 1e-9:  # even the smallest step meets the table
+            if pitch_deg > STRAIGHT_DOWN_DEG:  # a tilted finger's corner hangs lower
+                magnitude, turn = turn_for(pitch_deg + 90.0)
+                return Hint("table_tilt", {"object": name, "height_cm": height * 100,
+                                           "magnitude": magnitude, "turn": turn})  # fmt: skip
+            return Hint("table_close", {"object": name, "height_cm": height * 100})
         return Hint("above", {"object": name, "height_cm": height * 100, "landing": landing,
                               "magnitude": magnitude, "step_cm": step * 100})  # fmt: skip
     if landing is not None:

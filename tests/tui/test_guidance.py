@@ -88,6 +88,29 @@ def test_the_move_down_it_suggests_is_the_one_the_arm_makes_and_reaches_around(a
     assert said[0] != "move down" and len(said) <= 2, said
 
 
+FOLLOW_UP = {"around": "close the gripper", "table_close": "close the gripper",
+             "gripping": "move up"}  # fmt: skip
+"""The hints that end in an instruction rather than a quoted phrase."""
+
+
+@pytest.mark.parametrize("name", OBJECTS)
+def test_a_newcomer_who_says_only_what_the_arm_panel_says_grasps_every_object(arm, name):
+    """From home, each command is the first phrase the panel quotes (or its closing advice):
+    every object is grasped and lifted, no move is refused, within 16 commands."""
+    arm.reset(object_name=name)
+    said: list[str] = []
+    while arm.state().holding != name:
+        assert len(said) < 16, said
+        hints = grasp_guidance(arm.state(), view_of(arm, name))
+        texts = [render_guidance(h.key, h.params) for h in hints]
+        quoted = [t.split("'")[1] for t in texts if "'" in t]
+        said.append(quoted[0] if quoted else FOLLOW_UP[hints[-1].key])
+        (command,) = CommandParser().parse(said[-1]).commands
+        result = arm.execute(plan(command, arm.state(), arm.object_position()))
+        assert result.ok, (said, result.reason, result.detail)
+    assert arm.grasp_status().success, said
+
+
 def test_a_close_beside_the_object_is_a_miss_that_says_why(arm):
     arm.reset(object_name="comb")
     drive(arm, "tilt down", "tilt down a little", "tilt down a little")
