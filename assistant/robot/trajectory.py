@@ -264,10 +264,11 @@ def _quaternion(x: Vec3, y: Vec3, z: Vec3) -> tuple[float, float, float, float]:
     return (q[0], q[1], q[2], q[3])
 
 
-def table_heights(joints_deg: tuple[float, ...], opening_m: float) -> tuple[float, float]:
+def _table_heights(
+    joints_deg: tuple[float, ...], tips: list[Vec3], others: list[Vec3]
+) -> tuple[float, float]:
     """The lowest fingertip corner and the lowest other part of the arm above the table, metres
     (the first may go down to ``FINGERTIP_CLEARANCE_M``, the second to ``BODY_CLEARANCE_M``)."""
-    tips, others = gripper_points(joints_deg, opening_m)
     pose = kin.forward(joints_deg)
     wrist = pose.wrist_xyz
     housing = [
@@ -280,13 +281,14 @@ def table_heights(joints_deg: tuple[float, ...], opening_m: float) -> tuple[floa
 
 def room_below(joints_deg: tuple[float, ...], opening_m: float) -> float:
     """How far the gripper can go straight down (orientation kept) before the table stops it."""
-    low_tip, low_body = table_heights(joints_deg, opening_m)
+    low_tip, low_body = _table_heights(joints_deg, *gripper_points(joints_deg, opening_m))
     return min(low_tip - FINGERTIP_CLEARANCE_M, low_body - BODY_CLEARANCE_M)
 
 
 def check_pose(joints_deg: tuple[float, ...], opening_m: float) -> Refusal | None:
     """None when the pose is clear of the table and of the robot's base, else the refusal."""
-    low_tip, low_body = table_heights(joints_deg, opening_m)
+    tips, others = gripper_points(joints_deg, opening_m)
+    low_tip, low_body = _table_heights(joints_deg, tips, others)
     if low_tip < FINGERTIP_CLEARANCE_M - 1e-9:
         return Refusal("table_collision", f"fingertips {low_tip * 1000:.1f} mm above the table")
     if low_body < BODY_CLEARANCE_M:
@@ -295,7 +297,6 @@ def check_pose(joints_deg: tuple[float, ...], opening_m: float) -> Refusal | Non
         )
     # The wrist housing itself may pass close in front of the turret (the singular zone is
     # reachable within the soft limits and refused as such); the hand and fingers may not.
-    tips, others = gripper_points(joints_deg, opening_m)
     for p in tips + others:
         if p[2] < BASE_KEEP_OUT_HEIGHT_M and math.hypot(p[0], p[1]) < BASE_KEEP_OUT_RADIUS_M:
             return Refusal("self_collision", "the gripper would hit the robot's base")
