@@ -217,14 +217,7 @@ class GraspApp(App[int]):
 
     def _read_object(self) -> ObjectView:
         assert self.assistant is not None
-        robot = self.assistant.robot
-        yaw_of = getattr(robot, "object_yaw_deg", None)
-        return ObjectView(
-            name=self.assistant.config.object_name,
-            xyz=robot.object_position(),
-            yaw_deg=float(yaw_of()) if yaw_of is not None else 0.0,
-            boxes=self._boxes,
-        )
+        return ObjectView.of(self.assistant.robot, self.assistant.config.object_name, self._boxes)
 
     def _object_now(self, state: RobotState) -> ObjectView:
         """The object's pose: read from the simulator when it is free, else the last one read,

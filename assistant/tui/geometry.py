@@ -13,6 +13,7 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
+from typing import Any
 
 from assistant.robot import kinematics as kin
 from assistant.robot.types import RobotState, Vec3
@@ -42,6 +43,13 @@ class ObjectView:
     yaw_deg: float
     """The long axis (the body's x) from +x, counter-clockwise seen from above."""
     boxes: tuple[Box, ...]
+
+    @classmethod
+    def of(cls, robot: Any, name: str, boxes: tuple[Box, ...]) -> ObjectView:
+        """The object as the arm reports it now (a robot without a yaw reports 0°)."""
+        yaw_of = getattr(robot, "object_yaw_deg", None)
+        yaw = float(yaw_of()) if yaw_of is not None else 0.0
+        return cls(name=name, xyz=robot.object_position(), yaw_deg=yaw, boxes=boxes)
 
     @property
     def length_m(self) -> float:

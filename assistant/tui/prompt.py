@@ -20,7 +20,8 @@ from typing import Generic, TextIO, TypeVar
 from rich.console import Console
 
 from assistant.dialogue.assistant import Assistant, Message, Reply
-from assistant.tui.status import MESSAGE_STYLES, describe_state
+from assistant.tui.geometry import Box, ObjectView, urdf_boxes
+from assistant.tui.status import MESSAGE_STYLES, describe_next, describe_state
 
 T = TypeVar("T")
 
@@ -29,6 +30,13 @@ _POLL_S = 0.02
 QUIT_WINDOW_S = 2.0
 """A second Ctrl-C this soon after the first quits the session (exit 130); the first halts the
 arm only."""
+
+
+def _boxes(object_name: str) -> tuple[Box, ...]:
+    """The object's collision boxes, from the scene the arm loaded."""
+    from assistant.robot.scene import load_scene
+
+    return urdf_boxes(load_scene().object(object_name).urdf)
 
 
 class _ReaderFailed:
@@ -81,12 +89,12 @@ class Conversation(Generic[T]):
 
     def show_status(self) -> None:
         robot = self.assistant.robot
-        self.console.print(
-            describe_state(
-                robot.state(), robot.object_position(), self.assistant.config.object_name
-            ),
-            style="dim",
-        )
+        name = self.assistant.config.object_name
+        state = robot.state()
+        self.console.print(describe_state(state, robot.object_position(), name), style="dim")
+        hint = describe_next(state, ObjectView.of(robot, name, _boxes(name)))
+        if hint is not None:
+            self.console.print(f"next: {hint}")
 
     def _prompt(self) -> None:
         if self._interactive:

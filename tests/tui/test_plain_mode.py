@@ -36,6 +36,26 @@ def test_plain_through_a_pipe_end_to_end(tmp_path):
     assert json.loads(log.read_text().splitlines()[-1])["type"] == "session_end"
 
 
+def test_the_line_mode_says_what_to_do_next_as_the_arm_panel_does(tmp_path):
+    """A screen reader's user has no Arm panel: each status line is followed by its most
+    pressing hint, and saying what it quotes is what moves the gripper on."""
+    out = subprocess.run(
+        [str(SCRIPT), "run", "--plain", "--fast", "--learner", "off", "--object", "spoon",
+         "--no-record", "--users-dir", str(tmp_path)],
+        input="tilt down\ntilt down a little\nquit\n",
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )  # fmt: skip
+    assert out.returncode == 0 and "Traceback" not in out.stderr, out.stderr
+    hints = [line for line in out.stdout.splitlines() if line.startswith("next: ")]
+    assert (
+        hints[0] == "next: Say 'tilt down' (27°): the gripper points 45° down, not straight down."
+    )
+    assert hints[1].startswith("next: Say 'tilt down a little' (9°)")
+    assert hints[2].startswith("next: Say 'rotate left more' (54°)")
+
+
 def test_no_command_is_run(monkeypatch):
     seen: list[argparse.Namespace] = []
     monkeypatch.setattr(run_cli, "_run", lambda args: seen.append(args) or 0)
