@@ -306,13 +306,13 @@ AROUND_TOLERANCE_M = 0.0005
 """An approach ending this much below the paper's endpoint went to a learned height."""
 
 
-def ends_around(target_xyz: Vec3, object_xyz: Vec3, endpoint_offset_m: float = 0.023) -> bool:
+def ends_around(target_xyz: Vec3, object_xyz: Vec3, endpoint_offset_m: float) -> bool:
     """True when an approach to ``target_xyz`` ends below the paper's endpoint over the object
     (``endpoint``): at a learned height, the open fingers either side of it. What the
     announcement, the message after the move and the study's time model all say of a move.
 
     >>> spoon = (0.4, 0.0, 0.004)
-    >>> ends_around((0.4, 0.0, 0.004), spoon), ends_around((0.4, 0.0, 0.027), spoon)
+    >>> ends_around((0.4, 0.0, 0.004), spoon, 0.023), ends_around((0.4, 0.0, 0.027), spoon, 0.023)
     (True, False)
     """
     return target_xyz[2] - object_xyz[2] < endpoint_offset_m - AROUND_TOLERANCE_M

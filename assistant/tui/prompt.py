@@ -9,6 +9,7 @@ stop, not "stop, then carry on with what I said before").
 
 from __future__ import annotations
 
+import functools
 import queue
 import sys
 import threading
@@ -32,8 +33,9 @@ QUIT_WINDOW_S = 2.0
 arm only."""
 
 
+@functools.lru_cache(maxsize=8)
 def _boxes(object_name: str) -> tuple[Box, ...]:
-    """The object's collision boxes, from the scene the arm loaded."""
+    """The object's collision boxes, from the scene the arm loaded (read once per object)."""
     from assistant.robot.scene import load_scene
 
     return urdf_boxes(load_scene().object(object_name).urdf)

@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import math
 
+from assistant.dialogue.prompts import render_guidance
 from assistant.robot.types import RobotState, Vec3
 from assistant.tui.geometry import ObjectView
+from assistant.tui.guidance import grasp_guidance
 
 MESSAGE_STYLES: dict[str, str] = {
     "rejected": "yellow",
@@ -60,9 +62,6 @@ def describe_state(state: RobotState, object_xyz: Vec3, object_name: str) -> str
 def describe_next(state: RobotState, obj: ObjectView) -> str | None:
     """The Arm panel's most pressing piece of guidance, for the line mode (None: nothing to do
     but what the last message said): a tilt, then the roll, then where the fingers are."""
-    from assistant.dialogue.prompts import render_guidance
-    from assistant.tui.guidance import grasp_guidance
-
     for hint in grasp_guidance(state, obj):
         if hint.key != "roll_ok":
             return render_guidance(hint.key, hint.params)
