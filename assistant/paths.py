@@ -8,6 +8,8 @@ pass explicit paths from the command line instead (STYLE.md, convention 21).
 from __future__ import annotations
 
 import os
+import re
+import unicodedata
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -25,6 +27,24 @@ SESSIONS_DIR = RECORDINGS_DIR / "sessions"
 USERS_DIR = RECORDINGS_DIR / "users"
 """Where per-user data went before it moved to the user's data folder (still read)."""
 APP_NAME = "grasp-assistant"
+_NOT_NAME_RE = re.compile(r"[^\w-]+|_+")
+
+
+def user_slug(user: str) -> str:
+    """A user's folder name, the same for their sessions and their phrases: lower-case letters
+    (of any script), digits and ``-``, so that ``../x`` or ``a/b`` can name no other folder.
+
+    >>> user_slug("Ana María / 2")
+    'ana-maría-2'
+
+    Raises:
+        ValueError: for a name with no letters or digits at all.
+    """
+    text = unicodedata.normalize("NFKC", user).casefold()
+    slug = re.sub("-{2,}", "-", _NOT_NAME_RE.sub("-", text)).strip("-")
+    if not slug:
+        raise ValueError(f"a user name needs letters or digits, actually: {user!r}")
+    return slug[:64]
 
 
 def user_data_dir(environ: Mapping[str, str] | None = None) -> Path:

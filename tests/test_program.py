@@ -238,22 +238,25 @@ def test_no_microphone_says_why_and_carries_on_typed(tmp_path):
     assert "Done: move up." in out.stdout
 
 
-def test_a_corrupt_recording_is_refused_by_name(tmp_path):
+def test_a_corrupt_recording_is_refused_by_name_before_a_session_starts(tmp_path):
     bad = tmp_path / "broken.wav"
     bad.write_bytes(b"RIFF\x00\x00\x00\x00WAVEfmt garbage")
-    out = run(
-        "run",
-        "--speech",
-        str(bad),
-        "--object",
-        "key",
-        "--fast",
-        "--no-record",
-        "--users-dir",
-        str(tmp_path),
-    )
-    assert out.returncode == 1
-    assert "broken.wav" in out.stderr and "Traceback" not in out.stderr
+    logs = tmp_path / "sessions"
+    for audio, said in [(bad, "broken.wav"), (tmp_path, "is a folder")]:
+        out = run(
+            "run", "--speech", str(audio), "--object", "key", "--fast", "--sessions-dir",
+            str(logs), "--users-dir", str(tmp_path / "users"),
+        )  # fmt: skip
+        assert out.returncode == 1
+        assert said in out.stderr and "Traceback" not in out.stderr
+        assert out.stdout == "" and not logs.exists()  # no session, so no empty log
+
+
+@pytest.mark.parametrize("command", [["run", "--plain"], ["replay", "x.wav"], ["parse", "left"]])
+def test_a_user_name_that_cannot_be_a_folder_is_a_usage_error(command):
+    out = run(*command, "--user", "")
+    assert out.returncode == 2 and "Traceback" not in out.stderr
+    assert "argument --user: a user name needs letters or digits" in out.stderr
 
 
 def test_a_recording_with_no_speech_in_it_says_so_and_moves_nothing(tmp_path):

@@ -62,10 +62,12 @@ def transition(config: DialogueConfig, state: DialogueState, event: Event) -> Tr
 
 def _on_heard(config: DialogueConfig, state: DialogueState, event: UtteranceHeard) -> Transition:
     parse = event.parse
+    halted, state = state.halted, replace(state, halted=False)
     if parse.is_stop:
         # Stop is honoured in every state, finished or not, before anything else.
         state = replace(state, queued=(), pending=None, autonomous_rest=())
-        return state, (StopMotion(), Record(MetaLogged("stop")), Say("stopped"))
+        said = () if halted else (Say("stopped"),)
+        return state, (StopMotion(), Record(MetaLogged("stop")), *said)
     if state.finished:
         return state, (Say("finished"),)
     answer = parse.meta.name if parse.kind == "meta" and parse.meta is not None else None
@@ -196,7 +198,7 @@ def _on_completed(
     config: DialogueConfig, state: DialogueState, event: ActionCompleted
 ) -> Transition:
     result = event.result
-    state = replace(state, in_flight=max(0, state.in_flight - 1))
+    state = replace(state, in_flight=max(0, state.in_flight - 1), halted=result.reason == "stopped")
     effects: list[Effect] = []
     if event.command is not None:
         effects.append(Record(_command_logged(state, event)))

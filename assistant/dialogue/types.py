@@ -134,6 +134,9 @@ class DialogueState:
     autonomous_moves: int = 0
     declined: tuple[int, str | None] | None = None
     """When the user last said no to an offered move: (commands executed then, the stage)."""
+    halted: bool = False
+    """The last move was halted (and said so) and nothing has been said since: the stop that
+    halted it needs no second "Stopped."."""
     finished: bool = False
 
 

@@ -13,7 +13,18 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from assistant.paths import user_slug
+
 _LOGGER = logging.getLogger(__name__)
+
+
+def user_name(text: str) -> str:
+    """The argparse type of every ``--user``: a name that can be a folder, else a usage error."""
+    try:
+        user_slug(text)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
+    return text
 
 
 def register(subparsers: Any) -> None:
@@ -25,7 +36,9 @@ def register(subparsers: Any) -> None:
     )
     parser.add_argument("texts", nargs="+", metavar="TEXT", help="an utterance (quote it)")
     parser.add_argument("--json", action="store_true", help="one JSON object per line")
-    parser.add_argument("--user", metavar="NAME", help="apply this user's taught phrases")
+    parser.add_argument(
+        "--user", type=user_name, metavar="NAME", help="apply this user's taught phrases"
+    )
     parser.add_argument(
         "--users-dir", type=Path, default=None, help="where users' phrase books live"
     )
@@ -33,17 +46,11 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Parse and print every text; 0 when done, 2 for a usage error."""
+    """Parse and print every text; 0 when done."""
     from assistant.language.parser import CommandParser
     from assistant.language.phrasebook import PhraseBook
 
-    phrasebook = None
-    if args.user is not None:
-        try:
-            phrasebook = PhraseBook.load(args.user, args.users_dir)
-        except ValueError as e:
-            print(f"grasp-assistant parse: {e}", file=sys.stderr)
-            return 2
+    phrasebook = None if args.user is None else PhraseBook.load(args.user, args.users_dir)
     parser = CommandParser(phrasebook=phrasebook)
     out = sys.stdout
     for text in args.texts:

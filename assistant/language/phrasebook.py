@@ -22,6 +22,7 @@ from assistant import paths
 from assistant.errors import ConfigError
 from assistant.language.normalize import spoken, words
 from assistant.language.types import Meta, ParseResult
+from assistant.paths import user_slug
 
 _LOGGER = logging.getLogger(__name__)
 
@@ -40,7 +41,6 @@ TEACH_REFUSALS: dict[str, str] = {
 }
 """Reason codes of a refused ``teach``, with a gloss for logs (words live in the dialogue)."""
 
-_SLUG_RE = re.compile(r"[^a-z0-9_-]+")
 _WORD_RE = re.compile(r"^[a-z']+$")
 
 
@@ -48,21 +48,6 @@ class _Parser(Protocol):
     def parse(self, text: str | bytes, *, use_phrasebook: bool = True) -> ParseResult: ...
 
     def command_words(self, phrase: str) -> list[str]: ...
-
-
-def user_slug(user: str) -> str:
-    """A user's folder name: lower-case letters, digits, ``-`` and ``_``.
-
-    >>> user_slug("Ada Lovelace")
-    'ada-lovelace'
-
-    Raises:
-        ValueError: for a name with no letters or digits at all.
-    """
-    slug = _SLUG_RE.sub("-", user.strip().casefold()).strip("-")
-    if not slug:
-        raise ValueError(f"expected a user name with letters or digits, actually: {user!r}")
-    return slug[:64]
 
 
 class PhraseBook:

@@ -19,20 +19,10 @@ from pathlib import Path
 from typing import IO, Any
 
 from assistant.errors import SessionFormatError
+from assistant.paths import user_slug
 from assistant.sessions.events import make_event
 
 _LOGGER = logging.getLogger(__name__)
-
-_SAFE = "abcdefghijklmnopqrstuvwxyz0123456789-_"
-
-
-def _slug(text: str) -> str:
-    """Lower-case ``text`` and keep only file-name-safe characters.
-
-    >>> _slug("Ana María / 2")
-    'ana-mar-a---2'
-    """
-    return "".join(c if c in _SAFE else "-" for c in text.lower())[:40] or "anon"
 
 
 def new_session_id(user: str, object_name: str, *, now: float | None = None) -> str:
@@ -42,7 +32,7 @@ def new_session_id(user: str, object_name: str, *, now: float | None = None) -> 
     opens the file in exclusive mode, so even a collision could not overwrite a log.
     """
     stamp = time.strftime("%Y%m%dT%H%M%SZ", time.gmtime(time.time() if now is None else now))
-    return f"{stamp}-{_slug(user)}-{_slug(object_name)}-{secrets.token_hex(4)}"
+    return f"{stamp}-{user_slug(user)}-{user_slug(object_name)}-{secrets.token_hex(4)}"
 
 
 class SessionWriter:
@@ -214,7 +204,7 @@ def load_session_folder(folder: Path | str) -> list[Session]:
 
 def user_sessions_dir(root: Path | str, user: str) -> Path:
     """Where a user's own sessions go: ``root/<user-slug>/``."""
-    return Path(root) / _slug(user)
+    return Path(root) / user_slug(user)
 
 
 def default_writer(root: Path | str, user: str, object_name: str) -> SessionWriter:

@@ -62,8 +62,8 @@ def _models_fetch(args: argparse.Namespace) -> int:
     from assistant.speech.fetch import KNOWN_MODELS, fetch_model
 
     known = KNOWN_MODELS.get(args.name)
-    where = args.url or (known.url if known else "?")
-    print(f"fetching {args.name} from {where}", file=sys.stderr)
+    if args.url or known:  # an unknown name without a URL: fetch_model says what is known
+        print(f"fetching {args.name} from {args.url or known.url}", file=sys.stderr)
     progress, finish = _progress_bar()
     try:
         path = fetch_model(

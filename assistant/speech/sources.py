@@ -59,6 +59,8 @@ def read_audio(path: Path | str) -> np.ndarray:
     import soundfile as sf
 
     path = Path(path)
+    if path.is_dir():
+        raise AudioFormatError(f"{str(path)!r} is a folder; give an audio file in it")
     if not path.is_file():
         raise AudioFormatError(f"{str(path)!r}: no such file")
     try:

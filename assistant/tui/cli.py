@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from assistant.language.cli import user_name
 from assistant.speech.engines import ENGINE_HELP, ENGINES, WHISPER_MODEL_HELP
 
 if TYPE_CHECKING:
@@ -67,7 +68,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="PocketSphinx: do not clean the audio with RNNoise before recognition",
     )
     p.add_argument("--object", default="spoon", choices=OBJECTS, help="what to grasp")
-    p.add_argument("--user", default="guest", help="your name: taught phrases and logs are yours")
+    p.add_argument(
+        "--user",
+        type=user_name,
+        default="guest",
+        help="your name: taught phrases and logs are yours",
+    )
     p.add_argument(
         "--group",
         choices=("beginner", "intermediate", "advanced"),
@@ -247,11 +253,15 @@ def _run(args: argparse.Namespace) -> int:
     from rich.console import Console
 
     from assistant.app import build_assistant
+    from assistant.speech.sources import read_audio
     from assistant.tui.prompt import typed_prompt
+    from assistant.tui.speech import MIC, STDIN
 
     # On a terminal, wrap at words (a 80-column line no longer breaks mid-word); in a pipe,
     # one line per message.
     console = Console(highlight=False, soft_wrap=not sys.stdout.isatty())
+    if args.speech not in (None, MIC, STDIN) and not args.typed:
+        read_audio(args.speech)  # a bad file is one line, before a session (and its log) starts
     if not plain_mode(args):
         assistant = _run_app(args)
         if assistant is not None:

@@ -12,7 +12,9 @@ import json
 import sys
 from pathlib import Path
 
+from assistant.language.cli import user_name
 from assistant.speech.engines import ENGINE_HELP, ENGINES, WHISPER_MODEL_HELP
+from assistant.tui.cli import OBJECTS
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -34,7 +36,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--whisper-model", type=Path, default=None, metavar="PATH", help=WHISPER_MODEL_HELP
     )
-    p.add_argument("--user", default=None, help="apply this user's taught phrases")
+    p.add_argument("--user", type=user_name, default=None, help="apply this user's taught phrases")
     p.add_argument(
         "--whole", action="store_true", help="each file is one utterance (no endpointing)"
     )
@@ -42,7 +44,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--no-denoise", action="store_true", help="PocketSphinx: do not clean the audio first"
     )
     p.add_argument("--execute", action="store_true", help="run the commands on the simulated arm")
-    p.add_argument("--object", default="spoon", help="the object for --execute (default spoon)")
+    p.add_argument(
+        "--object",
+        default="spoon",
+        choices=OBJECTS,
+        help="the object for --execute (default spoon)",
+    )
     p.add_argument("--record", action="store_true", help="with --execute, write a session log")
     p.set_defaults(func=_replay)
 

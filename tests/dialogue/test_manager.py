@@ -121,6 +121,21 @@ def test_stop_halts_in_every_state_and_clears_what_was_queued():
     assert state.queued == () and state.pending is None
 
 
+def test_the_stop_that_halted_a_move_is_not_answered_twice():
+    """The move halts when "stop" is heard (or speech starts); the stop itself then reaches the
+    dialogue, which logs it and says nothing more: "Stopped." was printed twice."""
+    move = RobotAction("translate", delta_xyz=(0.0, 0.0, -0.02))
+    stopped = completed(move, Command("D"), ok=False, reason="stopped")
+    halted, effects = transition(CONFIG, DialogueState(in_flight=1), stopped)
+    assert effects[-2].key == "halted" and halted.halted
+    state, effects = transition(CONFIG, halted, heard(meta("stop")))
+    assert kinds(effects) == ["StopMotion", "Record"] and not state.halted
+    _, effects = transition(CONFIG, state, heard(meta("stop")))  # a stop with nothing halted
+    assert kinds(effects) == ["StopMotion", "Record", "Say"] and effects[-1].key == "stopped"
+    moved, _ = transition(CONFIG, halted, heard(command(Command("L"))))
+    assert not moved.halted  # anything said in between: the next stop is answered
+
+
 def test_commands_while_moving_are_refused_not_queued_silently():
     _state, effects = transition(CONFIG, DialogueState(in_flight=1), heard(command(Command("D"))))
     assert kinds(effects) == ["Say"] and effects[0].key == "busy"

@@ -42,8 +42,10 @@ def test_usage_errors_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
     with pytest.raises(SystemExit) as e:
         main(["parse"])
     assert e.value.code == 2
-    assert main(["parse", "--user", "!!", "left"]) == 2
-    assert "letters or digits" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as e:
+        main(["parse", "--user", "!!", "left"])
+    assert e.value.code == 2
+    assert "argument --user: a user name needs letters or digits" in capsys.readouterr().err
 
 
 def test_user_phrases_apply(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -10,7 +10,8 @@ import pytest
 from assistant.errors import ConfigError
 from assistant.language.grammar import Grammar
 from assistant.language.parser import CommandParser
-from assistant.language.phrasebook import TEACH_REFUSALS, PhraseBook, user_slug
+from assistant.language.phrasebook import TEACH_REFUSALS, PhraseBook
+from assistant.paths import user_slug
 
 
 @pytest.fixture
@@ -113,5 +114,7 @@ def test_corrupt_book_is_reported_not_overwritten(tmp_path: Path) -> None:
 def test_user_slug() -> None:
     assert user_slug("Ada Lovelace") == "ada-lovelace"
     assert user_slug("../../etc") == "etc"
+    assert user_slug("Zoë") == "zoë"  # a letter of any script is a letter
+    assert user_slug("a__b  c") == "a-b-c"
     with pytest.raises(ValueError, match="letters or digits"):
         user_slug("!!")
