@@ -370,6 +370,15 @@ def _say_turn(command: str, p: dict[str, Any]) -> str:
     return f"Say '{phrase}' ({float(p.get('turn', 0)):.0f}°)"
 
 
+def _blocked_turn(turning: str, p: dict[str, Any]) -> str:
+    """What to do first when the wrist cannot make even the smallest turn from here."""
+    if p.get("blocked") == "table_collision":
+        return f"Say 'move up' first: {turning} here would put the fingers in the table"
+    if p.get("blocked") == "object":
+        return f"Say 'move up' first: {turning} here would push the fingers into the {p['object']}"
+    return f"The wrist can't go on {turning} from here"
+
+
 def render_guidance(key: str, params: dict[str, Any] | None = None) -> str:
     """The sentence for one piece of grasp guidance (``assistant.tui.guidance.Hint``).
 
@@ -409,15 +418,20 @@ def render_guidance(key: str, params: dict[str, Any] | None = None) -> str:
         )
     if key == "tilt_down":
         pitch = float(p.get("pitch_deg", 0.0))
-        say = _say_turn("tilt down", p)
-        return f"{say}: the gripper points {abs(pitch):.0f}° down, not straight down."
+        why = f"the gripper points {abs(pitch):.0f}° down, not straight down"
+        if p.get("blocked"):
+            return f"{_blocked_turn('tilting down', p)}; {why}."
+        return f"{_say_turn('tilt down', p)}: {why}."
     if key == "roll_ok":
         return f"Roll OK: the jaws cross the {obj}."
     if key == "roll":
         how = "along" if p.get("along") else "aslant across"
         degrees = float(p.get("degrees", 0.0))
-        say = _say_turn(f"rotate {p.get('direction')}", p)
-        return f"{say}: the jaws would close {how} the {obj} ({degrees:.0f}° off)."
+        direction = p.get("direction")
+        why = f"the jaws would close {how} the {obj} ({degrees:.0f}° off)"
+        if p.get("blocked"):
+            return f"{_blocked_turn(f'rotating {direction}', p)}; {why}."
+        return f"{_say_turn(f'rotate {direction}', p)}: {why}."
     if key == "beside":
         parts = []
         for value, pos, neg in (

@@ -445,3 +445,21 @@ def plan_joint(
         waypoints.append(qt)
         tcp.append(kin.forward(qt).xyz)
     return _timed(waypoints, tcp, linear_speed_m_s, joint_speeds_deg_s)
+
+
+def check_turn(
+    joints_deg: tuple[float, ...], joint_index: int, delta_deg: float, opening_m: float
+) -> Refusal | None:
+    """None when the arm would turn one wrist joint by ``delta_deg`` from ``joints_deg``, else
+    its refusal (``possible``: the degrees it would turn first): ``plan_joint`` asked
+    beforehand, a slight overshoot of the joint's limit snapped to it as the arm does."""
+    delta = kin.snap_to_limit(joints_deg[joint_index], delta_deg, kin.JOINT_LIMITS_DEG[joint_index])
+    path = plan_joint(
+        joints_deg,
+        joint_index,
+        delta,
+        opening_m,
+        linear_speed_m_s=kin.MAX_LINEAR_SPEED_M_S,
+        joint_speeds_deg_s=kin.JOINT_SPEED_DEG_S,
+    )
+    return path if isinstance(path, Refusal) else None

@@ -31,6 +31,9 @@ PINCH_M = 0.0015
 if it is thinner): a close with less overlap slides over the top (seen on the spoon's handle)."""
 HEIGHT_TOLERANCE_M = 0.0005
 """Closer than this to the pinching height is there (the arm's moves are not finer)."""
+ROOM_MARGIN_M = 0.0002
+"""A move down is quoted only this far short of the table's limit (the arm's line drifts by
+a fraction of a millimetre from the straight one, and refused a step that used all of it)."""
 CLOSED_M = 0.0015
 """Pads closer than this have met: nothing is between them."""
 OPEN_M = kin.MAX_OPENING_M - 0.003
@@ -52,6 +55,60 @@ def turn_for(degrees: float) -> tuple[str, float]:
         if turn <= abs(degrees) + 4.0:
             best = (magnitude.value, round(turn, 1))
     return best
+
+
+PITCH_JOINT, ROLL_JOINT = 3, 4
+"""The wrist joints "tilt" and "rotate" turn (J4, J5)."""
+
+
+def fitting_turn(
+    state: RobotState, joint_index: int, degrees: float, obj: ObjectView | None = None
+) -> tuple[str, float] | str:
+    """``turn_for(degrees)``, or the largest smaller magnitude whose turn the arm would make from
+    ``state`` (signed ``degrees``: the joint's direction) without a finger going into ``obj``;
+    what stops it when even "a little" would not do (``table_collision``, ``object``, or the
+    arm's other reasons)."""
+    magnitude, turn = turn_for(degrees)
+    delta = turn if degrees >= 0 else -turn
+    refusal = trajectory.check_turn(state.joints_deg, joint_index, delta, state.opening_m)
+    room, reason = (refusal.possible or 0.0, refusal.reason) if refusal else (math.inf, None)
+    pushed = None if obj is None else _turn_into(obj, state, joint_index, delta)
+    if pushed is not None and pushed < room:
+        room, reason = pushed, "object"
+    if reason is None:
+        return magnitude, turn
+    for smaller, factor in sorted(MAGNITUDE_FACTORS.items(), key=lambda item: -item[1]):
+        degrees_of = round(factor * QUARTER_TURN_DEG, 1)
+        if degrees_of < turn and degrees_of <= room + 1e-6:
+            return smaller.value, degrees_of
+    return reason
+
+
+def _turn_into(obj: ObjectView, state: RobotState, joint_index: int, delta: float) -> float | None:
+    """The degrees of the turn made before a corner of the gripper would go into the object
+    (over it and below its top), at the arm's own angle steps; None when none would. The
+    arm's check knows the table, not the objects: pushed, it stops with the object shoved."""
+    start = _inside(obj, state.joints_deg, state.opening_m)
+    n = max(1, math.ceil(abs(delta) / trajectory.ANGLE_STEP_DEG))
+    for k in range(1, n + 1):
+        joints = list(state.joints_deg)
+        joints[joint_index] += delta * k / n
+        if _inside(obj, tuple(joints), state.opening_m) - start:
+            return abs(delta) * (k - 1) / n
+    return None
+
+
+def _inside(obj: ObjectView, joints_deg: tuple[float, ...], opening_m: float) -> set[int]:
+    """Which corners of the gripper in this pose are inside the object (below its top: a corner
+    passing just over it touches nothing, and the arm makes that move)."""
+    tips, others = trajectory.gripper_points(joints_deg, opening_m)
+    inside = set()
+    for i, point in enumerate(tips + others):
+        local = obj.to_local(point)
+        span = obj.span_at(local[0], local[1])
+        if span is not None and point[2] < span[1]:
+            inside.add(i)
+    return inside
 
 
 def step_for(primitive: str, gap_m: float, tool_xyz: Vec3, object_xyz: Vec3) -> tuple[str, float]:
@@ -101,7 +158,7 @@ def grasp_guidance(state: RobotState, obj: ObjectView) -> tuple[Hint, ...]:
         return (Hint("gripping", {"object": name}),)
     gripper = GripperView.of(state)
     room = trajectory.room_below(state.joints_deg, state.opening_m)
-    where = _where(gripper, obj, room_m=room, pitch_deg=state.pitch_deg)
+    where = _where(gripper, obj, room_m=room, state=state)
     if state.opening_m < OPEN_M:
         if state.opening_m < CLOSED_M:
             # Why it missed: where the jaws were, judged as they were before closing.
@@ -111,15 +168,12 @@ def grasp_guidance(state: RobotState, obj: ObjectView) -> tuple[Hint, ...]:
         return (Hint("partly_closed", {"object": name, "opening_cm": state.opening_m * 100}),)
     hints: list[Hint] = []
     if state.pitch_deg > DOWN_PITCH_DEG:
-        magnitude, turn = turn_for(state.pitch_deg + 90.0)
-        hints.append(
-            Hint("tilt_down", {"pitch_deg": state.pitch_deg, "magnitude": magnitude, "turn": turn})
-        )
+        turn = _turn(state, PITCH_JOINT, -(state.pitch_deg + 90.0), obj)
+        hints.append(Hint("tilt_down", {"object": name, "pitch_deg": state.pitch_deg, **turn}))
     error = roll_error_deg(gripper, obj)
     if abs(error) <= ROLL_OK_DEG:
         hints.append(Hint("roll_ok", {"object": name}))
     else:
-        magnitude, turn = turn_for(error)
         hints.append(
             Hint(
                 "roll",
@@ -128,8 +182,7 @@ def grasp_guidance(state: RobotState, obj: ObjectView) -> tuple[Hint, ...]:
                     "direction": "left" if error > 0 else "right",
                     "degrees": abs(error),
                     "along": abs(error) > 45.0,
-                    "magnitude": magnitude,
-                    "turn": turn,
+                    **_turn(state, ROLL_JOINT, error, obj),
                 },
             )
         )
@@ -137,11 +190,24 @@ def grasp_guidance(state: RobotState, obj: ObjectView) -> tuple[Hint, ...]:
     return tuple(hints)
 
 
+def _turn(state: RobotState, joint_index: int, degrees: float, obj: ObjectView) -> dict[str, Any]:
+    """A turn hint's numbers: the magnitude to say and its degrees, or what stops it."""
+    fit = fitting_turn(state, joint_index, degrees, obj)
+    if isinstance(fit, str):
+        return {"blocked": fit}
+    return {"magnitude": fit[0], "turn": fit[1]}
+
+
 def _where(
-    gripper: GripperView, obj: ObjectView, *, room_m: float = math.inf, pitch_deg: float = -90.0
+    gripper: GripperView,
+    obj: ObjectView,
+    *,
+    room_m: float = math.inf,
+    state: RobotState | None = None,
 ) -> Hint:
     """Fingers around, above, beside (and which way) or on the object; above it with the table
-    in the way (``room_m``: how far the gripper can still go down)."""
+    in the way (``room_m``: how far the gripper can still go down; ``state``: the arm, for a
+    tilt that would bring the fingers lower)."""
     tip = gripper.pose.xyz
     local = obj.to_local(tip)
     name = obj.name
@@ -161,12 +227,15 @@ def _where(
     reach = top - min(PINCH_M, (top - bottom) / 2)
     height = tip[2] - reach
     if height > HEIGHT_TOLERANCE_M:
-        magnitude, step = step_for("D", min(height + HEIGHT_TOLERANCE_M, room_m), tip, obj.xyz)
-        if step > room_m + 1e-9:  # even the smallest step meets the table
-            if pitch_deg > STRAIGHT_DOWN_DEG:  # a tilted finger's corner hangs lower
-                magnitude, turn = turn_for(pitch_deg + 90.0)
-                return Hint("table_tilt", {"object": name, "height_cm": height * 100,
-                                           "magnitude": magnitude, "turn": turn})  # fmt: skip
+        room = room_m - ROOM_MARGIN_M
+        magnitude, step = step_for("D", min(height + HEIGHT_TOLERANCE_M, room), tip, obj.xyz)
+        if step > room + 1e-9:  # even the smallest step meets the table
+            # A tilted finger's corner hangs lower: pointing straight down lifts it.
+            if state is not None and state.pitch_deg > STRAIGHT_DOWN_DEG:
+                turn = _turn(state, PITCH_JOINT, -(state.pitch_deg + 90.0), obj)
+                if "blocked" not in turn:
+                    return Hint("table_tilt", {"object": name, "height_cm": height * 100,
+                                               **turn})  # fmt: skip
             return Hint("table_close", {"object": name, "height_cm": height * 100})
         return Hint("above", {"object": name, "height_cm": height * 100, "landing": landing,
                               "magnitude": magnitude, "step_cm": step * 100})  # fmt: skip

@@ -98,17 +98,38 @@ def test_a_newcomer_who_says_only_what_the_arm_panel_says_grasps_every_object(ar
     """From home, each command is the first phrase the panel quotes (or its closing advice):
     every object is grasped and lifted, no move is refused, within 16 commands."""
     arm.reset(object_name=name)
+    said = follow_the_panel(arm, name, limit=16)
+    assert arm.grasp_status().success, said
+
+
+def follow_the_panel(arm: PyBulletArm, name: str, limit: int) -> list[str]:
+    """Say the first phrase the panel quotes (or its closing advice) until the object is held;
+    every one of them must be a move the arm makes."""
     said: list[str] = []
     while arm.state().holding != name:
-        assert len(said) < 16, said
+        assert len(said) < limit, said
         hints = grasp_guidance(arm.state(), view_of(arm, name))
         texts = [render_guidance(h.key, h.params) for h in hints]
         quoted = [t.split("'")[1] for t in texts if "'" in t]
         said.append(quoted[0] if quoted else FOLLOW_UP[hints[-1].key])
         (command,) = CommandParser().parse(said[-1]).commands
         result = arm.execute(plan(command, arm.state(), arm.object_position()))
-        assert result.ok, (said, result.reason, result.detail)
+        assert result.ok, (said, texts, result.reason, result.detail)
+    return said
+
+
+@pytest.mark.parametrize("name", OBJECTS)
+def test_after_a_plunge_to_the_table_the_panel_still_quotes_only_moves_the_arm_makes(arm, name):
+    """Tried in tmux: after "move down a lot" from home (the clip: fingers 1.9 cm over the
+    table, 45° down) the panel said "Say 'tilt down' (27°)" and the arm refused it: the fingers
+    would hit the table. A turn is now quoted only as far as the arm would make it, and when
+    not even "a little" fits the panel says to move up first."""
+    arm.reset(object_name=name)
+    drive(arm, "move down a lot")
+    said = follow_the_panel(arm, name, limit=20)
     assert arm.grasp_status().success, said
+    if name == "clip":
+        assert said[0] == "move up", said
 
 
 def test_a_close_beside_the_object_is_a_miss_that_says_why(arm):
