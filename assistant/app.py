@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import logging
 import time
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -17,7 +17,8 @@ from assistant import paths
 from assistant.dialogue import prompts
 from assistant.dialogue.assistant import Assistant, Message
 from assistant.dialogue.types import DialogueConfig
-from assistant.language.phrasebook import user_slug
+from assistant.errors import NotKept
+from assistant.paths import user_slug
 from assistant.robot.types import Robot
 from assistant.sessions.store import SessionWriter, new_session_id, user_sessions_dir
 
@@ -193,6 +194,9 @@ def save_learned(assistant: Assistant, user: str, users_dir: Path | None = None)
 
     Called after every command (``Assistant.after_command``), so a crash loses at most the
     command in flight, and once more at the end.
+
+    Raises:
+        NotKept: the folder can't be written.
     """
     intent = assistant.intent
     if intent is None or getattr(intent, "mode", None) != "offline":
@@ -200,9 +204,32 @@ def save_learned(assistant: Assistant, user: str, users_dir: Path | None = None)
     if assistant.state.commands_executed == 0:
         return None  # nothing new was learned
     folder = user_models_dir(user, users_dir)
-    folder.mkdir(parents=True, exist_ok=True)
-    intent.save(folder)  # type: ignore[attr-defined]
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        intent.save(folder)  # type: ignore[attr-defined]
+    except OSError as e:
+        raise NotKept(f"{str(folder)!r}: {e.strerror or e}") from e
     return folder
+
+
+def _keep_learned_after_each_command(
+    assistant: Assistant, user: str, users_dir: Path | None
+) -> Callable[[], None]:
+    """The ``after_command`` hook: save, and if the folder can't be written, say so once (the
+    session goes on; the end of the session tries again)."""
+
+    def keep() -> None:
+        try:
+            save_learned(assistant, user, users_dir)
+        except NotKept as e:
+            assistant.after_command = None
+            params = {"why": str(e)}
+            if assistant.on_message is not None:
+                assistant.on_message(
+                    Message("not_kept", prompts.render("not_kept", params), params)
+                )
+
+    return keep
 
 
 def build_assistant(
@@ -337,7 +364,7 @@ def build_assistant(
         notices=tuple(notices),
     )
     if intent is not None and learner == "offline" and not simulated:
-        assistant.after_command = lambda: save_learned(assistant, user, users_dir)
+        assistant.after_command = _keep_learned_after_each_command(assistant, user, users_dir)
     return assistant
 
 

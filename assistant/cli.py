@@ -69,3 +69,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
     except BrokenPipeError:
         return 0
+    except OSError as e:  # a folder given that cannot be written, a full disk...
+        where = f" {str(e.filename)!r}" if e.filename else ""
+        print(f"grasp-assistant: can't use{where}: {e.strerror or e}", file=sys.stderr)
+        return 1

@@ -55,3 +55,8 @@ class NotFittedError(AssistantError, ValueError, AttributeError):
 
 class SessionFormatError(AssistantError):
     """A session log that is not a session log (not JSONL, or no session start)."""
+
+
+class NotKept(AssistantError):
+    """What a session learned could not be written (its folder is not writable, the disk is
+    full); the session goes on."""

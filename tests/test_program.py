@@ -273,3 +273,32 @@ def test_a_recording_with_no_speech_in_it_says_so_and_moves_nothing(tmp_path):
     assert out.returncode == 0 and "Traceback" not in out.stderr, out.stderr
     assert "No speech was heard in the audio." in out.stdout
     assert "Done:" not in out.stdout
+
+
+def test_a_folder_that_cannot_be_written_is_one_line_and_the_session_goes_on(tmp_path):
+    """Tried as a user: --users-dir /proc/x ended the session with a traceback after the first
+    command, --sessions-dir /proc/x before it."""
+    a_file = tmp_path / "notes.txt"
+    a_file.write_text("not a folder\n")
+    out = run("run", "--plain", "--sessions-dir", str(a_file / "logs"), "--user", "ada")
+    assert out.returncode == 1 and "Traceback" not in out.stderr
+    assert "can't use" in out.stderr and "notes.txt" in out.stderr
+    out = run(
+        "run", "--plain", "--no-record", "--users-dir", str(a_file / "users"), "--user", "ada",
+        stdin="move up\nmove down\n",
+    )  # fmt: skip
+    assert out.returncode == 0 and "Traceback" not in out.stderr
+    assert out.stdout.count("I can't keep what I learn of your habits") == 1  # said once
+    assert "Done: move down." in out.stdout  # the session went on
+    assert "could not be kept" in out.stdout
+
+
+@pytest.mark.parametrize(
+    "command",
+    [["run", "--seed", "-5"], ["corpus", "generate", "--seed", "x"], ["experiment", "study",
+     "--jobs", "0"]],
+)  # fmt: skip
+def test_a_number_out_of_range_is_a_usage_error(command):
+    out = run(*command)
+    assert out.returncode == 2 and "Traceback" not in out.stderr
+    assert "error: argument --" in out.stderr

@@ -325,6 +325,11 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
             f"kept it as {p.get('backup')} and start from the shared tables this time. "
             "Nothing else is lost."
         )
+    if key == "not_kept":
+        return (
+            f"I can't keep what I learn of your habits ({p.get('why')}). The session goes on, "
+            "but this time it will be forgotten."
+        )
     if key == "grasped":
         return f"Grasped the {p.get('object', 'object')}! Well done."
     fixed = {

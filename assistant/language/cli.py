@@ -13,18 +13,9 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from assistant.paths import user_slug
+from assistant.arguments import user_name
 
 _LOGGER = logging.getLogger(__name__)
-
-
-def user_name(text: str) -> str:
-    """The argparse type of every ``--user``: a name that can be a folder, else a usage error."""
-    try:
-        user_slug(text)
-    except ValueError as e:
-        raise argparse.ArgumentTypeError(str(e)) from None
-    return text
 
 
 def register(subparsers: Any) -> None:

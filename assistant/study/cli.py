@@ -13,7 +13,7 @@ import logging
 import sys
 from typing import Any
 
-from assistant import paths
+from assistant import arguments, paths
 
 _LOGGER = logging.getLogger(__name__)
 
@@ -38,7 +38,7 @@ def register(subparsers: Any) -> None:
         "one session log per (user, object) and a manifest.json. The same seed gives the same "
         "bytes.",
     )
-    gen.add_argument("--seed", type=int, default=None, help="corpus seed (default 2010)")
+    gen.add_argument("--seed", type=arguments.seed, default=None, help="corpus seed (default 2010)")
     gen.add_argument(
         "--out",
         default=str(paths.CORPUS_DIR),

@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from assistant.language.cli import user_name
+from assistant.arguments import seed, user_name
 from assistant.speech.engines import ENGINE_HELP, ENGINES, WHISPER_MODEL_HELP
 
 if TYPE_CHECKING:
@@ -120,7 +120,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         action="store_true",
         help="run the simulation as fast as it goes instead of in real time",
     )
-    p.add_argument("--seed", type=int, default=0, help="simulation seed (default 0)")
+    p.add_argument("--seed", type=seed, default=0, help="simulation seed (default 0)")
     p.add_argument(
         "--sessions-dir",
         type=Path,
@@ -288,10 +288,15 @@ def _run(args: argparse.Namespace) -> int:
 def _finish(args: argparse.Namespace, assistant: Assistant, console) -> None:
     """End the session: the log's last event, the arm released, what was learned kept."""
     from assistant.app import save_learned
+    from assistant.errors import NotKept
 
     assistant.finish("quit")
     assistant.robot.close()
-    learned = save_learned(assistant, args.user, args.users_dir)
+    try:
+        learned = save_learned(assistant, args.user, args.users_dir)
+    except NotKept as e:
+        learned = None
+        console.print(f"What I learned of your habits could not be kept: {e}", style="yellow")
     if learned is not None:
         console.print(f"What I learned of your habits is kept in {learned}", style="dim")
     if assistant.writer is not None and assistant.writer.path.exists():

@@ -12,7 +12,7 @@ import json
 import sys
 from pathlib import Path
 
-from assistant.language.cli import user_name
+from assistant.arguments import user_name
 from assistant.speech.engines import ENGINE_HELP, ENGINES, WHISPER_MODEL_HELP
 from assistant.tui.cli import OBJECTS
 

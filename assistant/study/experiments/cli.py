@@ -19,6 +19,7 @@ import time
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from assistant import arguments
 from assistant.errors import ConfigError, SessionFormatError
 from assistant.study.experiments.seeds import DEFAULT_SEEDS
 
@@ -58,7 +59,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         )
         p.add_argument(
             "--seed",
-            type=int,
+            type=arguments.seed,
             default=None,
             metavar="S",
             help=f"the first corpus seed (default {FIRST_SEED}, the committed corpus): corpora "
@@ -107,7 +108,7 @@ def _register_study(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--seed",
-        type=int,
+        type=arguments.seed,
         default=STUDY_SEEDS[0],
         metavar="S",
         help="the first roster of simulated users (default %(default)s)",
@@ -141,7 +142,10 @@ def _register_study(sub: argparse._SubParsersAction) -> None:
         help="also keep the simulated session logs in DIR",
     )
     p.add_argument(
-        "--jobs", type=int, default=None, help="processes sharing the work (default: the CPUs)"
+        "--jobs",
+        type=arguments.positive,
+        default=None,
+        help="processes sharing the work (default: the CPUs)",
     )
     p.add_argument(
         "--unfiltered",
