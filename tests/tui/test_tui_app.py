@@ -6,6 +6,7 @@ import asyncio
 import json
 import time
 
+import pytest
 from textual.widgets import Input
 
 from assistant.tui.widgets import ArmPanel, LearnerPanel, ScenePanel, Transcript
@@ -50,6 +51,23 @@ def test_a_typed_command_moves_the_arm_and_updates_the_panels(app_factory):
             assert pitch == after.pitch_deg  # the panel shows the new pose
             assert len(app.query_one(ScenePanel).frame_times) > frames
             assert app.errors == []
+
+    asyncio.run(run())
+
+
+def test_a_pasted_page_is_echoed_by_its_start_and_refused(app_factory):
+    """Tried in tmux: 3,000 characters pasted at the prompt filled the transcript."""
+
+    async def run() -> None:
+        app = app_factory()
+        async with app.run_test(size=(80, 24)) as pilot:
+            await type_line(pilot, "move " * 600)
+            lines = app.query_one(Transcript).lines_written
+            await until(pilot, lambda: "That is too long to be a command." in lines)
+            echo = next(line for line in lines if line.startswith("> move"))
+            assert len(echo) == len("> ") + 201 and echo.endswith("…")
+            home = pytest.approx((0.30, 0.0, 0.16), abs=1e-4)
+            assert app.assistant.robot.state().tool_xyz == home  # nothing moved
 
     asyncio.run(run())
 

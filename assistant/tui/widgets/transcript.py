@@ -12,6 +12,9 @@ from assistant.dialogue.prompts import PRIMITIVE_NAMES, render_app
 from assistant.tui.status import MESSAGE_STYLES
 
 NBEST_SHOWN = 3
+ECHO_CHARS = 200
+"""A pasted page is echoed by its start: the transcript is for what was said, and the parser
+refuses anything past 500 characters anyway."""
 MAGNITUDE_WORDS: dict[str, str] = {"very_small": "a little", "more": "more", "a_lot": "a lot"}
 """How each magnitude is shown (the default says nothing)."""
 
@@ -32,7 +35,8 @@ class Transcript(RichLog):
         self.write(text)
 
     def typed(self, line: str) -> None:
-        self._add(Text.assemble(("> ", "bold"), (line, "bold")))
+        shown = line if len(line) <= ECHO_CHARS else line[:ECHO_CHARS] + "…"
+        self._add(Text.assemble(("> ", "bold"), (shown, "bold")))
 
     def heard(self, heard: Any, *, ignored: bool = False) -> None:
         transcript = heard.transcript
