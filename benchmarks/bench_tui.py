@@ -102,7 +102,9 @@ async def _in_app(repeats: int) -> dict[str, list[float]]:
                 command.value = line
                 n = len(arm.calls)
                 pressed = time.perf_counter()
-                await pilot.press("enter")
+                # A key as the terminal delivers it: Pilot.press waits for the CPU to be idle
+                # after each key, which with the physics running is when the move has ended.
+                app.simulate_key("enter")
                 await _until(pilot, lambda n=n: assistant.moving or len(arm.calls) > n)
                 started = time.perf_counter()
                 await pilot.pause(0.3)  # let it draw frames while moving
@@ -111,7 +113,7 @@ async def _in_app(repeats: int) -> dict[str, list[float]]:
                 stop_pressed = time.perf_counter()
                 still_moving = assistant.moving
                 if still_moving:
-                    await pilot.press("escape")
+                    app.simulate_key("escape")
                 await _until(pilot, lambda: not app._busy)
                 call_start, call_end = arm.starts[n], arm.calls[n][1]
                 start_ms.append((call_start - pressed) * 1000)
