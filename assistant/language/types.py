@@ -69,10 +69,6 @@ class Command:
     def is_rotation(self) -> bool:
         return self.primitive in ROTATIONS
 
-    @property
-    def is_gripper(self) -> bool:
-        return self.primitive in GRIPPER
-
     def to_dict(self) -> dict[str, Any]:
         return {
             "primitive": self.primitive,

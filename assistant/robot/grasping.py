@@ -195,14 +195,6 @@ class ArmBodies:
         for body in self.objects.values():
             self.p.changeDynamics(body, -1, activationState=self.p.ACTIVATION_STATE_SLEEP)
 
-    def touching(self, name: str) -> tuple[bool, bool]:
-        """Whether the left and the right finger touch the object."""
-        body = self._body(name)
-        return tuple(  # type: ignore[return-value]
-            bool(self._contacts(bodyA=self.arm, bodyB=body, linkIndexA=link))
-            for link in self.finger_links
-        )
-
     def touched_by_both(self) -> set[int]:
         """Bodies that both finger pads touch now."""
         left, right = (

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import json
 import logging
-import os
 import secrets
 import time
 from collections.abc import Callable, Iterable, Iterator
@@ -49,7 +48,6 @@ class SessionWriter:
         self._clock = clock
         self._t0 = clock()
         self._file: IO[str] | None = open(self.path, "x", encoding="utf-8")  # noqa: SIM115
-        self.events_written = 0
 
     def write(self, event_type: str, **fields: Any) -> dict[str, Any]:
         """Append one event and flush it; returns the event as written."""
@@ -59,7 +57,6 @@ class SessionWriter:
         line = json.dumps(event, ensure_ascii=False, separators=(",", ":"), allow_nan=False)
         self._file.write(line + "\n")
         self._file.flush()
-        self.events_written += 1
         return event
 
     def close(self) -> None:
@@ -205,10 +202,3 @@ def load_session_folder(folder: Path | str) -> list[Session]:
 def user_sessions_dir(root: Path | str, user: str) -> Path:
     """Where a user's own sessions go: ``root/<user-slug>/``."""
     return Path(root) / user_slug(user)
-
-
-def default_writer(root: Path | str, user: str, object_name: str) -> SessionWriter:
-    """A writer for a new session of ``user`` on ``object_name`` under ``root``."""
-    folder = user_sessions_dir(root, user)
-    os.makedirs(folder, exist_ok=True)
-    return SessionWriter(folder / f"{new_session_id(user, object_name)}.jsonl")

@@ -167,11 +167,6 @@ class Denoiser:
         """10 ms frames that went through RNNoise so far (the rest went through unchanged)."""
 
     @property
-    def noise_floor_db(self) -> float:
-        """The input's noise floor in dBFS (what the gate compares with ``gate_dbfs``)."""
-        return self._floor.level
-
-    @property
     def active(self) -> bool:
         """True while the noise floor keeps RNNoise on."""
         return self._path is not None

@@ -172,11 +172,6 @@ class Endpointer:
         return self._close()
 
     # ---- streaming -----------------------------------------------------------------------
-    @property
-    def in_speech(self) -> bool:
-        """True while an utterance is open."""
-        return self._collected is not None
-
     def feed(self, block: AudioBlock) -> list[EndpointEvent]:
         """Consume one block; return what happened in it (usually nothing)."""
         if block.sample_rate_hz != SAMPLE_RATE_HZ:

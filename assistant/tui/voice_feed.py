@@ -107,7 +107,6 @@ class VoiceFeed:
         self._listening: Any = None
         self._talking = False
         self._closed = threading.Event()
-        self.recognizer_name = ""
 
     def run(self, emit: Callable[[VoiceEvent], None]) -> None:
         """Listen until the source ends or ``close`` is called; report through ``emit``.
@@ -131,7 +130,6 @@ class VoiceFeed:
             push_to_talk=push,
             denoise=self._denoise,
         )
-        self.recognizer_name = pipeline.name
         with contextlib.ExitStack() as stack:
             stack.callback(pipeline.close)
             # Not open_audio's push-to-talk: it reads Enter from stdin, which is the app's.
