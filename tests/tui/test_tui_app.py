@@ -77,16 +77,19 @@ def test_escape_during_a_move_halts_it_and_the_stop_is_logged(app_factory):
         app = app_factory(realtime=True)
         async with app.run_test(size=(80, 24)) as pilot:
             start = app.assistant.robot.state().tool_xyz
-            await type_line(pilot, "move left a lot")  # 15 cm at 0.15 m/s: over a second
+            # Keys as the terminal delivers them: Pilot.press waits for the CPU to be idle
+            # after each key, which with the physics running is when the move has ended.
+            app.query_one("#command", Input).value = "move left a lot"  # 15 cm at 5 cm/s
+            app.simulate_key("enter")
             await until(pilot, lambda: app.assistant.moving)
             pressed = time.perf_counter()
-            await pilot.press("escape")
+            app.simulate_key("escape")
             await until(pilot, lambda: not app.assistant.moving)
             halted_ms = (time.perf_counter() - pressed) * 1000
             await until(pilot, lambda: not app._busy)
             moved = app.assistant.robot.state().tool_xyz[1] - start[1]
             lines = app.query_one(Transcript).lines_written
-            assert 0.0 < moved < 0.14, (moved, halted_ms, lines[2:])  # stopped short
+            assert 0.0 < moved < 0.075, (moved, halted_ms, lines[2:])  # stopped in its first half
             assert halted_ms < 1000  # generous: the benchmark measures it (bench_tui)
             lines = app.query_one(Transcript).lines_written
             assert "Stopped. The arm holds where it is." in lines
