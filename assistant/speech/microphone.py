@@ -177,6 +177,11 @@ class Listening:
             samples, status, arrived_at = data
             if status:
                 self.overflows += 1
+                if self.overflows == 1:  # once: it says why words may go missing
+                    _LOGGER.warning(
+                        "the sound card lost audio (an input overflow: the computer fell "
+                        "behind), so words may be missing"
+                    )
             self._t_in += len(samples) / self._rate
             captured_at = self._clock.captured_at(self._t_in, arrived_at)
             mono = samples.reshape(len(samples), -1)[:, 0] if samples.ndim > 1 else samples

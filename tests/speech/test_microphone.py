@@ -134,3 +134,20 @@ def test_push_to_talk_from_another_thread():
     assert len(got) == 1
     # Loose bounds: thread scheduling on a busy machine moves the press by tens of ms.
     assert 3.0 < got[0].start_s < 5.0 and 5.5 < got[0].end_s < 8.5
+
+
+def test_audio_the_sound_card_lost_is_said_once(caplog):
+    """An input overflow (the CPU fell behind) loses words: the user is told why, once."""
+
+    def overflowing(**kwargs):
+        callback = kwargs["callback"]
+        kwargs["callback"] = lambda data, frames, when, status: callback(
+            data, frames, when, "input overflow"
+        )
+        return file_stream_factory(fixture_path("vad-pause"))(**kwargs)
+
+    with caplog.at_level("WARNING"), open_microphone(stream_factory=overflowing) as listening:
+        blocks = list(listening)
+    assert len(blocks) > 1 and listening.overflows == len(blocks)
+    lost = [r for r in caplog.records if "lost audio" in r.getMessage()]
+    assert len(lost) == 1 and "words may be missing" in lost[0].getMessage()
