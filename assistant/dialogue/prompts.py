@@ -380,8 +380,9 @@ def _blocked_turn(turning: str, p: dict[str, Any]) -> str:
     if p.get("blocked") == "table_collision":
         return f"Say 'move up' first: {turning} here would put the fingers in the table"
     if p.get("blocked") == "object":
-        return f"Say 'move up' first: {turning} here would push the fingers into the {p['object']}"
-    return f"The wrist can't go on {turning} from here"
+        into = p.get("into", p.get("object"))
+        return f"Say 'move up' first: {turning} here would push the fingers into the {into}"
+    return f"The wrist cannot go on {turning} from here"  # no apostrophe: quotes are phrases
 
 
 def render_guidance(key: str, params: dict[str, Any] | None = None) -> str:

@@ -452,7 +452,12 @@ def check_turn(
 ) -> Refusal | None:
     """None when the arm would turn one wrist joint by ``delta_deg`` from ``joints_deg``, else
     its refusal (``possible``: the degrees it would turn first): ``plan_joint`` asked
-    beforehand, a slight overshoot of the joint's limit snapped to it as the arm does."""
+    beforehand, a slight overshoot of the joint's limit snapped to it as the arm does. A
+    measured pose a hair past a limit (J4 at −90.001°) is taken at the limit: the arm plans
+    from its commanded joints, which are within them."""
+    joints_deg = tuple(
+        min(max(v, lo), hi) for v, (lo, hi) in zip(joints_deg, kin.JOINT_LIMITS_DEG, strict=True)
+    )
     delta = kin.snap_to_limit(joints_deg[joint_index], delta_deg, kin.JOINT_LIMITS_DEG[joint_index])
     path = plan_joint(
         joints_deg,

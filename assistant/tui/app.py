@@ -33,7 +33,7 @@ from assistant.dialogue.prompts import PRIMITIVE_NAMES, render, render_app
 from assistant.dialogue.types import ActionCompleted, Event, IntentInferred, UtteranceHeard
 from assistant.robot.types import RobotState, Vec3
 from assistant.tui import voice_feed as vf
-from assistant.tui.geometry import GripperView, ObjectView, urdf_boxes
+from assistant.tui.geometry import GripperView, ObjectView, others_on_table, urdf_boxes
 from assistant.tui.guidance import grasp_guidance
 from assistant.tui.messages import DialogueAdvanced, Logged, Replied, Said, VoiceChanged
 from assistant.tui.voice_out import SPOKEN_KEYS
@@ -123,6 +123,7 @@ class GraspApp(App[int]):
         self.object_name = object_name
         self._boxes = urdf_boxes(object_urdf)
         self._object: ObjectView | None = None
+        self._others: tuple[ObjectView, ...] = ()
         self._object_tool: Vec3 = (0.0, 0.0, 0.0)
         self._waiting: deque[Any] = deque()
         self._busy = False
@@ -217,7 +218,9 @@ class GraspApp(App[int]):
 
     def _read_object(self) -> ObjectView:
         assert self.assistant is not None
-        return ObjectView.of(self.assistant.robot, self.assistant.config.object_name, self._boxes)
+        robot, name = self.assistant.robot, self.assistant.config.object_name
+        self._others = others_on_table(robot, name)
+        return ObjectView.of(robot, name, self._boxes)
 
     def _object_now(self, state: RobotState) -> ObjectView:
         """The object's pose: read from the simulator when it is free, else the last one read,
@@ -240,7 +243,7 @@ class GraspApp(App[int]):
         state = self.assistant.robot.state()
         obj = self._object_now(state)
         self.query_one(ScenePanel).show(GripperView.of(state), obj)
-        self.query_one(ArmPanel).show(state, obj, grasp_guidance(state, obj))
+        self.query_one(ArmPanel).show(state, obj, grasp_guidance(state, obj, self._others))
 
     def _frame(self) -> None:
         self.refresh_scene()

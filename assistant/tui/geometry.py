@@ -46,10 +46,10 @@ class ObjectView:
 
     @classmethod
     def of(cls, robot: Any, name: str, boxes: tuple[Box, ...]) -> ObjectView:
-        """The object as the arm reports it now (a robot without a yaw reports 0°)."""
+        """The object ``name`` as the arm reports it now (a robot without a yaw reports 0°)."""
         yaw_of = getattr(robot, "object_yaw_deg", None)
-        yaw = float(yaw_of()) if yaw_of is not None else 0.0
-        return cls(name=name, xyz=robot.object_position(), yaw_deg=yaw, boxes=boxes)
+        yaw = float(yaw_of(name)) if yaw_of is not None else 0.0
+        return cls(name=name, xyz=robot.object_position(name), yaw_deg=yaw, boxes=boxes)
 
     @property
     def length_m(self) -> float:
@@ -128,6 +128,23 @@ def urdf_boxes(urdf: Path) -> tuple[Box, ...]:
             pitch = float(origin.get("rpy", "0 0 0").split()[1])
         boxes.append(Box(centre=xyz, size=size, pitch_rad=pitch))  # type: ignore[arg-type]
     return tuple(boxes)
+
+
+@lru_cache(maxsize=16)
+def scene_boxes(name: str) -> tuple[Box, ...]:
+    """An object's collision boxes, from the scene the arm loads (read once per object)."""
+    from assistant.robot.scene import load_scene
+
+    return urdf_boxes(load_scene().object(name).urdf)
+
+
+def others_on_table(robot: Any, target: str) -> tuple[ObjectView, ...]:
+    """The scene's other objects as the arm reports them now (none from an arm that does not
+    name its objects): what a turn of the gripper must not push either."""
+    names = getattr(robot, "object_names", None)
+    if names is None:
+        return ()
+    return tuple(ObjectView.of(robot, n, scene_boxes(n)) for n in names() if n != target)
 
 
 @dataclass(frozen=True, slots=True)

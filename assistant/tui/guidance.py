@@ -10,6 +10,7 @@ snapshot (``kinematics.forward``), the finger sizes, and the object URDF's boxes
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -61,53 +62,72 @@ PITCH_JOINT, ROLL_JOINT = 3, 4
 """The wrist joints "tilt" and "rotate" turn (J4, J5)."""
 
 
+@dataclass(frozen=True, slots=True)
+class Blocked:
+    """Why not even the smallest turn fits: the arm's refusal reason (``table_collision``...)
+    or ``object``, with the object the fingers would push into."""
+
+    reason: str
+    into: str | None = None
+
+
 def fitting_turn(
-    state: RobotState, joint_index: int, degrees: float, obj: ObjectView | None = None
-) -> tuple[str, float] | str:
+    state: RobotState, joint_index: int, degrees: float, objects: Sequence[ObjectView] = ()
+) -> tuple[str, float] | Blocked:
     """``turn_for(degrees)``, or the largest smaller magnitude whose turn the arm would make from
-    ``state`` (signed ``degrees``: the joint's direction) without a finger going into ``obj``;
-    what stops it when even "a little" would not do (``table_collision``, ``object``, or the
-    arm's other reasons)."""
+    ``state`` (signed ``degrees``: the joint's direction) without a finger going into one of
+    ``objects``; else what stops even "a little"."""
     magnitude, turn = turn_for(degrees)
     delta = turn if degrees >= 0 else -turn
     refusal = trajectory.check_turn(state.joints_deg, joint_index, delta, state.opening_m)
-    room, reason = (refusal.possible or 0.0, refusal.reason) if refusal else (math.inf, None)
-    pushed = None if obj is None else _turn_into(obj, state, joint_index, delta)
-    if pushed is not None and pushed < room:
-        room, reason = pushed, "object"
-    if reason is None:
+    room, blocked = (
+        (refusal.possible or 0.0, Blocked(refusal.reason)) if refusal else (math.inf, None)
+    )
+    pushed = _turn_into(objects, state, joint_index, delta)
+    if pushed is not None and pushed[0] < room:
+        room, blocked = pushed[0], Blocked("object", pushed[1])
+    if blocked is None:
         return magnitude, turn
     for smaller, factor in sorted(MAGNITUDE_FACTORS.items(), key=lambda item: -item[1]):
         degrees_of = round(factor * QUARTER_TURN_DEG, 1)
         if degrees_of < turn and degrees_of <= room + 1e-6:
             return smaller.value, degrees_of
-    return reason
+    return blocked
 
 
-def _turn_into(obj: ObjectView, state: RobotState, joint_index: int, delta: float) -> float | None:
-    """The degrees of the turn made before a corner of the gripper would go into the object
-    (over it and below its top), at the arm's own angle steps; None when none would. The
-    arm's check knows the table, not the objects: pushed, it stops with the object shoved."""
-    start = _inside(obj, state.joints_deg, state.opening_m)
+def _turn_into(
+    objects: Sequence[ObjectView], state: RobotState, joint_index: int, delta: float
+) -> tuple[float, str] | None:
+    """The degrees of the turn made before a corner of the gripper would go into one of the
+    objects (over it and below its top), at the arm's own angle steps, and which; None when
+    none would. The arm's check knows the table, not the objects: pushed, it stops with the
+    object shoved."""
+    if not objects:
+        return None
+    start = _inside(objects, state.joints_deg, state.opening_m)
     n = max(1, math.ceil(abs(delta) / trajectory.ANGLE_STEP_DEG))
     for k in range(1, n + 1):
         joints = list(state.joints_deg)
         joints[joint_index] += delta * k / n
-        if _inside(obj, tuple(joints), state.opening_m) - start:
-            return abs(delta) * (k - 1) / n
+        entered = _inside(objects, tuple(joints), state.opening_m) - start
+        if entered:
+            return abs(delta) * (k - 1) / n, min(entered)[0]
     return None
 
 
-def _inside(obj: ObjectView, joints_deg: tuple[float, ...], opening_m: float) -> set[int]:
-    """Which corners of the gripper in this pose are inside the object (below its top: a corner
-    passing just over it touches nothing, and the arm makes that move)."""
+def _inside(
+    objects: Sequence[ObjectView], joints_deg: tuple[float, ...], opening_m: float
+) -> set[tuple[str, int]]:
+    """Which corners of the gripper in this pose are inside which object (below its top: a
+    corner passing just over it touches nothing, and the arm makes that move)."""
     tips, others = trajectory.gripper_points(joints_deg, opening_m)
     inside = set()
-    for i, point in enumerate(tips + others):
-        local = obj.to_local(point)
-        span = obj.span_at(local[0], local[1])
-        if span is not None and point[2] < span[1]:
-            inside.add(i)
+    for obj in objects:
+        for i, point in enumerate(tips + others):
+            local = obj.to_local(point)
+            span = obj.span_at(local[0], local[1])
+            if span is not None and point[2] < span[1]:
+                inside.add((obj.name, i))
     return inside
 
 
@@ -149,8 +169,12 @@ def roll_error_deg(gripper: GripperView, obj: ObjectView) -> float:
     return ((obj.yaw_deg + 90.0) - jaw_yaw + 90.0) % 180.0 - 90.0
 
 
-def grasp_guidance(state: RobotState, obj: ObjectView) -> tuple[Hint, ...]:
-    """What a person should know about the grasp now, most pressing first."""
+def grasp_guidance(
+    state: RobotState, obj: ObjectView, others: Sequence[ObjectView] = ()
+) -> tuple[Hint, ...]:
+    """What a person should know about the grasp of ``obj`` now, most pressing first (no turn
+    is quoted that would push a finger into it or into one of the ``others`` on the table)."""
+    objects = (obj, *others)
     name = obj.name
     if state.holding == name:
         return (Hint("holding", {"object": name}),)
@@ -158,7 +182,7 @@ def grasp_guidance(state: RobotState, obj: ObjectView) -> tuple[Hint, ...]:
         return (Hint("gripping", {"object": name}),)
     gripper = GripperView.of(state)
     room = trajectory.room_below(state.joints_deg, state.opening_m)
-    where = _where(gripper, obj, room_m=room, state=state)
+    where = _where(gripper, obj, room_m=room, state=state, objects=objects)
     if state.opening_m < OPEN_M:
         if state.opening_m < CLOSED_M:
             # Why it missed: where the jaws were, judged as they were before closing.
@@ -168,12 +192,17 @@ def grasp_guidance(state: RobotState, obj: ObjectView) -> tuple[Hint, ...]:
         return (Hint("partly_closed", {"object": name, "opening_cm": state.opening_m * 100}),)
     hints: list[Hint] = []
     if state.pitch_deg > DOWN_PITCH_DEG:
-        turn = _turn(state, PITCH_JOINT, -(state.pitch_deg + 90.0), obj)
+        turn = _turn(state, PITCH_JOINT, -(state.pitch_deg + 90.0), objects)
         hints.append(Hint("tilt_down", {"object": name, "pitch_deg": state.pitch_deg, **turn}))
     error = roll_error_deg(gripper, obj)
     if abs(error) <= ROLL_OK_DEG:
         hints.append(Hint("roll_ok", {"object": name}))
     else:
+        lo, hi = kin.JOINT_LIMITS_DEG[ROLL_JOINT]
+        wrist = state.joints_deg[ROLL_JOINT]
+        if not lo <= wrist + error <= hi:  # the jaws line up as well the other way round
+            error -= math.copysign(180.0, error)
+        turn = _turn(state, ROLL_JOINT, error, objects)
         hints.append(
             Hint(
                 "roll",
@@ -181,8 +210,8 @@ def grasp_guidance(state: RobotState, obj: ObjectView) -> tuple[Hint, ...]:
                     "object": name,
                     "direction": "left" if error > 0 else "right",
                     "degrees": abs(error),
-                    "along": abs(error) > 45.0,
-                    **_turn(state, ROLL_JOINT, error, obj),
+                    "along": 45.0 < abs(error) < 135.0,
+                    **turn,
                 },
             )
         )
@@ -190,11 +219,13 @@ def grasp_guidance(state: RobotState, obj: ObjectView) -> tuple[Hint, ...]:
     return tuple(hints)
 
 
-def _turn(state: RobotState, joint_index: int, degrees: float, obj: ObjectView) -> dict[str, Any]:
+def _turn(
+    state: RobotState, joint_index: int, degrees: float, objects: Sequence[ObjectView]
+) -> dict[str, Any]:
     """A turn hint's numbers: the magnitude to say and its degrees, or what stops it."""
-    fit = fitting_turn(state, joint_index, degrees, obj)
-    if isinstance(fit, str):
-        return {"blocked": fit}
+    fit = fitting_turn(state, joint_index, degrees, objects)
+    if isinstance(fit, Blocked):
+        return {"blocked": fit.reason, **({"into": fit.into} if fit.into else {})}
     return {"magnitude": fit[0], "turn": fit[1]}
 
 
@@ -204,10 +235,11 @@ def _where(
     *,
     room_m: float = math.inf,
     state: RobotState | None = None,
+    objects: Sequence[ObjectView] = (),
 ) -> Hint:
     """Fingers around, above, beside (and which way) or on the object; above it with the table
     in the way (``room_m``: how far the gripper can still go down; ``state``: the arm, for a
-    tilt that would bring the fingers lower)."""
+    tilt that would bring the fingers lower, clear of ``objects``)."""
     tip = gripper.pose.xyz
     local = obj.to_local(tip)
     name = obj.name
@@ -232,7 +264,7 @@ def _where(
         if step > room + 1e-9:  # even the smallest step meets the table
             # A tilted finger's corner hangs lower: pointing straight down lifts it.
             if state is not None and state.pitch_deg > STRAIGHT_DOWN_DEG:
-                turn = _turn(state, PITCH_JOINT, -(state.pitch_deg + 90.0), obj)
+                turn = _turn(state, PITCH_JOINT, -(state.pitch_deg + 90.0), objects)
                 if "blocked" not in turn:
                     return Hint("table_tilt", {"object": name, "height_cm": height * 100,
                                                **turn})  # fmt: skip

@@ -9,7 +9,6 @@ stop, not "stop, then carry on with what I said before").
 
 from __future__ import annotations
 
-import functools
 import queue
 import sys
 import threading
@@ -21,7 +20,7 @@ from typing import Generic, TextIO, TypeVar
 from rich.console import Console
 
 from assistant.dialogue.assistant import Assistant, Message, Reply
-from assistant.tui.geometry import Box, ObjectView, urdf_boxes
+from assistant.tui.geometry import ObjectView, others_on_table, scene_boxes
 from assistant.tui.status import MESSAGE_STYLES, describe_next, describe_state
 
 T = TypeVar("T")
@@ -31,14 +30,6 @@ _POLL_S = 0.02
 QUIT_WINDOW_S = 2.0
 """A second Ctrl-C this soon after the first quits the session (exit 130); the first halts the
 arm only."""
-
-
-@functools.lru_cache(maxsize=8)
-def _boxes(object_name: str) -> tuple[Box, ...]:
-    """The object's collision boxes, from the scene the arm loaded (read once per object)."""
-    from assistant.robot.scene import load_scene
-
-    return urdf_boxes(load_scene().object(object_name).urdf)
 
 
 class _ReaderFailed:
@@ -94,7 +85,8 @@ class Conversation(Generic[T]):
         name = self.assistant.config.object_name
         state = robot.state()
         self.console.print(describe_state(state, robot.object_position(), name), style="dim")
-        hint = describe_next(state, ObjectView.of(robot, name, _boxes(name)))
+        obj = ObjectView.of(robot, name, scene_boxes(name))
+        hint = describe_next(state, obj, others_on_table(robot, name))
         if hint is not None:
             self.console.print(f"next: {hint}")
 

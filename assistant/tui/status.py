@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 from assistant.dialogue.prompts import render_guidance
 from assistant.robot.types import RobotState, Vec3
@@ -59,10 +60,12 @@ def describe_state(state: RobotState, object_xyz: Vec3, object_name: str) -> str
     return ", ".join(parts) + " | " + where + held
 
 
-def describe_next(state: RobotState, obj: ObjectView) -> str | None:
+def describe_next(
+    state: RobotState, obj: ObjectView, others: Sequence[ObjectView] = ()
+) -> str | None:
     """The Arm panel's most pressing piece of guidance, for the line mode (None: nothing to do
     but what the last message said): a tilt, then the roll, then where the fingers are."""
-    for hint in grasp_guidance(state, obj):
+    for hint in grasp_guidance(state, obj, others):
         if hint.key != "roll_ok":
             return render_guidance(hint.key, hint.params)
     return None

@@ -9,7 +9,7 @@ from assistant.language.parser import CommandParser
 from assistant.robot.motion import plan
 from assistant.robot.pybullet_arm import PyBulletArm
 from assistant.robot.scene import load_scene
-from assistant.tui.geometry import GripperView, ObjectView, urdf_boxes
+from assistant.tui.geometry import GripperView, ObjectView, others_on_table, urdf_boxes
 from assistant.tui.guidance import grasp_guidance, roll_error_deg
 from assistant.tui.picture import JAW, LAYER_STYLES, OBJECT, top_and_front
 
@@ -108,7 +108,7 @@ def follow_the_panel(arm: PyBulletArm, name: str, limit: int) -> list[str]:
     said: list[str] = []
     while arm.state().holding != name:
         assert len(said) < limit, said
-        hints = grasp_guidance(arm.state(), view_of(arm, name))
+        hints = grasp_guidance(arm.state(), view_of(arm, name), others_on_table(arm, name))
         texts = [render_guidance(h.key, h.params) for h in hints]
         quoted = [t.split("'")[1] for t in texts if "'" in t]
         said.append(quoted[0] if quoted else FOLLOW_UP[hints[-1].key])
@@ -118,17 +118,21 @@ def follow_the_panel(arm: PyBulletArm, name: str, limit: int) -> list[str]:
     return said
 
 
+@pytest.mark.parametrize("start", [("move down a lot",), ("move down a lot", "move up a little")])
 @pytest.mark.parametrize("name", OBJECTS)
-def test_after_a_plunge_to_the_table_the_panel_still_quotes_only_moves_the_arm_makes(arm, name):
+def test_after_a_plunge_to_the_table_the_panel_still_quotes_only_moves_the_arm_makes(
+    arm, name, start
+):
     """Tried in tmux: after "move down a lot" from home (the clip: fingers 1.9 cm over the
     table, 45° down) the panel said "Say 'tilt down' (27°)" and the arm refused it: the fingers
-    would hit the table. A turn is now quoted only as far as the arm would make it, and when
-    not even "a little" fits the panel says to move up first."""
+    would hit the table. A turn is now quoted only as far as the arm would make it without
+    pushing any object on the table (the comb lies under home: a tilt quoted for the tweezers
+    pushed it), and when not even "a little" fits the panel says to move up first."""
     arm.reset(object_name=name)
-    drive(arm, "move down a lot")
+    drive(arm, *start)
     said = follow_the_panel(arm, name, limit=20)
     assert arm.grasp_status().success, said
-    if name == "clip":
+    if name == "clip" and len(start) == 1:
         assert said[0] == "move up", said
 
 
