@@ -115,15 +115,26 @@ def _turn_into(
     return None
 
 
+def _highest(obj: ObjectView) -> float:
+    """No part of the object is higher than this (world z; a sloping box's far end included)."""
+    return obj.xyz[2] + max(
+        box.centre[2] + box.size[2] / 2 + abs(math.sin(box.pitch_rad)) * box.size[0] / 2
+        for box in obj.boxes
+    )
+
+
 def _inside(
     objects: Sequence[ObjectView], joints_deg: tuple[float, ...], opening_m: float
 ) -> set[tuple[str, int]]:
     """Which corners of the gripper in this pose are inside which object (below its top: a
     corner passing just over it touches nothing, and the arm makes that move)."""
-    tips, others = trajectory.gripper_points(joints_deg, opening_m)
+    points = [p for part in trajectory.gripper_points(joints_deg, opening_m) for p in part]
+    low = min(p[2] for p in points)
     inside = set()
     for obj in objects:
-        for i, point in enumerate(tips + others):
+        if low > _highest(obj):  # the whole gripper is above it
+            continue
+        for i, point in enumerate(points):
             local = obj.to_local(point)
             span = obj.span_at(local[0], local[1])
             if span is not None and point[2] < span[1]:
