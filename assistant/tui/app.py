@@ -34,7 +34,7 @@ from assistant.dialogue.types import ActionCompleted, Event, IntentInferred, Utt
 from assistant.robot.types import RobotState, Vec3
 from assistant.tui import voice_feed as vf
 from assistant.tui.geometry import GripperView, ObjectView, others_on_table, urdf_boxes
-from assistant.tui.guidance import grasp_guidance
+from assistant.tui.guidance import Hint, grasp_guidance
 from assistant.tui.messages import DialogueAdvanced, Logged, Replied, Said, VoiceChanged
 from assistant.tui.voice_out import SPOKEN_KEYS
 from assistant.tui.widgets import ArmPanel, LearnerPanel, ScenePanel, Transcript, VoicePanel
@@ -124,6 +124,7 @@ class GraspApp(App[int]):
         self._boxes = urdf_boxes(object_urdf)
         self._object: ObjectView | None = None
         self._others: tuple[ObjectView, ...] = ()
+        self._hints: tuple[Hint, ...] | None = None
         self._object_tool: Vec3 = (0.0, 0.0, 0.0)
         self._waiting: deque[Any] = deque()
         self._busy = False
@@ -243,7 +244,11 @@ class GraspApp(App[int]):
         state = self.assistant.robot.state()
         obj = self._object_now(state)
         self.query_one(ScenePanel).show(GripperView.of(state), obj)
-        self.query_one(ArmPanel).show(state, obj, grasp_guidance(state, obj, self._others))
+        # What to do next is for the pose the arm stops in: worked out when it is still (during
+        # a move it would change every frame, and take the frame's time).
+        if self._hints is None or not self.assistant.moving:
+            self._hints = grasp_guidance(state, obj, self._others)
+        self.query_one(ArmPanel).show(state, obj, self._hints)
 
     def _frame(self) -> None:
         self.refresh_scene()
