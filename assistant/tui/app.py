@@ -243,7 +243,7 @@ class GraspApp(App[int]):
             return
         state = self.assistant.robot.state()
         obj = self._object_now(state)
-        self.query_one(ScenePanel).show(GripperView.of(state), obj)
+        self.query_one(ScenePanel).show(GripperView.of(state), obj, self._others)
         # What to do next is for the pose the arm stops in: worked out when it is still (during
         # a move it would change every frame, and take the frame's time).
         if self._hints is None or not self.assistant.moving:

@@ -35,14 +35,15 @@ CLOSE_VIEW_M = 0.07
 
 LAYER_STYLES: tuple[str, ...] = (
     "#5f5f5f",  # 1 table edge, base
-    "#a8a8a8",  # 2 arm and palm outline
-    "bold #ffd75f",  # 3 object
-    "#ff8700",  # 4 object's long axis (dashed, over the object)
-    "bold #00d7d7",  # 5 fingers
-    "bold #ff5fff",  # 6 jaw line (the closing direction)
-    "bold #ffffff",  # 7 labels
+    "#87875f",  # 2 the other objects on the table (a finger can bump them too)
+    "#a8a8a8",  # 3 arm and palm outline
+    "bold #ffd75f",  # 4 object
+    "#ff8700",  # 5 object's long axis (dashed, over the object)
+    "bold #00d7d7",  # 6 fingers
+    "bold #ff5fff",  # 7 jaw line (the closing direction)
+    "bold #ffffff",  # 8 labels
 )
-TABLE, ARM, OBJECT, AXIS, FINGER, JAW, LABEL = range(1, 8)
+TABLE, OTHER, ARM, OBJECT, AXIS, FINGER, JAW, LABEL = range(1, 9)
 
 
 @dataclass(frozen=True, slots=True)
@@ -55,17 +56,25 @@ class _View:
     """What must show, across (u) and up (v), metres."""
 
 
-def top_and_front(gripper: GripperView, obj: ObjectView, cols: int, rows: int) -> tuple[Text, Text]:
-    """Both drawings for a ``cols`` × ``rows`` area: (from above, from behind).
+def top_and_front(
+    gripper: GripperView,
+    obj: ObjectView,
+    cols: int,
+    rows: int,
+    others: Sequence[ObjectView] = (),
+) -> tuple[Text, Text]:
+    """Both drawings for a ``cols`` × ``rows`` area: (from above, from behind), with the other
+    objects on the table (``others``) dim where they fall in the view.
 
     The rows are shared between the views about 3:2 (the top view carries more).
     """
     top_rows = max(3, round(rows * 0.58))
     front_rows = max(2, rows - top_rows)
-    return (
-        _draw(_top_view(gripper, obj), gripper, obj, cols, top_rows, from_above=True),
-        _draw(_front_view(gripper, obj), gripper, obj, cols, front_rows, from_above=False),
+    top = _draw(_top_view(gripper, obj), gripper, obj, others, cols, top_rows, from_above=True)
+    front = _draw(
+        _front_view(gripper, obj), gripper, obj, others, cols, front_rows, from_above=False
     )
+    return top, front
 
 
 def _dot_size(span: tuple[float, float], width: int, height: int) -> float:
@@ -115,7 +124,14 @@ def _fit(
 
 
 def _draw(
-    view: _View, gripper: GripperView, obj: ObjectView, cols: int, rows: int, *, from_above: bool
+    view: _View,
+    gripper: GripperView,
+    obj: ObjectView,
+    others: Sequence[ObjectView],
+    cols: int,
+    rows: int,
+    *,
+    from_above: bool,
 ) -> Text:
     canvas = Canvas(cols, rows, LAYER_STYLES)
     # Dots are square: one scale for both axes. The centre sits on a grid of four dots, so
@@ -133,6 +149,9 @@ def _draw(
     else:
         left, right = to_dot((0.0, 1.0, 0.0)), to_dot((0.0, -1.0, 0.0))
         canvas.line(left, right, TABLE)
+    for other in others:
+        for box in other.boxes:
+            canvas.fill_polygon([to_dot(c) for c in other.corners(box)], OTHER)
     pose = gripper.pose
     canvas.line(to_dot((0.0, 0.0, kin.SHOULDER_HEIGHT_M)), to_dot(pose.elbow_xyz), ARM)
     canvas.line(to_dot(pose.elbow_xyz), to_dot(pose.wrist_xyz), ARM)
