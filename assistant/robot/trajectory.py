@@ -426,25 +426,33 @@ def plan_joint(
             cause=_JOINT_CAUSES[joint_index],
             possible=round(min(room, abs(delta_deg)), 2),
         )
+    steps = turn_steps(start_joints, joint_index, delta_deg)
+    n = len(steps) - 1
+    for k, qt in enumerate(steps[1:], start=1):
+        refusal = check_pose(qt, opening_m)
+        if refusal is not None:
+            return Refusal(
+                refusal.reason,
+                f"{refusal.detail} (after {delta_deg * k / n:.0f}°)",
+                cause=cause_of(refusal.reason, refusal.detail, qt),
+                possible=round(abs(delta_deg) * (k - 1) / n, 2),
+            )
+    tcp = [kin.forward(qt).xyz for qt in steps]
+    return _timed(steps, tcp, linear_speed_m_s, joint_speeds_deg_s)
+
+
+def turn_steps(
+    start_joints: tuple[float, ...], joint_index: int, delta_deg: float
+) -> list[tuple[float, ...]]:
+    """The poses a turn of one joint passes through, at most ``ANGLE_STEP_DEG`` apart, from the
+    start to the end: where the planner checks the table, and the guidance the objects."""
     n = max(1, math.ceil(abs(delta_deg) / ANGLE_STEP_DEG))
-    waypoints: list[tuple[float, ...]] = []
-    tcp: list[Vec3] = []
+    steps = []
     for k in range(n + 1):
         q = list(start_joints)
         q[joint_index] += delta_deg * k / n
-        qt = tuple(q)
-        if k > 0:
-            refusal = check_pose(qt, opening_m)
-            if refusal is not None:
-                return Refusal(
-                    refusal.reason,
-                    f"{refusal.detail} (after {delta_deg * k / n:.0f}°)",
-                    cause=cause_of(refusal.reason, refusal.detail, qt),
-                    possible=round(abs(delta_deg) * (k - 1) / n, 2),
-                )
-        waypoints.append(qt)
-        tcp.append(kin.forward(qt).xyz)
-    return _timed(waypoints, tcp, linear_speed_m_s, joint_speeds_deg_s)
+        steps.append(tuple(q))
+    return steps
 
 
 def check_turn(

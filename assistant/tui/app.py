@@ -142,7 +142,7 @@ class GraspApp(App[int]):
         self.assistant = assistant
         assistant.on_message = self._said_from_worker
         assistant.on_event = self._event_from_worker
-        self._object = self._read_object()
+        self._object = self._read_table()
         self._object_tool = assistant.robot.state().tool_xyz
 
     # --- layout ---------------------------------------------------------------------------
@@ -217,7 +217,8 @@ class GraspApp(App[int]):
 
     # --- what the panels show -------------------------------------------------------------
 
-    def _read_object(self) -> ObjectView:
+    def _read_table(self) -> ObjectView:
+        """Read the object and the others on the table (``_others``) from the simulator."""
         assert self.assistant is not None
         robot, name = self.assistant.robot, self.assistant.config.object_name
         self._others = others_on_table(robot, name)
@@ -228,7 +229,7 @@ class GraspApp(App[int]):
         carried along with the gripper if it holds it (the simulator is busy during a move)."""
         assert self.assistant is not None and self._object is not None
         if not self.assistant.moving:
-            self._object = self._read_object()
+            self._object = self._read_table()
             self._object_tool = state.tool_xyz
             return self._object
         if state.holding == self._object.name:

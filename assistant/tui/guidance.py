@@ -9,8 +9,9 @@ snapshot (``kinematics.forward``), the finger sizes, and the object URDF's boxes
 
 from __future__ import annotations
 
+import functools
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -104,14 +105,12 @@ def _turn_into(
     object shoved."""
     if not objects:
         return None
-    start = _inside(objects, state.joints_deg, state.opening_m)
-    n = max(1, math.ceil(abs(delta) / trajectory.ANGLE_STEP_DEG))
-    for k in range(1, n + 1):
-        joints = list(state.joints_deg)
-        joints[joint_index] += delta * k / n
-        entered = _inside(objects, tuple(joints), state.opening_m) - start
+    steps = trajectory.turn_steps(state.joints_deg, joint_index, delta)
+    start = _inside(objects, steps[0], state.opening_m)
+    for k, joints in enumerate(steps[1:], start=1):
+        entered = _inside(objects, joints, state.opening_m) - start
         if entered:
-            return abs(delta) * (k - 1) / n, min(entered)[0]
+            return abs(delta) * (k - 1) / (len(steps) - 1), min(entered)[0]
     return None
 
 
@@ -193,7 +192,12 @@ def grasp_guidance(
         return (Hint("gripping", {"object": name}),)
     gripper = GripperView.of(state)
     room = trajectory.room_below(state.joints_deg, state.opening_m)
-    where = _where(gripper, obj, room_m=room, state=state, objects=objects)
+    # Pointing straight down is both the first hint and, by the table, what lets the fingers
+    # lower: worked out once, and only if one of them asks.
+    tilt = functools.cache(lambda: _turn(state, PITCH_JOINT, -(state.pitch_deg + 90.0), objects))
+    where = _where(
+        gripper, obj, room_m=room, tilt=tilt if state.pitch_deg > STRAIGHT_DOWN_DEG else None
+    )
     if state.opening_m < OPEN_M:
         if state.opening_m < CLOSED_M:
             # Why it missed: where the jaws were, judged as they were before closing.
@@ -203,8 +207,7 @@ def grasp_guidance(
         return (Hint("partly_closed", {"object": name, "opening_cm": state.opening_m * 100}),)
     hints: list[Hint] = []
     if state.pitch_deg > DOWN_PITCH_DEG:
-        turn = _turn(state, PITCH_JOINT, -(state.pitch_deg + 90.0), objects)
-        hints.append(Hint("tilt_down", {"object": name, "pitch_deg": state.pitch_deg, **turn}))
+        hints.append(Hint("tilt_down", {"object": name, "pitch_deg": state.pitch_deg, **tilt()}))
     error = roll_error_deg(gripper, obj)
     if abs(error) <= ROLL_OK_DEG:
         hints.append(Hint("roll_ok", {"object": name}))
@@ -245,12 +248,11 @@ def _where(
     obj: ObjectView,
     *,
     room_m: float = math.inf,
-    state: RobotState | None = None,
-    objects: Sequence[ObjectView] = (),
+    tilt: Callable[[], dict[str, Any]] | None = None,
 ) -> Hint:
     """Fingers around, above, beside (and which way) or on the object; above it with the table
-    in the way (``room_m``: how far the gripper can still go down; ``state``: the arm, for a
-    tilt that would bring the fingers lower, clear of ``objects``)."""
+    in the way (``room_m``: how far the gripper can still go down; ``tilt``: the turn to point
+    straight down, which brings a tilted finger's lowest corner up, when it is tilted)."""
     tip = gripper.pose.xyz
     local = obj.to_local(tip)
     name = obj.name
@@ -273,12 +275,9 @@ def _where(
         room = room_m - ROOM_MARGIN_M
         magnitude, step = step_for("D", min(height + HEIGHT_TOLERANCE_M, room), tip, obj.xyz)
         if step > room + 1e-9:  # even the smallest step meets the table
-            # A tilted finger's corner hangs lower: pointing straight down lifts it.
-            if state is not None and state.pitch_deg > STRAIGHT_DOWN_DEG:
-                turn = _turn(state, PITCH_JOINT, -(state.pitch_deg + 90.0), objects)
-                if "blocked" not in turn:
-                    return Hint("table_tilt", {"object": name, "height_cm": height * 100,
-                                               **turn})  # fmt: skip
+            if tilt is not None and "blocked" not in tilt():
+                return Hint("table_tilt", {"object": name, "height_cm": height * 100,
+                                           **tilt()})  # fmt: skip
             return Hint("table_close", {"object": name, "height_cm": height * 100})
         return Hint("above", {"object": name, "height_cm": height * 100, "landing": landing,
                               "magnitude": magnitude, "step_cm": step * 100})  # fmt: skip
