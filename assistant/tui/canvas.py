@@ -89,15 +89,27 @@ class Canvas:
         if 0 <= x < self.width and 0 <= y < self.height:
             self._layers[y, x] = max(self._layers[y, x], layer)
 
-    def label(self, p: Point, text: str, layer: int) -> None:
-        """Write ``text`` in the cells from dot position ``p`` (over any drawing there)."""
+    def label(self, p: Point, text: str, layer: int, *, under: int | None = None) -> bool:
+        """Write ``text`` in the cells from dot position ``p`` (over any drawing there).
+
+        With ``under`` given, nothing is written if a cell it would cover holds a drawing of
+        that layer or above, or another label (a name must not hide the fingers). Returns
+        whether it was written.
+        """
         col, row = int(p[0] // 2), int(p[1] // 4)
         if not 0 <= row < self.rows:
-            return
+            return False
         col = min(max(0, col), max(0, self.cols - len(text)))
+        if under is not None:
+            cells = self._layers[4 * row : 4 * row + 4, 2 * col : 2 * (col + len(text))]
+            if cells.size and int(cells.max()) >= under:
+                return False
+            if any((row, col + i) in self._labels for i in range(len(text))):
+                return False
         for i, ch in enumerate(text):
             if 0 <= col + i < self.cols:
                 self._labels[(row, col + i)] = (ch, layer)
+        return True
 
     def to_text(self) -> Text:
         """The canvas as rich ``Text``, one line per cell row."""

@@ -171,7 +171,23 @@ def _draw(
     canvas.line(to_dot(left_pad), to_dot(right_pad), JAW)
     name = "from above" if from_above else "from behind"
     canvas.label((0, 0), f"{name}, {canvas.width / scale * 100:.0f} cm across", LABEL)
+    if from_above:
+        for each, layer in [(obj, OBJECT), *((other, OTHER) for other in others)]:
+            _name(canvas, each, [to_dot(c) for box in each.boxes for c in each.corners(box)], layer)
     return canvas.to_text()
+
+
+def _name(canvas: Canvas, obj: ObjectView, dots: Sequence[Point], layer: int) -> None:
+    """Write the object's name under it (above it at the bottom edge), if it is in view and the
+    name would hide no finger: the person learns which shape is which object."""
+    xs = [p[0] for p in dots]
+    ys = [p[1] for p in dots]
+    cx = (min(xs) + max(xs)) / 2
+    if not (0 <= cx < canvas.width and max(ys) >= 0 and min(ys) < canvas.height):
+        return
+    x = cx - len(obj.name)  # a character is two dots wide
+    if not canvas.label((x, max(ys) + 2), obj.name, layer, under=FINGER):
+        canvas.label((x, min(ys) - 4), obj.name, layer, under=FINGER)
 
 
 def _outline(canvas: Canvas, points: Sequence[Point], layer: int) -> None:

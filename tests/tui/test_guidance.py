@@ -11,7 +11,7 @@ from assistant.robot.pybullet_arm import PyBulletArm
 from assistant.robot.scene import load_scene
 from assistant.tui.geometry import GripperView, ObjectView, others_on_table, urdf_boxes
 from assistant.tui.guidance import grasp_guidance, roll_error_deg
-from assistant.tui.picture import JAW, LAYER_STYLES, OBJECT, top_and_front
+from assistant.tui.picture import FINGER, JAW, LAYER_STYLES, OBJECT, top_and_front
 
 OBJECTS = ("comb", "spoon", "tweezers", "key", "clip")
 
@@ -153,6 +153,37 @@ def test_the_top_view_shows_the_object_and_the_jaw_line_at_80x24(arm):
     assert LAYER_STYLES[OBJECT - 1] in styles and LAYER_STYLES[JAW - 1] in styles
     assert len(top.plain.split("\n")) + len(front.plain.split("\n")) == 20
     assert max(len(line) for line in (top.plain + "\n" + front.plain).split("\n")) == 30
+
+
+def test_the_top_view_names_the_objects_in_it_and_never_hides_the_fingers(arm):
+    """Tried in tmux: the dim shapes of the other objects were nameless, so "the comb" in a hint
+    came out of nowhere."""
+    arm.reset(object_name="tweezers")
+    tweezers = view_of(arm, "tweezers")
+    others = others_on_table(arm, "tweezers")
+    top, front = top_and_front(GripperView.of(arm.state()), tweezers, 38, 28, others)
+    assert all(name in top.plain for name in ("tweezers", "comb", "clip"))
+    assert "tweezers" not in front.plain
+    drive(arm, "move right a lot", "move down a lot")  # close up: the fingers fill the view
+    gripper = GripperView.of(arm.state())
+    for cols, rows in ((38, 28), (20, 12), (60, 30)):
+        bare, _ = top_and_front(gripper, tweezers, cols, rows)
+        named, _ = top_and_front(gripper, tweezers, cols, rows, others)
+        fingers = {
+            (row, col)
+            for row, line in enumerate(bare.split())
+            for span in line.spans
+            if str(span.style) == LAYER_STYLES[FINGER - 1]
+            for col in range(span.start, span.end)
+        }
+        kept = {
+            (row, col)
+            for row, line in enumerate(named.split())
+            for span in line.spans
+            if str(span.style) == LAYER_STYLES[FINGER - 1]
+            for col in range(span.start, span.end)
+        }
+        assert fingers and fingers <= kept, (cols, rows)
 
 
 def test_fingertips_just_over_the_handle_are_above_it_not_around_it(arm):
