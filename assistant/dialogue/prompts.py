@@ -168,10 +168,8 @@ def grasp_news(grasp: dict[str, Any], name: str) -> str:
 
 
 NOISY_SNR_DB = 15.0
-"""Below this speech-over-background figure (``Utterance.snr_db``) a speech rejection says the
-room is the likely cause. Measured on the fixtures' utterances (docs/speech.md, "Noise hint"):
-under it are 0% of the clean ones, 7% of those mixed at 20 dB SNR, 72% at 10 dB and all but
-one at 5 dB, the levels where most commands are lost."""
+"""Below this speech-over-background (``Utterance.snr_db``) a refusal blames the room
+(docs/speech.md, "Noise hint")."""
 
 
 def noise_hint(snr_db: float | None) -> str | None:

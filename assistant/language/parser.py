@@ -62,20 +62,8 @@ from assistant.language.types import (
 _LOGGER = logging.getLogger(__name__)
 
 ACCEPT_THRESHOLD = 0.75
-"""Accept an utterance when its confidence is at least this (0..1).
-
-The confidence is the character-weighted mean similarity of the utterance's words to grammar
-words (1 exact, ``lexer.similarity`` when corrected, 0 unknown; fillers weigh half, unknown
-words three times), over the whole utterance and over each clause, the weakest counting.
-
-Chosen by measurement: ``python -m benchmarks parse`` sweeps 0.60..0.90 over 1966 seeded
-grammar phrases with one typo, 440 nonsense sentences and word salads, and 500 grammar phrases
-with an everyday word slipped in. From 0.65 to 0.80 the rates are flat (typos read as meant
-90.6%, read as something else 0.05%, nonsense accepted 0%, intruders 0.2%); at 0.60 intruders
-get through (2.6%), at 0.90 typos start to be refused (87.7% read). 0.75 sits in that plateau
-and is exactly one edit in a four-letter word ("town" → "down"), so a lone one-edit word is
-accepted and anything looser is not.
-"""
+"""Accept an utterance whose confidence (its words' weakest-clause similarity to grammar words,
+0..1) is at least this: one edit in a four-letter word; chosen in docs/language.md."""
 
 MAX_TEXT_CHARS = 500
 """Longer input is refused as ``too_long`` before any work: no spoken command is this long."""
