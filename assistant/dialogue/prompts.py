@@ -485,6 +485,8 @@ APP_LINES: dict[str, str] = {
     "muted": "Spoken replies muted.",
     "unmuted": "Spoken replies on.",
     "ignored_own_voice": "ignored: I was speaking",
+    "narrow": "The window is {cols} columns wide: the scene is drawn from {need}. The Arm panel "
+    "still says where the fingers are.",
 }
 """The full-screen app's own sentences (``assistant/tui/app.py``), beside the dialogue's."""
 

@@ -20,7 +20,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
-from textual import on, work
+from textual import events, on, work
 from textual.app import App, ComposeResult
 from textual.binding import Binding
 from textual.containers import Horizontal, Vertical
@@ -58,6 +58,10 @@ def _while_shown(handler: Callable[..., None]) -> Callable[..., None]:
 
 FRAME_HZ = 15.0
 """Scene redraws per second while the arm moves (the arm's snapshot refreshes at 20 Hz)."""
+SCENE_FROM_COLS = 70
+"""Narrower than this, the scene is hidden so that the panels of words fit (app.tcss)."""
+STATUS_FROM_ROWS = 22
+"""Shorter than this, the learner and voice panels are hidden so the transcript keeps lines."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -83,6 +87,14 @@ class GraspApp(App[int]):
     """
 
     CSS_PATH = "app.tcss"
+    HORIZONTAL_BREAKPOINTS: ClassVar[list[tuple[int, str]]] = [
+        (0, "-narrow"),
+        (SCENE_FROM_COLS, "-normal"),
+    ]
+    VERTICAL_BREAKPOINTS: ClassVar[list[tuple[int, str]]] = [
+        (0, "-short"),
+        (STATUS_FROM_ROWS, "-tall"),
+    ]
     TITLE = "Grasp Assistant"
     BINDINGS: ClassVar[list[Binding]] = [
         Binding("escape", "stop", "Stop", priority=True),
@@ -132,6 +144,7 @@ class GraspApp(App[int]):
         self.errors: list[BaseException] = []
         """Failures of a handled input (shown in the transcript; kept for the tests)."""
         self.ready_at: float | None = None
+        self._said_narrow = False
         """``time.perf_counter()`` when the session was ready (for the benchmark)."""
         if isinstance(assistant, Assistant):
             self._attach(assistant)
@@ -490,6 +503,17 @@ class GraspApp(App[int]):
         if self._busy:
             self._stop_now()
         self.exit(0)
+
+    def on_resize(self, event: events.Resize) -> None:
+        """Say once why the scene went (the breakpoint hides it in a narrow window)."""
+        if event.size.width >= SCENE_FROM_COLS or self._said_narrow:
+            return
+        try:
+            transcript = self.query_one(Transcript)
+        except NoMatches:
+            return
+        self._said_narrow = True
+        transcript.note(render_app("narrow", cols=event.size.width, need=SCENE_FROM_COLS))
 
     def on_unmount(self) -> None:
         if self.voice is not None:

@@ -55,6 +55,32 @@ def test_a_typed_command_moves_the_arm_and_updates_the_panels(app_factory):
     asyncio.run(run())
 
 
+def test_a_small_window_keeps_the_words_and_says_where_the_scene_went(app_factory):
+    """Tried in tmux at 60 x 18: the scene took the whole width and pushed the arm panel and the
+    transcript off the screen, so nothing said what happened."""
+
+    async def run() -> None:
+        app = app_factory()
+        async with app.run_test(size=(60, 18)) as pilot:
+            await pilot.pause()
+            assert not app.query_one(ScenePanel).display
+            assert not app.query_one("#status").display
+            transcript = app.query_one(Transcript)
+            for panel in (app.query_one(ArmPanel), transcript):
+                region = panel.region
+                assert region.width > 0 and region.right <= 60 and region.bottom <= 18
+            assert any("60 columns wide" in line for line in transcript.lines_written)
+            await type_line(pilot, "move left a lot")
+            await until(pilot, lambda: "Done: move left." in transcript.lines_written)
+            await pilot.resize_terminal(100, 30)
+            await pilot.pause()
+            assert app.query_one(ScenePanel).display and app.query_one("#status").display
+            assert app.query_one(ScenePanel).region.width > 30
+            assert app.errors == []
+
+    asyncio.run(run())
+
+
 def test_a_pasted_page_is_echoed_by_its_start_and_refused(app_factory):
     """Tried in tmux: 3,000 characters pasted at the prompt filled the transcript."""
 
