@@ -72,10 +72,14 @@ def test_a_small_window_keeps_the_words_and_says_where_the_scene_went(app_factor
             assert any("60 columns wide" in line for line in transcript.lines_written)
             await type_line(pilot, "move left a lot")
             await until(pilot, lambda: "Done: move left." in transcript.lines_written)
-            await pilot.resize_terminal(100, 30)
+            await type_line(pilot, "help")
+            await until(pilot, lambda: not app._busy)
+            await pilot.resize_terminal(80, 24)
             await pilot.pause()
             assert app.query_one(ScenePanel).display and app.query_one("#status").display
-            assert app.query_one(ScenePanel).region.width > 30
+            assert app.query_one(ScenePanel).region.width >= 30
+            assert transcript.max_scroll_y > 0  # the lines wrapped anew: the latest in sight
+            assert transcript.scroll_y == transcript.max_scroll_y
             assert app.errors == []
 
     asyncio.run(run())

@@ -6,6 +6,7 @@ from __future__ import annotations
 from typing import Any
 
 from rich.text import Text
+from textual import events
 from textual.widgets import RichLog
 
 from assistant.dialogue.prompts import PRIMITIVE_NAMES, render_app
@@ -29,6 +30,10 @@ class Transcript(RichLog):
         self.border_title = "Transcript"
         self.lines_written: list[str] = []
         """Every line, as plain text (what tests and the benchmark read)."""
+
+    def on_resize(self, event: events.Resize) -> None:
+        """The lines wrap anew at a new width; the latest stay in sight."""
+        self.call_after_refresh(self.scroll_end, animate=False)
 
     def _add(self, text: Text) -> None:
         self.lines_written.append(text.plain)
