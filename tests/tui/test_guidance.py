@@ -169,21 +169,19 @@ def test_the_top_view_names_the_objects_in_it_and_never_hides_the_fingers(arm):
     for cols, rows in ((38, 28), (20, 12), (60, 30)):
         bare, _ = top_and_front(gripper, tweezers, cols, rows)
         named, _ = top_and_front(gripper, tweezers, cols, rows, others)
-        fingers = {
-            (row, col)
-            for row, line in enumerate(bare.split())
-            for span in line.spans
-            if str(span.style) == LAYER_STYLES[FINGER - 1]
-            for col in range(span.start, span.end)
-        }
-        kept = {
-            (row, col)
-            for row, line in enumerate(named.split())
-            for span in line.spans
-            if str(span.style) == LAYER_STYLES[FINGER - 1]
-            for col in range(span.start, span.end)
-        }
-        assert fingers and fingers <= kept, (cols, rows)
+        fingers = _cells(bare, LAYER_STYLES[FINGER - 1])
+        assert fingers and fingers <= _cells(named, LAYER_STYLES[FINGER - 1]), (cols, rows)
+
+
+def _cells(text, style: str) -> set[tuple[int, int]]:
+    """The (row, column) of every character drawn in ``style``."""
+    return {
+        (row, col)
+        for row, line in enumerate(text.split())
+        for span in line.spans
+        if str(span.style) == style
+        for col in range(span.start, span.end)
+    }
 
 
 def test_fingertips_just_over_the_handle_are_above_it_not_around_it(arm):
