@@ -144,8 +144,8 @@ class GraspApp(App[int]):
         self.errors: list[BaseException] = []
         """Failures of a handled input (shown in the transcript; kept for the tests)."""
         self.ready_at: float | None = None
-        self._said_narrow = False
         """``time.perf_counter()`` when the session was ready (for the benchmark)."""
+        self._said_narrow = False
         if isinstance(assistant, Assistant):
             self._attach(assistant)
             if self._make_voice is not None:

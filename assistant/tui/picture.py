@@ -178,8 +178,8 @@ def _draw(
 
 
 def _name(canvas: Canvas, obj: ObjectView, dots: Sequence[Point], layer: int) -> None:
-    """Write the object's name under it (above it at the bottom edge), if it is in view and the
-    name would hide no finger: the person learns which shape is which object."""
+    """Write the object's name under it (over it when there is no room under it), if it is in
+    view and the name would hide no finger: the person learns which shape is which object."""
     xs = [p[0] for p in dots]
     ys = [p[1] for p in dots]
     cx = (min(xs) + max(xs)) / 2
