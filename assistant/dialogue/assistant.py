@@ -27,6 +27,7 @@ from assistant.dialogue.types import (
     Event,
     Execute,
     Finish,
+    Forget,
     Intent,
     IntentInferred,
     ObserveIntent,
@@ -290,6 +291,8 @@ class Assistant:
             )
         elif isinstance(effect, Teach):
             self._teach(effect, messages)
+        elif isinstance(effect, Forget):
+            self._forget(effect, messages)
         elif isinstance(effect, Finish):
             self.end_reason = effect.reason
             self.finish(effect.reason)
@@ -350,6 +353,14 @@ class Assistant:
             if outcome.reason == "teach_builtin":
                 params["words"] = self.parser.command_words(effect.phrase)  # type: ignore[attr-defined]
             self._say("teach_refused", params, messages)
+
+    def _forget(self, effect: Forget, messages: list[Message]) -> None:
+        book = self.phrasebook
+        if book is not None and book.forget(effect.phrase):
+            self._say("forgot", {"phrase": effect.phrase}, messages)
+            return
+        taught = sorted(book.phrases()) if book is not None else []
+        self._say("forget_unknown", {"phrase": effect.phrase, "taught": taught}, messages)
 
 
 def _json_safe(value: Any) -> Any:

@@ -19,6 +19,7 @@ from assistant.dialogue.types import (
     Event,
     Execute,
     Finish,
+    Forget,
     Intent,
     IntentInferred,
     ObserveIntent,
@@ -151,6 +152,8 @@ def _on_meta(config: DialogueConfig, state: DialogueState, event: UtteranceHeard
     if meta.name == "teach":
         arg = meta.argument or {}
         return state, (record, Teach(arg.get("phrase", ""), arg.get("meaning", "")))
+    if meta.name == "forget":
+        return state, (record, Forget((meta.argument or {}).get("phrase", "")))
     if state.in_flight:
         return state, (Say("busy"),)
     if meta.name == "undo":

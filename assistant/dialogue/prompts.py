@@ -192,7 +192,7 @@ HELP = (
     "Say or type a move: move left/right/forward/back/up/down, rotate left/right, tilt up/down, "
     "open or close the gripper. Add how much: 'a little', 'more', 'a lot', or a distance "
     "('two centimetres'). Also: stop, undo, repeat, yes, no, help, quit. "
-    "Teach me your words: 'when I say scoot, I mean move left'."
+    "Teach me your words: 'when I say scoot, I mean move left' (and 'forget scoot')."
 )
 
 
@@ -300,6 +300,16 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
         return f"You seem to be approaching {_the(p)}. Shall I move {_place(p)} it? (yes/no)"
     if key == "taught":
         return f"Got it: '{p.get('phrase')}' means '{p.get('meaning')}'."
+    if key == "forgot":
+        return f"Forgotten: '{p.get('phrase')}' means nothing to me now."
+    if key == "forget_unknown":
+        taught = list(p.get("taught") or [])
+        yours = (
+            "Your words are " + ", ".join(f"'{t}'" for t in taught) + "."
+            if taught
+            else "You haven't taught me any words."
+        )
+        return f"You haven't taught me '{p.get('phrase')}'. {yours}"
     if key == "teach_refused" and p.get("reason") == "teach_builtin":
         found = [w for w in p.get("words") or [] if w]
         word = f"'{found[0]}'" if found else "a word of it"

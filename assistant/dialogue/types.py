@@ -237,6 +237,13 @@ class Teach:
 
 
 @dataclass(frozen=True, slots=True)
+class Forget:
+    """Drop a phrase the user taught."""
+
+    phrase: str
+
+
+@dataclass(frozen=True, slots=True)
 class ObserveIntent:
     """Tell the learner the user's latest command and ask what it now believes."""
 
@@ -249,4 +256,4 @@ class Finish:
     """grasped | quit | gave_up | error"""
 
 
-Effect = Say | Execute | StopMotion | Record | Teach | ObserveIntent | Finish
+Effect = Say | Execute | StopMotion | Record | Teach | Forget | ObserveIntent | Finish

@@ -113,6 +113,7 @@ class Grammar:
     meta: dict[str, tuple[str, ...]]
     """Meta name → its phrasings, canonical first."""
     teach_patterns: tuple[str, ...]
+    forget_patterns: tuple[str, ...]
     entries: dict[tuple[str, ...], Lexeme]
     """The lexicon: a word sequence (fillers kept as written) → what it means."""
     max_entry_words: int

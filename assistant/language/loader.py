@@ -145,7 +145,7 @@ def load(folder: Path) -> Grammar:
     magnitudes = _load_magnitudes(src["magnitudes.toml"], builder)
     resolve = _load_lexicon(src["lexicon.toml"], builder)
     amounts = _load_amounts(src["amounts.toml"], builder)
-    meta, teach = _load_meta(src["meta.toml"], builder)
+    meta, teach, forget = _load_meta(src["meta.toml"], builder)
     aliases, literal = _load_corrections(src["corrections.toml"], builder)
     motions = {plain_phrasing(p): code for code, spec in primitives.items() for p in spec.phrasings}
     for name, said in meta.items():
@@ -176,6 +176,7 @@ def load(folder: Path) -> Grammar:
         magnitudes=magnitudes,
         meta=meta,
         teach_patterns=teach,
+        forget_patterns=forget,
         entries=builder.entries,
         max_entry_words=max(len(k) for k in builder.entries),
         aliases=aliases,
@@ -323,11 +324,11 @@ def _load_amounts(source: _Source, builder: _LexiconBuilder) -> dict[str, Any]:
 
 def _load_meta(
     source: _Source, builder: _LexiconBuilder
-) -> tuple[dict[str, tuple[str, ...]], tuple[str, ...]]:
+) -> tuple[dict[str, tuple[str, ...]], tuple[str, ...], tuple[str, ...]]:
     table = source.table(source.data, "meta")
     meta: dict[str, tuple[str, ...]] = {}
     for name in META_NAMES:
-        if name == "teach":
+        if name in ("teach", "forget"):
             continue
         entry = table.get(name)
         if not isinstance(entry, dict):
@@ -345,7 +346,12 @@ def _load_meta(
         isinstance(p, str) and "{phrase}" in p and "{meaning}" in p for p in teach
     ):
         raise source.error("teach.patterns: each needs {phrase} and {meaning}", "[teach]")
-    return meta, tuple(teach)
+    forget = source.table(source.data, "forget").get("patterns", [])
+    if not isinstance(forget, list) or not all(
+        isinstance(p, str) and "{phrase}" in p and "{meaning}" not in p for p in forget
+    ):
+        raise source.error("forget.patterns: each needs {phrase} (and no {meaning})", "[forget]")
+    return meta, tuple(teach), tuple(forget)
 
 
 def _load_corrections(

@@ -8,7 +8,8 @@ grammar with a confidence of at least ``threshold``, and every refusal carries a
 How an utterance is read (``grammar/*.toml`` holds the words):
 
 1. Teaching frames ("when I say scoot I mean move left") become ``Meta("teach")`` once the meaning
-   parses; a user's taught phrases are matched before the grammar.
+   parses, and "forget scoot" ``Meta("forget")``; a user's taught phrases are matched before the
+   grammar.
 2. Words are corrected fuzzily and cut into lexicon entries (``lexer.Lexer``).
 3. A stop word anywhere halts: "stop" is never read as a motion, whatever else was said.
 4. Phrases with two readings ("drop it") are refused as ``ambiguous``; negated motions ("don't
@@ -98,6 +99,9 @@ _PASSIVE_METAS = frozenset({"yes", "no", "repeat"})
 _AMOUNT_REASONS = frozenset({"out_of_range", "zero_amount"})
 """Refusals of a well-understood command whose amount is wrong."""
 _TEACH_WORDS = frozenset({"say", "mean", "means"})
+_FORGET_WORDS = frozenset({"forget", "unlearn"})
+NOT_FORGOTTEN = frozenset({"it", "that", "this", "about it", "about that", "all that"})
+""""Forget it" is "never mind", not a phrase to forget."""
 
 
 class CommandParser:
@@ -128,6 +132,7 @@ class CommandParser:
         """Taught phrases holding built-in words (taught before they were refused): they are
         matched only as a whole utterance, so built-in phrases keep their meaning."""
         self._teach_res = [_pattern_re(p) for p in self.grammar.teach_patterns]
+        self._forget_res = [_pattern_re(p) for p in self.grammar.forget_patterns]
         choices = []
         for code in PRIMITIVES:
             for mag in (Magnitude.DEFAULT, Magnitude.VERY_SMALL, Magnitude.MORE, Magnitude.A_LOT):
@@ -182,6 +187,10 @@ class CommandParser:
             taught = self._teach(shown, said)
             if taught is not None:
                 return taught
+        if allow_teach and said[0] in _FORGET_WORDS:
+            forgotten = self._forget(shown, said)
+            if forgotten is not None:
+                return forgotten
         lexer = self._lexer(use_phrasebook)
         whole = self._whole_taught.get(" ".join(said)) if use_phrasebook else None
         if whole is not None:
@@ -277,6 +286,17 @@ class CommandParser:
             )
         if "say" in said and ("mean" in said or "means" in said):
             return self._reject(shown, said, "bad_teach", ())
+        return None
+
+    def _forget(self, shown: str, said: list[str]) -> ParseResult | None:
+        joined = " ".join(said)
+        for pattern in self._forget_res:
+            match = pattern.match(joined)
+            if match is not None and match["phrase"].strip() not in NOT_FORGOTTEN:
+                argument = {"phrase": match["phrase"].strip()}
+                return ParseResult(
+                    text=shown, kind="meta", meta=Meta("forget", argument=argument), confidence=1.0
+                )
         return None
 
     def _interpret(self, content: list[Item]) -> tuple[Meta | tuple[Command, ...], list[Clause]]:

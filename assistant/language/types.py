@@ -19,7 +19,17 @@ TRANSLATIONS: frozenset[str] = frozenset({"L", "R", "F", "B", "U", "D"})
 ROTATIONS: frozenset[str] = frozenset({"RL", "RR", "TU", "TD"})
 GRIPPER: frozenset[str] = frozenset({"O", "C"})
 
-META_NAMES: tuple[str, ...] = ("stop", "undo", "yes", "no", "repeat", "help", "quit", "teach")
+META_NAMES: tuple[str, ...] = (
+    "stop",
+    "undo",
+    "yes",
+    "no",
+    "repeat",
+    "help",
+    "quit",
+    "teach",
+    "forget",
+)
 """Meta commands; ``teach`` carries the taught phrase and its meaning in ``Meta.argument``."""
 
 

@@ -21,6 +21,7 @@ MESSAGE_STYLES: dict[str, str] = {
     "grasped": "bold green",
     "moved": "green",
     "taught": "green",
+    "forgot": "green",
 }
 """The rich style of each kind of message, in the line mode and the app's transcript alike."""
 

@@ -139,6 +139,21 @@ def test_teaching_a_phrase_persists_for_the_user(arm, tmp_path):
     assert other.handle_text("scoot").parse.kind == "rejected"
 
 
+def test_a_taught_phrase_can_be_forgotten_and_is_gone_for_good(arm, tmp_path):
+    users = tmp_path / "users"
+    a = build_assistant(object_name="spoon", user="Ana", robot=arm, record=False, users_dir=users)
+    a.handle_text("when I say scoot, I mean move left")
+    a.handle_text("when I say zorp, I mean close the gripper")
+    assert a.handle_text("forget scoot").lines[-1] == "Forgotten: 'scoot' means nothing to me now."
+    assert a.handle_text("scoot").parse.kind == "rejected"
+    assert a.handle_text("forget scoot").lines[-1] == (
+        "You haven't taught me 'scoot'. Your words are 'zorp'."
+    )
+    b = build_assistant(object_name="spoon", user="Ana", robot=arm, record=False, users_dir=users)
+    assert b.handle_text("scoot").parse.kind == "rejected"
+    assert b.handle_text("zorp").parse.commands[0].primitive == "C"
+
+
 def test_an_autonomous_move_is_announced_before_the_arm_moves():
     robot = FakeRobot()
     seen: list[tuple[str, int]] = []

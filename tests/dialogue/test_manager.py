@@ -13,6 +13,7 @@ from assistant.dialogue.types import (
     DialogueState,
     Execute,
     Finish,
+    Forget,
     Intent,
     IntentInferred,
     ObserveIntent,
@@ -172,6 +173,8 @@ def test_quit_help_and_teach():
         CONFIG, DialogueState(), heard(meta("teach", phrase="scoot", meaning="move left"))
     )
     assert Teach("scoot", "move left") in effects
+    _, effects = transition(CONFIG, DialogueState(), heard(meta("forget", phrase="scoot")))
+    assert Forget("scoot") in effects
 
 
 def test_grasp_finishes_the_session():

@@ -32,7 +32,8 @@ def test_factors_are_the_papers(grammar: Grammar) -> None:
 
 
 def test_meta_commands_all_present(grammar: Grammar) -> None:
-    assert set(grammar.meta) == set(META_NAMES) - {"teach"}
+    assert set(grammar.meta) == set(META_NAMES) - {"teach", "forget"}
+    assert grammar.teach_patterns and grammar.forget_patterns
 
 
 def test_phrases_are_finite_spoken_words_without_duplicates(grammar: Grammar) -> None:

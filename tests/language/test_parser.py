@@ -206,6 +206,19 @@ def test_teach_frame(parser: CommandParser) -> None:
     assert parser.parse("say what you mean").reason == "bad_teach"
 
 
+@pytest.mark.parametrize(
+    "text", ["forget scoot", "Forget the word scoot.", "forget what scoot means", "unlearn scoot"]
+)
+def test_forget_frame(parser: CommandParser, text: str) -> None:
+    result = parser.parse(text)
+    assert result.kind == "meta" and result.meta is not None
+    assert (result.meta.name, result.meta.argument) == ("forget", {"phrase": "scoot"})
+
+
+def test_forget_it_is_never_mind_not_a_phrase_to_forget(parser: CommandParser) -> None:
+    assert parser.parse("forget it").kind == "rejected"
+
+
 def test_doctests() -> None:
     for module in (normalize, grammar, lexer, parser, phrasebook, cli):
         failed, _ = doctest.testmod(module)
