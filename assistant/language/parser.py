@@ -101,7 +101,7 @@ _AMOUNT_REASONS = frozenset({"out_of_range", "zero_amount"})
 _TEACH_WORDS = frozenset({"say", "mean", "means"})
 _FORGET_WORDS = frozenset({"forget", "unlearn"})
 NOT_FORGOTTEN = frozenset({"it", "that", "this", "about it", "about that", "all that"})
-""""Forget it" is "never mind", not a phrase to forget."""
+"""After "forget", these words mean "never mind" ("forget it"), not a phrase to forget."""
 
 
 class CommandParser:
