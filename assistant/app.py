@@ -407,10 +407,13 @@ def build_speech_pipeline(
         whisper_model=whisper_model,
         meaning=lambda phrase: meaning(parser.parse(phrase)),
     )
+    from assistant.speech.phrases import grammar_phrases
+
     config = EndpointerConfig(mode="push" if push_to_talk else "continuous")
     cleaned = denoise and recognizer.name == "pocketsphinx"
     return SpeechPipeline(recognizer, parser, config=config, denoise=cleaned,
-                          stop_check=_stop_check(recognizer.name))  # fmt: skip
+                          stop_check=_stop_check(recognizer.name),
+                          phrases_for=grammar_phrases)  # fmt: skip
 
 
 def _stop_check(engine_name: str) -> Any:

@@ -27,7 +27,7 @@ from __future__ import annotations
 import dataclasses
 import logging
 import time
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
 
@@ -63,6 +63,9 @@ class SpeechPipeline:
         denoise: clean each utterance with RNNoise before the recognizer hears it.
         stop_check: a second ear for "stop" (``stopcheck.StopCheck``), for an engine that does
             not weigh it on every utterance itself.
+        phrases_for: the recognizer's phrases given the user's taught ones
+            (``phrases.grammar_phrases``); given, the recognizer follows the parser's phrase book,
+            so a phrase taught during the session is heard from the next utterance on.
     """
 
     def __init__(
@@ -73,6 +76,7 @@ class SpeechPipeline:
         config: EndpointerConfig | None = None,
         denoise: bool = False,
         stop_check: StopCheck | None = None,
+        phrases_for: Callable[[Iterable[str]], list[str]] | None = None,
     ):
         self.recognizer = recognizer
         self.stop_check = stop_check
@@ -92,6 +96,8 @@ class SpeechPipeline:
         self._draft: tuple[Utterance, Future[Transcript]] | None = None
         self.drafts = 0
         """Utterances decoded from their draft, before they closed."""
+        self._phrases_for = phrases_for
+        self._taught_version = self._phrasebook_version()
 
     @property
     def name(self) -> str:
@@ -177,8 +183,23 @@ class SpeechPipeline:
             transcript = dataclasses.replace(transcript, latency_ms=latency)
         return heard_from(utterance, transcript, self.parser)
 
+    def _phrasebook_version(self) -> object:
+        book = getattr(self.parser, "phrasebook", None)
+        return None if book is None else book.version
+
+    def _follow_phrasebook(self) -> None:
+        """Hold the recognizer to the phrases taught so far (on the worker thread)."""
+        version = self._phrasebook_version()
+        if self._phrases_for is None or version == self._taught_version:
+            return
+        self._taught_version = version
+        taught = self.parser.phrasebook.phrases()  # type: ignore[attr-defined]
+        self.recognizer.set_phrases(self._phrases_for(taught))
+        _LOGGER.info("the recognizer now hears %d taught phrases", len(taught))
+
     def _transcribe(self, utterance: Utterance) -> Transcript:
         """Gate, denoise, recognize, check for a stop (on the worker thread)."""
+        self._follow_phrasebook()
         if self._gate is not None and self._gate.speech_ms(utterance.samples) < (
             self.config.min_speech_ms
         ):

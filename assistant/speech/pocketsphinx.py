@@ -285,32 +285,46 @@ class PocketSphinxRecognizer:
         garbage_phone_prob: float = GARBAGE_PHONE_PROB,
     ):
         self._decoder = _decoder(lm=None)
+        self._meaning = meaning
+        self._garbage_phone_prob = garbage_phone_prob
+        self._add_fsg(WARM_SEARCH, WARM_FSG)
+        for p in PHONES:
+            self._decoder.add_word(f"{GARBAGE_PREFIX}{p.lower()}", p, False)
+        self.phrases: frozenset[str] = frozenset()
+        self.missing_words: frozenset[str] = frozenset()
+        self.set_phrases(phrases)
+        self._cpu_s = 0.0
+        self._audio_s = 0.0
+        self._started = False
+        self._rng = np.random.default_rng(0)
+
+    def set_phrases(self, phrases: Iterable[str]) -> None:
+        """Search these phrases from the next utterance on (the user taught or forgot one).
+
+        Raises:
+            ValueError: no phrase has a pronunciation.
+        """
         kept, missing = split_pronounceable(unique_phrases(phrases), self._decoder.lookup_word)
         if missing:
             _LOGGER.warning("no pronunciation for %s; their phrases are left out", sorted(missing))
         if not kept:
             raise ValueError("no phrase left to recognize (every word lacks a pronunciation)")
-        self.phrases: frozenset[str] = frozenset(kept)
-        self.missing_words: frozenset[str] = frozenset(missing)
-        with tempfile.TemporaryDirectory() as tmp:
-
-            def add_fsg(name: str, text: str) -> None:
-                path = Path(tmp) / f"{name}.fsg"
-                path.write_text(text)
-                self._decoder.add_fsg(name, self._decoder.read_fsg(str(path)))
-
-            add_fsg(WARM_SEARCH, WARM_FSG)
-            text = to_fsg(kept) if meaning is None else weighted_fsg(meaning_weights(kept, meaning))
-            for p in PHONES:
-                self._decoder.add_word(f"{GARBAGE_PREFIX}{p.lower()}", p, False)
-            vocabulary = {w for phrase in kept for w in phrase.split()}
-            words = background_words(vocabulary, self._decoder.lookup_word)
-            add_fsg("commands", garbage_fsg(text, loop=garbage_phone_prob, words=words))
+        meaning = self._meaning
+        text = to_fsg(kept) if meaning is None else weighted_fsg(meaning_weights(kept, meaning))
+        vocabulary = {w for phrase in kept for w in phrase.split()}
+        words = background_words(vocabulary, self._decoder.lookup_word)
+        if self.phrases:
+            self._decoder.remove_search("commands")
+        self._add_fsg("commands", garbage_fsg(text, loop=self._garbage_phone_prob, words=words))
         self._decoder.activate_search("commands")
-        self._cpu_s = 0.0
-        self._audio_s = 0.0
-        self._started = False
-        self._rng = np.random.default_rng(0)
+        self.phrases = frozenset(kept)
+        self.missing_words = frozenset(missing)
+
+    def _add_fsg(self, name: str, text: str) -> None:
+        with tempfile.TemporaryDirectory() as tmp:
+            path = Path(tmp) / f"{name}.fsg"
+            path.write_text(text)
+            self._decoder.add_fsg(name, self._decoder.read_fsg(str(path)))
 
     # ---- streaming -------------------------------------------------------------------------
     def reset(self, *, warm: bytes | None = None) -> None:

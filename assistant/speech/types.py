@@ -8,6 +8,7 @@ dialogue consumes and the session log records.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any, Literal, Protocol, runtime_checkable
 
@@ -165,3 +166,7 @@ class Recognizer(Protocol):
     def accept(self, block: AudioBlock) -> None: ...
 
     def result(self, *, end_of_speech_at: float | None = None) -> Transcript: ...
+
+    def set_phrases(self, phrases: Iterable[str]) -> None:
+        """Be held to ``phrases`` from the next utterance on (a phrase taught or forgotten)."""
+        ...

@@ -85,6 +85,21 @@ class VoskRecognizer:
             name = name or Path(model).name
             model = load_model(model)
         self._model = model
+        self.alternatives = alternatives
+        self.name = f"vosk:{name}" if name else "vosk"
+        self.set_phrases(phrases)
+        self._dirty = False
+        """Audio was accepted since the last result (an utterance is in progress)."""
+        self._finals: list[dict] = []
+        self._cpu_s = 0.0
+        self._audio_s = 0.0
+
+    def set_phrases(self, phrases: Iterable[str]) -> None:
+        """Hear these phrases from the next utterance on (the user taught or forgot one).
+
+        Raises:
+            ModelMissing: the model knows none of their words.
+        """
         words_known: dict[str, bool] = {}
         kept: list[str] = []
         missing: set[str] = set()
@@ -92,7 +107,7 @@ class VoskRecognizer:
             ok = True
             for w in phrase.split():
                 if w not in words_known:
-                    words_known[w] = model.vosk_model_find_word(w) >= 0
+                    words_known[w] = self._model.vosk_model_find_word(w) >= 0
                 if not words_known[w]:
                     missing.add(w)
                     ok = False
@@ -106,15 +121,8 @@ class VoskRecognizer:
             raise ModelMissing("the Vosk model knows none of the grammar's words (wrong language?)")
         self.phrases: frozenset[str] = frozenset(kept)
         self.missing_words: frozenset[str] = frozenset(missing)
-        self.alternatives = alternatives
-        self.name = f"vosk:{name}" if name else "vosk"
         self._grammar_json = json.dumps([*kept, UNK], ensure_ascii=False)
         self._rec = self._new_recognizer()
-        self._dirty = False
-        """Audio was accepted since the last result (an utterance is in progress)."""
-        self._finals: list[dict] = []
-        self._cpu_s = 0.0
-        self._audio_s = 0.0
 
     def _new_recognizer(self):
         import vosk

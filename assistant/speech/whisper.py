@@ -286,6 +286,10 @@ class WhisperRecognizer:
         self._cpu_s = 0.0
         self._audio_s = 0.0
 
+    def set_phrases(self, phrases: Iterable[str]) -> None:
+        """Hear these phrases from the next utterance on (the user taught or forgot one)."""
+        self.phrases = unique_phrases(phrases)
+
     # ---- the Recognizer protocol -----------------------------------------------------------
     def reset(self) -> None:
         """Forget the audio fed so far."""

@@ -113,3 +113,39 @@ def test_speech_that_starts_during_a_move_halts_it_and_speech_before_it_does_not
     stop = Heard(utt, Transcript("stop", 1.0, (), "t", 0.0, 0.0), parser.parse("stop"), 0)
     left = Heard(utt, Transcript("left", 1.0, (), "t", 0.0, 0.0), parser.parse("left"), 0)
     assert halts(stop, moving_since=100.0) and not halts(left, moving_since=100.0)
+
+
+@pytest.mark.parametrize("engine", ["whisper", "sphinx"])
+def test_a_phrase_taught_during_the_session_is_heard_at_once_and_forgotten_at_once(
+    request, tmp_path, phrases, engine
+):
+    """Tried as a person: a word typed as taught was heard only from the next session on, as
+    the recognizer's phrase list was made when the session started."""
+    from assistant.language.parser import CommandParser
+    from assistant.language.phrasebook import PhraseBook
+    from assistant.speech.phrases import grammar_phrases
+
+    recognizer = request.getfixturevalue(engine)
+    book = PhraseBook.load("ana", tmp_path)
+    parser = CommandParser(phrasebook=book)
+    wav = tmp_path / "zoom.wav"  # espeak-ng: the mechanics, not a person's accuracy
+    subprocess.run(["espeak-ng", "-v", "en-us", "-w", str(wav), "zoom"], check=True)
+
+    def said(p: SpeechPipeline) -> list[str]:
+        heard = p.heard(blocks_of(_padded(wav)), source="file")
+        return [c.primitive for h in heard for c in h.parse.commands]
+
+    try:
+        with SpeechPipeline(recognizer, parser, phrases_for=grammar_phrases) as p:
+            assert said(p) == [] and "zoom" not in recognizer.phrases
+            book.teach("zoom", "move left", parser)
+            heard = said(p)
+            assert "zoom" in recognizer.phrases
+            if engine == "whisper":  # PocketSphinx hears espeak-ng too poorly to judge by
+                assert heard == ["L"]
+            (left,) = p.hear_file(person("left"))
+            assert left.parse.commands[0].primitive == "L"
+            book.forget("zoom")
+            assert said(p) == [] and "zoom" not in recognizer.phrases
+    finally:
+        recognizer.set_phrases(phrases)  # the fixture is shared
