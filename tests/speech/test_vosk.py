@@ -51,6 +51,16 @@ def test_load_and_recognize_a_phrase(ko_model):
     assert t.rtf > 0
 
 
+def test_new_phrases_are_heard_from_the_next_utterance(ko_model):
+    """A phrase taught during the session: the grammar is swapped between utterances."""
+    rec = VoskRecognizer(ko_model, ["네", "아니요"], name="ko")
+    (utt,) = list(file_utterances(_clip("ko-annyeong")))
+    assert rec.transcribe(utt).text != "안녕하세요"
+    rec.set_phrases(KO_PHRASES)
+    assert "안녕하세요" in rec.phrases
+    assert rec.transcribe(utt).text == "안녕하세요"
+
+
 def test_streaming_partial_then_final_and_word_confidences(ko_model):
     rec = VoskRecognizer(ko_model, KO_PHRASES, alternatives=0)
     samples = read_audio(_clip("ko-gamsa"))
