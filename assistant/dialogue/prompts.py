@@ -491,7 +491,8 @@ APP_LINES: dict[str, str] = {
     "failed": "Something went wrong handling that: {error}",
     "no_speech": "No speech input: {error}",
     "nothing_heard": "No speech was heard in the audio.",
-    "no_voice_out": "Spoken replies are off (--voice-out needs espeak-ng).",
+    "no_voice_out": "Spoken replies are off: --voice-out needs espeak-ng and a sound output "
+    "(none was found); they are only shown.",
     "muted": "Spoken replies muted.",
     "unmuted": "Spoken replies on.",
     "ignored_own_voice": "ignored: I was speaking",

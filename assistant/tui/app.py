@@ -218,6 +218,8 @@ class GraspApp(App[int]):
         transcript.note(render_app("welcome", object=self.object_name, how=how), style="bold")
         for notice in getattr(self.assistant, "notices", ()):
             transcript.note(notice.text, style="yellow")
+        if self.speaker is not None and not self.speaker.available:  # asked for, can't be heard
+            transcript.note(render_app("no_voice_out"), style="yellow")
         writer = self.assistant.writer
         if writer is not None:
             transcript.note(render_app("logging", path=writer.path))

@@ -36,7 +36,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         action=argparse.BooleanOptionalAction,
         default=None,
         help="speak announcements, refusals and 'I didn't catch that' through espeak-ng "
-        "(default: on in the full-screen app when espeak-ng is installed, off with --plain)",
+        "(default: on in the full-screen app when espeak-ng is installed and there is a sound "
+        "output, off with --plain)",
     )
     p.add_argument(
         "--speech",
@@ -192,9 +193,11 @@ def _run_app(args: argparse.Namespace) -> Assistant | None:
     from assistant.robot.scene import load_scene
     from assistant.tui.app import GraspApp, run_with_log
     from assistant.tui.voice_feed import VoiceFeed
-    from assistant.tui.voice_out import Speaker, espeak_available
+    from assistant.tui.voice_out import Speaker, espeak_available, sound_output_available
 
-    speaking = args.voice_out if args.voice_out is not None else espeak_available()
+    speaking = args.voice_out
+    if speaking is None:
+        speaking = espeak_available() and sound_output_available()
     speaker = Speaker() if speaking else None
 
     def make_voice(assistant: Assistant) -> VoiceFeed | None:

@@ -41,6 +41,19 @@ def espeak_available() -> bool:
     return shutil.which("espeak-ng") is not None
 
 
+def sound_output_available() -> bool:
+    """Whether the sound system has a device to play on (espeak-ng plays through it and says
+    nothing when there is none); True when PortAudio is missing and this cannot be told."""
+    try:
+        import sounddevice as sd
+    except (ImportError, OSError):
+        return True
+    try:
+        return any(d["max_output_channels"] > 0 for d in sd.query_devices())
+    except sd.PortAudioError:
+        return False
+
+
 class Speaker:
     """Speaks sentences one after the other on its own thread.
 
@@ -52,7 +65,7 @@ class Speaker:
     def __init__(self, speaking: threading.Event | None = None, *, muted: bool = False):
         self.speaking = speaking or threading.Event()
         self.muted = muted
-        self._program = shutil.which("espeak-ng")
+        self._program = shutil.which("espeak-ng") if sound_output_available() else None
         self._queue: queue.Queue[str | None] = queue.Queue()
         self._process: subprocess.Popen[bytes] | None = None
         self._lock = threading.Lock()
@@ -63,6 +76,7 @@ class Speaker:
 
     @property
     def available(self) -> bool:
+        """espeak-ng is installed and there is a sound output to hear it on."""
         return self._program is not None
 
     def spoke_recently(self) -> bool:

@@ -22,6 +22,7 @@ def make_app(
     learner: str = "off",
     realtime: bool = False,
     voice=None,
+    speaker=None,
 ) -> GraspApp:
     """The app around a fresh session; logged under ``tmp_path`` when given.
 
@@ -46,6 +47,7 @@ def make_app(
         object_urdf=load_scene().object(object_name).urdf,
         learner_mode=learner,
         voice=voice,
+        speaker=speaker,
     )
 
 
