@@ -84,9 +84,11 @@ def test_the_session_ends_cleanly_at_end_of_input(tmp_path):
         str(tmp_path),
         "--users-dir",
         str(tmp_path / "users"),
+        "--voice-out",  # the line mode speaks through the screen reader, and says so
         stdin="move up\n",
     )
     assert out.returncode == 0 and "Traceback" not in out.stderr
+    assert "--voice-out is for the full-screen app" in out.stdout
     (log,) = (tmp_path / "guest").glob("*.jsonl")
     last = json.loads(log.read_text().splitlines()[-1])
     assert last["type"] == "session_end" and last["reason"] == "quit"

@@ -496,6 +496,8 @@ APP_LINES: dict[str, str] = {
     "muted": "Spoken replies muted.",
     "unmuted": "Spoken replies on.",
     "ignored_own_voice": "ignored: I was speaking",
+    "voice_out_plain": "--voice-out is for the full-screen app: the line mode leaves speaking "
+    "to your screen reader.",
     "narrow": "The window is {cols} columns wide: the scene is drawn from {need}. The Arm panel "
     "still says where the fingers are.",
 }

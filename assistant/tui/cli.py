@@ -256,6 +256,7 @@ def _run(args: argparse.Namespace) -> int:
     from rich.console import Console
 
     from assistant.app import build_assistant
+    from assistant.dialogue.prompts import render_app
     from assistant.speech.sources import read_audio
     from assistant.tui.prompt import typed_prompt
     from assistant.tui.speech import MIC, STDIN
@@ -279,6 +280,8 @@ def _run(args: argparse.Namespace) -> int:
         )
         for notice in assistant.notices:
             console.print(notice.text, style="yellow")
+        if args.voice_out:
+            console.print(render_app("voice_out_plain"), style="yellow")
         if assistant.writer is not None:
             console.print(f"Logging this session to {assistant.writer.path}", style="dim")
         if args.speech is not None and not args.typed:
