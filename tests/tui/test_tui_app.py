@@ -57,7 +57,8 @@ def test_a_typed_command_moves_the_arm_and_updates_the_panels(app_factory):
 
 def test_a_small_window_keeps_the_words_and_says_where_the_scene_went(app_factory):
     """Tried in tmux at 60 x 18: the scene took the whole width and pushed the arm panel and the
-    transcript off the screen, so nothing said what happened."""
+    transcript off the screen, so nothing said what happened; then the arm panel cut its last
+    hint, the move to say."""
 
     async def run() -> None:
         app = app_factory()
@@ -70,6 +71,10 @@ def test_a_small_window_keeps_the_words_and_says_where_the_scene_went(app_factor
                 region = panel.region
                 assert region.width > 0 and region.right <= 60 and region.bottom <= 18
             assert any("60 columns wide" in line for line in transcript.lines_written)
+            arm = app.query_one(ArmPanel)  # every hint shows, the move to say last
+            width = arm.content_region.width
+            assert arm.content_region.height >= arm.get_content_height(arm.size, app.size, width)
+            assert transcript.content_region.height >= 3
             await type_line(pilot, "move left a lot")
             await until(pilot, lambda: "Done: move left." in transcript.lines_written)
             await type_line(pilot, "help")
