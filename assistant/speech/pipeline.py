@@ -194,7 +194,11 @@ class SpeechPipeline:
             return
         self._taught_version = version
         taught = self.parser.phrasebook.phrases()  # type: ignore[attr-defined]
-        self.recognizer.set_phrases(self._phrases_for(taught))
+        try:
+            self.recognizer.set_phrases(self._phrases_for(taught))
+        except Exception:  # the phrases heard so far stay; the typed phrase still works
+            _LOGGER.exception("the recognizer could not take the taught phrases")
+            return
         _LOGGER.info("the recognizer now hears %d taught phrases", len(taught))
 
     def _transcribe(self, utterance: Utterance) -> Transcript:
