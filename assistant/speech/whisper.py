@@ -286,10 +286,6 @@ class WhisperRecognizer:
         self._cpu_s = 0.0
         self._audio_s = 0.0
 
-    def set_phrases(self, phrases: Iterable[str]) -> None:
-        """Hear these phrases from the next utterance on (the user taught or forgot one)."""
-        self.phrases = unique_phrases(phrases)
-
     # ---- the Recognizer protocol -----------------------------------------------------------
     def reset(self) -> None:
         """Forget the audio fed so far."""
@@ -310,6 +306,10 @@ class WhisperRecognizer:
     def transcribe(self, utterance: Utterance) -> Transcript:
         """Decode one utterance."""
         return self._decode(utterance.samples, utterance.end_of_speech_at or None)
+
+    def set_phrases(self, phrases: Iterable[str]) -> None:
+        """Hear these phrases from the next utterance on (the user taught or forgot one)."""
+        self.phrases = unique_phrases(phrases)
 
     # ---- internals -------------------------------------------------------------------------
     def _decode(self, samples: np.ndarray, end_of_speech_at: float | None) -> Transcript:
