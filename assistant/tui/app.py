@@ -146,6 +146,8 @@ class GraspApp(App[int]):
         self.ready_at: float | None = None
         """``time.perf_counter()`` when the session was ready (for the benchmark)."""
         self._said_narrow = False
+        self._stops_understood = 0
+        """Stops shown as understood when they halted a move, whose echo is not repeated."""
         if isinstance(assistant, Assistant):
             self._attach(assistant)
             if self._make_voice is not None:
@@ -288,6 +290,8 @@ class GraspApp(App[int]):
             return
         if self._busy:
             if self._is_stop(item):
+                transcript.understood(self._parse_of(item))  # before the halt it causes
+                self._stops_understood += 1
                 self._stop_now()
                 self._waiting.clear()
                 self._waiting.append(item)
@@ -303,8 +307,12 @@ class GraspApp(App[int]):
     def _is_meta(self, item: Any, name: str) -> bool:
         if self.assistant is None:
             return False
-        parse = self.assistant.parser.parse(item.text) if isinstance(item, _Typed) else item.parse
+        parse = self._parse_of(item)
         return parse.kind == "meta" and parse.meta is not None and parse.meta.name == name
+
+    def _parse_of(self, item: Any) -> Any:
+        assert self.assistant is not None
+        return self.assistant.parser.parse(item.text) if isinstance(item, _Typed) else item.parse
 
     def _start(self, item: Any) -> None:
         self._busy = True
@@ -361,7 +369,10 @@ class GraspApp(App[int]):
         event = message.event
         learner = self.query_one(LearnerPanel)
         if isinstance(event, UtteranceHeard):
-            self.query_one(Transcript).understood(event.parse)
+            if event.parse.is_stop and self._stops_understood:
+                self._stops_understood -= 1  # shown when it halted the move
+            else:
+                self.query_one(Transcript).understood(event.parse)
             if event.parse.kind == "command":
                 learner.predicted(None, None)
         elif isinstance(event, ActionCompleted):
@@ -387,6 +398,7 @@ class GraspApp(App[int]):
         if self.assistant.done:
             self._frames.pause()
             self._waiting.clear()
+            self._stops_understood = 0
             if self.assistant.end_reason == "quit":
                 self.exit(0)
                 return

@@ -127,7 +127,13 @@ def test_escape_during_a_move_halts_it_and_the_stop_is_logged(app_factory):
             assert 0.0 < moved < 0.075, (moved, halted_ms, lines[2:])  # stopped in its first half
             assert halted_ms < 1000  # generous: the benchmark measures it (bench_tui)
             lines = app.query_one(Transcript).lines_written
-            assert "Stopped. The arm holds where it is." in lines
+            stop = lines.index("> stop")  # in the order they happened, each once
+            assert lines[stop : stop + 3] == [
+                "> stop",
+                "  = stop",
+                "Stopped. The arm holds where it is.",
+            ]
+            assert lines.count("  = stop") == 1 and "Stopped." not in lines
             events = log_events(app)
             command = next(e for e in events if e["type"] == "command")
             assert command["reason"] == "stopped"
