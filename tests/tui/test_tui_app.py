@@ -153,6 +153,8 @@ def test_tab_accepts_the_learners_prediction(app_factory):
         app = app_factory(learner="offline")
         async with app.run_test(size=(80, 24)) as pilot:
             learner = app.query_one(LearnerPanel)
+            shown = str(learner.render())
+            assert "no guess yet" in shown and "stage not known yet" in shown, shown
             # After these four the seed corpus's table predicts "tilt down" (a simulated user's
             # opening, recordings/corpus).
             opening = ("move down", "move left more", "move left", "tilt down a little more")
@@ -161,6 +163,7 @@ def test_tab_accepts_the_learners_prediction(app_factory):
                 await until(pilot, lambda: not app._busy)
             await until(pilot, lambda: learner.prediction is not None)
             assert learner.prediction == "TD"
+            assert str(learner.render()).startswith("tilt down "), str(learner.render())
             await pilot.press("tab")
             await until(pilot, lambda: app.assistant.state.commands_executed == 5)
             await until(pilot, lambda: not app._busy)

@@ -62,13 +62,13 @@ class LearnerPanel(Static):
             text.append(f"{name} {self.probability * 100:.0f}%", style="bold cyan")
             text.append(" Tab", style="dim")
         else:
-            text.append("no prediction", style="dim")
+            text.append("no guess yet", style="dim")
         text.append("\n")
         if self.stage is not None:
             name = STAGE_NAMES.get(self.stage, self.stage)
             text.append(f"{name} {self.stage_probability * 100:.0f}%")
         else:
-            text.append("stage ?", style="dim")
+            text.append("stage not known yet", style="dim")
         if self.autonomy != "idle":
             style = "bold magenta" if self.autonomy in ("offered", "moving") else "dim"
             text.append(f" · auto {self.autonomy}", style=style)
