@@ -289,8 +289,9 @@ class GraspApp(App[int]):
             self.exit(0)  # the session is over (grasped): the dialogue has nothing left to do
             return
         if self._busy:
-            if self._is_stop(item):
-                transcript.understood(self._parse_of(item))  # before the halt it causes
+            parse = self._parse_of(item) if self.assistant is not None else None
+            if parse is not None and parse.is_stop:
+                transcript.understood(parse)  # before the halt it causes
                 self._stops_understood += 1
                 self._stop_now()
                 self._waiting.clear()
@@ -300,9 +301,6 @@ class GraspApp(App[int]):
                 transcript.note(render_app("after_move" if self.assistant else "once_ready"))
             return
         self._start(item)
-
-    def _is_stop(self, item: Any) -> bool:
-        return self._is_meta(item, "stop")
 
     def _is_meta(self, item: Any, name: str) -> bool:
         if self.assistant is None:
