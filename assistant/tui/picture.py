@@ -149,15 +149,21 @@ def _draw(
     else:
         left, right = to_dot((0.0, 1.0, 0.0)), to_dot((0.0, -1.0, 0.0))
         canvas.line(left, right, TABLE)
-    for other in others:
-        for box in other.boxes:
-            canvas.fill_polygon([to_dot(c) for c in other.corners(box)], OTHER)
+
+    def outlines(each: ObjectView) -> list[list[Point]]:
+        return [[to_dot(c) for c in each.corners(box)] for box in each.boxes]
+
+    shapes = [(each, outlines(each), layer) for each, layer in
+              [(obj, OBJECT), *((other, OTHER) for other in others)]]  # fmt: skip
+    for _, boxes, layer in shapes[1:]:  # the other objects first, under everything else
+        for corners in boxes:
+            canvas.fill_polygon(corners, layer)
     pose = gripper.pose
     canvas.line(to_dot((0.0, 0.0, kin.SHOULDER_HEIGHT_M)), to_dot(pose.elbow_xyz), ARM)
     canvas.line(to_dot(pose.elbow_xyz), to_dot(pose.wrist_xyz), ARM)
     canvas.line(to_dot(pose.wrist_xyz), to_dot(pose.xyz), ARM)
-    for box in obj.boxes:
-        canvas.fill_polygon([to_dot(c) for c in obj.corners(box)], OBJECT)
+    for corners in shapes[0][1]:
+        canvas.fill_polygon(corners, OBJECT)
     yaw = math.radians(obj.yaw_deg)
     reach = obj.length_m * 0.7
     a = (obj.xyz[0] - reach * math.cos(yaw), obj.xyz[1] - reach * math.sin(yaw), obj.xyz[2])
@@ -172,8 +178,8 @@ def _draw(
     name = "from above" if from_above else "from behind"
     canvas.label((0, 0), f"{name}, {canvas.width / scale * 100:.0f} cm across", LABEL)
     if from_above:
-        for each, layer in [(obj, OBJECT), *((other, OTHER) for other in others)]:
-            _name(canvas, each, [to_dot(c) for box in each.boxes for c in each.corners(box)], layer)
+        for each, boxes, layer in shapes:
+            _name(canvas, each, [p for corners in boxes for p in corners], layer)
     return canvas.to_text()
 
 
