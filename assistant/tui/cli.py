@@ -193,12 +193,11 @@ def _run_app(args: argparse.Namespace) -> Assistant | None:
     from assistant.robot.scene import load_scene
     from assistant.tui.app import GraspApp, run_with_log
     from assistant.tui.voice_feed import VoiceFeed
-    from assistant.tui.voice_out import Speaker, espeak_available, sound_output_available
+    from assistant.tui.voice_out import Speaker
 
-    speaking = args.voice_out
-    if speaking is None:
-        speaking = espeak_available() and sound_output_available()
-    speaker = Speaker() if speaking else None
+    speaker = None if args.voice_out is False else Speaker()
+    if args.voice_out is None and speaker is not None and not speaker.available:
+        speaker = None  # on by default only where it is heard; asked for, the app says why not
 
     def make_voice(assistant: Assistant) -> VoiceFeed | None:
         if args.speech is None or args.typed:

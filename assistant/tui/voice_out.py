@@ -37,10 +37,6 @@ ECHO_HOLD_S = 1.0
 (the endpointer closes an utterance only after a stretch of silence)."""
 
 
-def espeak_available() -> bool:
-    return shutil.which("espeak-ng") is not None
-
-
 def sound_output_available() -> bool:
     """Whether the sound system has a device to play on (espeak-ng plays through it and says
     nothing when there is none); True when PortAudio is missing and this cannot be told."""
