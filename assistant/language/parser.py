@@ -99,7 +99,6 @@ _PASSIVE_METAS = frozenset({"yes", "no", "repeat"})
 _AMOUNT_REASONS = frozenset({"out_of_range", "zero_amount"})
 """Refusals of a well-understood command whose amount is wrong."""
 _TEACH_WORDS = frozenset({"say", "mean", "means"})
-_FORGET_WORDS = frozenset({"forget", "unlearn"})
 NOT_FORGOTTEN = frozenset({"it", "that", "this", "about it", "about that", "all that"})
 """After "forget", these words mean "never mind" ("forget it"), not a phrase to forget."""
 
@@ -187,7 +186,7 @@ class CommandParser:
             taught = self._teach(shown, said)
             if taught is not None:
                 return taught
-        if allow_teach and said[0] in _FORGET_WORDS:
+        if allow_teach:  # the grammar's [forget] patterns say which words start one
             forgotten = self._forget(shown, said)
             if forgotten is not None:
                 return forgotten
