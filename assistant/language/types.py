@@ -30,7 +30,8 @@ META_NAMES: tuple[str, ...] = (
     "teach",
     "forget",
 )
-"""Meta commands; ``teach`` carries the taught phrase and its meaning in ``Meta.argument``."""
+"""Meta commands; ``teach`` carries the taught phrase and its meaning in ``Meta.argument``,
+``forget`` the phrase."""
 
 
 class Magnitude(StrEnum):
