@@ -491,6 +491,8 @@ APP_LINES: dict[str, str] = {
     "failed": "Something went wrong handling that: {error}",
     "no_speech": "No speech input: {error}",
     "nothing_heard": "No speech was heard in the audio.",
+    "no_microphone": "No microphone was found, so I am not listening: type your commands. "
+    "('grasp-assistant devices' lists microphones; --speech FILE plays a recording in.)",
     "no_voice_out": "Spoken replies are off: --voice-out needs espeak-ng and a sound output "
     "(none was found); they are only shown.",
     "muted": "Spoken replies muted.",

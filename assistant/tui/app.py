@@ -82,6 +82,8 @@ class GraspApp(App[int]):
         object_urdf: the target object's URDF, whose boxes the scene and guidance draw.
         voice: the voice feed (or a function of the built ``Assistant`` that makes it), or None
             for typed input only.
+        no_microphone: why the app is not listening although it would by default (no
+            microphone was found): said in the transcript and the voice panel.
         speaker: spoken replies, or None.
         learner_mode: ``off``, ``offline`` or ``online`` (shown in the learner panel).
     """
@@ -119,6 +121,7 @@ class GraspApp(App[int]):
         object_name: str,
         object_urdf: Any,
         voice: vf.VoiceFeed | Callable[[Assistant], vf.VoiceFeed | None] | None = None,
+        no_microphone: str | None = None,
         speaker: Any | None = None,
         learner_mode: str = "off",
     ) -> None:
@@ -130,6 +133,7 @@ class GraspApp(App[int]):
         )
         self.voice: vf.VoiceFeed | None = None if self._make_voice else voice  # type: ignore[assignment]
         self._expect_voice = voice is not None
+        self._no_microphone = no_microphone
         self.speaker = speaker
         self.learner_mode = learner_mode
         self.object_name = object_name
@@ -169,7 +173,11 @@ class GraspApp(App[int]):
                 yield ArmPanel(id="arm")
                 with Horizontal(id="status"):
                     yield LearnerPanel(self.learner_mode, id="learner")
-                    yield VoicePanel(enabled=self._expect_voice, id="voice")
+                    yield VoicePanel(
+                        enabled=self._expect_voice,
+                        hint="no microphone" if self._no_microphone else "--speech mic",
+                        id="voice",
+                    )
                 yield Transcript(id="transcript")
         yield Input(placeholder="type a command: move down a little · help", id="command")
         yield Footer()
@@ -220,6 +228,8 @@ class GraspApp(App[int]):
         transcript.note(render_app("welcome", object=self.object_name, how=how), style="bold")
         for notice in getattr(self.assistant, "notices", ()):
             transcript.note(notice.text, style="yellow")
+        if self.voice is None and self._no_microphone:
+            transcript.note(self._no_microphone, style="yellow")
         if self.speaker is not None and not self.speaker.available:  # asked for, can't be heard
             transcript.note(render_app("no_voice_out"), style="yellow")
         writer = self.assistant.writer

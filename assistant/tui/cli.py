@@ -24,7 +24,12 @@ def register(subparsers: argparse._SubParsersAction) -> None:
             "simulated CRS A255 grasps the object. The session is logged as JSONL."
         ),
     )
-    p.add_argument("--typed", action="store_true", help="type commands at a prompt (default)")
+    p.add_argument(
+        "--typed",
+        action="store_true",
+        help="type commands only: do not listen (the full-screen app listens to the microphone "
+        "when there is one; the line mode types unless --speech is given)",
+    )
     p.add_argument(
         "--plain",
         action="store_true",
@@ -43,8 +48,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--speech",
         metavar="SOURCE",
         default=None,
-        help="speak instead: 'mic' for the microphone, a WAV/FLAC file to play in, or '-' for "
-        "raw 16 kHz s16le PCM on stdin",
+        help="what to listen to: 'mic' for the microphone (the full-screen app's default when "
+        "there is one), a WAV/FLAC file to play in, or '-' for raw 16 kHz s16le PCM on stdin",
     )
     p.add_argument("--device", default=None, help="microphone by index or (part of its) name")
     p.add_argument(
@@ -199,12 +204,14 @@ def _run_app(args: argparse.Namespace) -> Assistant | None:
     if args.voice_out is None and speaker is not None and not speaker.available:
         speaker = None  # on by default only where it is heard; asked for, the app says why not
 
+    source, no_microphone = voice_source(args)
+
     def make_voice(assistant: Assistant) -> VoiceFeed | None:
-        if args.speech is None or args.typed:
+        if source is None:
             return None
         taught = list(assistant.phrasebook.phrases()) if assistant.phrasebook is not None else []
         voice = VoiceFeed(
-            args.speech,
+            source,
             assistant.parser,
             engine=args.engine,
             vosk_model=args.vosk_model,
@@ -222,12 +229,36 @@ def _run_app(args: argparse.Namespace) -> Assistant | None:
         lambda: build_assistant(**_session_options(args)),
         object_name=args.object,
         object_urdf=load_scene().object(args.object).urdf,
-        voice=make_voice if args.speech is not None and not args.typed else None,
+        voice=make_voice if source is not None else None,
+        no_microphone=no_microphone,
         speaker=speaker,
         learner_mode=args.learner,
     )
     run_with_log(app)
     return app.assistant
+
+
+def voice_source(args: argparse.Namespace) -> tuple[str | None, str | None]:
+    """What the full-screen app listens to: ``--speech``, else the microphone when there is one.
+
+    Returns:
+        The source (None: typed only), and why the app is not listening when it would by
+        default (no microphone, or no PortAudio), for the transcript.
+    """
+    from assistant.dialogue.prompts import render_app
+    from assistant.errors import AudioUnavailable
+    from assistant.speech.microphone import list_input_devices
+    from assistant.tui.speech import MIC
+
+    if args.typed:
+        return None, None
+    if args.speech is not None:
+        return args.speech, None
+    try:
+        found = list_input_devices()
+    except AudioUnavailable as e:
+        return None, render_app("no_speech", error=e)
+    return (MIC, None) if found else (None, render_app("no_microphone"))
 
 
 def _session_options(args: argparse.Namespace) -> dict:

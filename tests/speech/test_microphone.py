@@ -151,3 +151,56 @@ def test_audio_the_sound_card_lost_is_said_once(caplog):
     assert len(blocks) > 1 and listening.overflows == len(blocks)
     lost = [r for r in caplog.records if "lost audio" in r.getMessage()]
     assert len(lost) == 1 and "words may be missing" in lost[0].getMessage()
+
+
+ALSA_FILE_MICROPHONE = """\
+pcm.!default {{
+    type plug
+    slave {{
+        pcm {{ type file slave.pcm "null" file "/dev/null" infile "{raw}" format "raw" }}
+        format S16_LE
+        rate 16000
+        channels 1
+    }}
+}}
+"""
+"""An ALSA default input that plays a raw file in (alsa-lib's own file and null plugins)."""
+
+HEAR_THE_DEFAULT_MICROPHONE = """\
+import argparse
+from assistant.app import build_speech_pipeline
+from assistant.speech.microphone import open_microphone
+from assistant.speech.types import Heard
+from assistant.tui.cli import voice_source
+print("source", voice_source(argparse.Namespace(typed=False, speech=None))[0])
+with build_speech_pipeline("whisper") as pipeline, open_microphone() as mic:
+    heard = next(e for e in pipeline.events(mic, source="microphone") if isinstance(e, Heard))
+print("heard", heard.parse.kind, [c.primitive for c in heard.parse.commands])
+"""
+
+
+def test_a_person_is_heard_through_portaudio_from_the_default_microphone(tmp_path):
+    """PortAudio's real capture stream, with no sound card: ALSA's default input plays a
+    person's "left" (Speech Commands) in. The app, finding it, listens to it by default."""
+    import subprocess
+
+    import numpy as np
+
+    from assistant.speech.sources import read_audio
+
+    person = FIXTURES_DIR / "real/speech-commands/left/nesl_0d393936_nohash_0.wav"
+    silence = np.zeros(16_000, np.int16)
+    raw = tmp_path / "room.raw"
+    raw.write_bytes(np.concatenate([silence, read_audio(person), silence, silence]).tobytes())
+    (tmp_path / ".asoundrc").write_text(ALSA_FILE_MICROPHONE.format(raw=raw))
+    env = {"HOME": str(tmp_path), "PATH": "/usr/bin:/bin"}
+    try:
+        done = subprocess.run([sys.executable, "-c", HEAR_THE_DEFAULT_MICROPHONE], env=env,
+                              capture_output=True, text=True, timeout=120)  # fmt: skip
+    except subprocess.TimeoutExpired:
+        pytest.fail("nothing was heard from the default microphone")
+    if "source None" in done.stdout:
+        pytest.skip("this PortAudio lists no ALSA input (no ALSA, or not built with it)")
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert "source mic" in done.stdout
+    assert "heard command ['L']" in done.stdout

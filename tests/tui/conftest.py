@@ -22,6 +22,7 @@ def make_app(
     learner: str = "off",
     realtime: bool = False,
     voice=None,
+    no_microphone: str | None = None,
     speaker=None,
 ) -> GraspApp:
     """The app around a fresh session; logged under ``tmp_path`` when given.
@@ -47,6 +48,7 @@ def make_app(
         object_urdf=load_scene().object(object_name).urdf,
         learner_mode=learner,
         voice=voice,
+        no_microphone=no_microphone,
         speaker=speaker,
     )
 

@@ -3,11 +3,18 @@ time through the microphone path (``run --speech FILE``) and recognised by Pocke
 
 from __future__ import annotations
 
+import argparse
 import asyncio
 import time
 from pathlib import Path
 
+import pytest
+
 from assistant import paths
+from assistant.dialogue.prompts import render_app
+from assistant.errors import AudioUnavailable
+from assistant.speech.microphone import InputDevice
+from assistant.tui import cli as run_cli
 from assistant.tui.voice_feed import NO_SPEECH, VoiceFeed
 from assistant.tui.widgets import Transcript, VoicePanel
 
@@ -93,5 +100,47 @@ def test_a_recording_with_no_speech_in_it_says_so_in_the_voice_panel(app_factory
             assert panel.detail == NO_SPEECH
             assert "No speech was heard in the audio." in app.query_one(Transcript).lines_written
             assert app.assistant.state.commands_executed == 0
+
+    asyncio.run(run())
+
+
+A_MICROPHONE = InputDevice(0, "USB microphone", 1, 48_000.0, "ALSA", True)
+
+
+@pytest.mark.parametrize(
+    ("typed", "speech", "devices", "expected"),
+    [
+        (False, None, [A_MICROPHONE], ("mic", None)),
+        (False, None, [], (None, render_app("no_microphone"))),
+        (True, None, [A_MICROPHONE], (None, None)),
+        (False, "take.wav", [], ("take.wav", None)),
+    ],
+)
+def test_the_app_listens_to_a_microphone_by_default_when_there_is_one(
+    monkeypatch, typed, speech, devices, expected
+):
+    monkeypatch.setattr("assistant.speech.microphone.list_input_devices", lambda: devices)
+    args = argparse.Namespace(typed=typed, speech=speech)
+    assert run_cli.voice_source(args) == expected
+
+
+def test_without_portaudio_the_app_says_why_it_is_not_listening(monkeypatch):
+    def missing():
+        raise AudioUnavailable("PortAudio library not found; install libportaudio2")
+
+    monkeypatch.setattr("assistant.speech.microphone.list_input_devices", missing)
+    source, note = run_cli.voice_source(argparse.Namespace(typed=False, speech=None))
+    assert source is None and "install libportaudio2" in note
+
+
+def test_no_microphone_is_said_in_the_transcript_and_the_voice_panel(app_factory):
+    async def run() -> None:
+        app = app_factory(no_microphone=render_app("no_microphone"))
+        async with app.run_test(size=(80, 24)) as pilot:
+            await pilot.pause(0.1)
+            assert render_app("no_microphone") in app.query_one(Transcript).lines_written
+            panel = app.query_one(VoicePanel)
+            assert panel.state == "off" and panel.hint == "no microphone"
+            assert "no microphone" in str(panel.render())
 
     asyncio.run(run())

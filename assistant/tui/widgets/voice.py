@@ -18,12 +18,21 @@ class VoicePanel(Static):
     }
     """
 
-    def __init__(self, *, enabled: bool, push_to_talk: bool = False, id: str | None = None):
+    def __init__(
+        self,
+        *,
+        enabled: bool,
+        hint: str = "--speech mic",
+        push_to_talk: bool = False,
+        id: str | None = None,
+    ):
         super().__init__(id=id)
         self.border_title = "Voice"
         self.state = "starting" if enabled else "off"
         self.detail = ""
         self.enabled = enabled
+        self.hint = hint
+        """Shown when not listening: how to listen, or why the app cannot."""
         self.level_db = -100.0
         self.loudest_db = -100.0
         """The loudest level shown so far (what the tests read)."""
@@ -71,5 +80,5 @@ class VoicePanel(Static):
         if self.warning:
             text.append(self.warning, style="yellow")
         elif not self.enabled:
-            text.append("--speech mic", style="dim")
+            text.append(self.hint, style="dim")
         self.update(text)
