@@ -224,6 +224,8 @@ class GraspApp(App[int]):
 
         self.ready_at = time.perf_counter()
         transcript = self.query_one(Transcript)
+        if self.assistant.intent is not None:
+            self.query_one(LearnerPanel).explain(self.assistant.intent)
         how = "Say or type" if self.voice is not None else "Type"
         transcript.note(render_app("welcome", object=self.object_name, how=how), style="bold")
         for notice in getattr(self.assistant, "notices", ()):

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 from rich.text import Text
 from textual.widgets import Static
 
@@ -35,6 +37,20 @@ class LearnerPanel(Static):
         self.stage_probability = 0.0
         self.autonomy = "idle"
         """idle, announced, offered, moving, stopped, declined, done or refused."""
+        self.no_guess = "no guess yet"
+        self.no_stage = "stage not known yet"
+        self._paint()
+
+    def explain(self, engine: Any) -> None:
+        """Say what the learner waits for, from its engine (``IntentEngine``) settings."""
+        sure = "over " if engine.strict else "≥ "
+        self.no_guess = f"no guess {sure}{engine.threshold * 100:.0f}% yet"
+        if not engine.filtered:
+            self.no_stage = f"stage after {engine.test_window} commands"
+        elif engine.filter_on == "right":
+            self.no_stage = "stage: needs right guess"
+        else:
+            self.no_stage = "stage: needs sure guess"
         self._paint()
 
     def predicted(self, command: str | None, probability: float | None) -> None:
@@ -62,13 +78,13 @@ class LearnerPanel(Static):
             text.append(f"{name} {self.probability * 100:.0f}%", style="bold cyan")
             text.append(" Tab", style="dim")
         else:
-            text.append("no guess yet", style="dim")
+            text.append(self.no_guess, style="dim")
         text.append("\n")
         if self.stage is not None:
             name = STAGE_NAMES.get(self.stage, self.stage)
             text.append(f"{name} {self.stage_probability * 100:.0f}%")
         else:
-            text.append("stage not known yet", style="dim")
+            text.append(self.no_stage, style="dim")
         if self.autonomy != "idle":
             style = "bold magenta" if self.autonomy in ("offered", "moving") else "dim"
             text.append(f" · auto {self.autonomy}", style=style)
