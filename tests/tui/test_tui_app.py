@@ -154,8 +154,8 @@ def test_tab_accepts_the_learners_prediction(app_factory):
         async with app.run_test(size=(80, 24)) as pilot:
             learner = app.query_one(LearnerPanel)
             shown = str(learner.render())
-            # The paper's settings: a guess over 70 %, the stage after a guess came true.
-            assert "no guess over 70% yet" in shown and "needs right guess" in shown, shown
+            # The paper's settings: the stage is judged after a guess came true.
+            assert "no guess yet" in shown and "needs right guess" in shown, shown
             # After these four the seed corpus's table predicts "tilt down" (a simulated user's
             # opening, recordings/corpus).
             opening = ("move down", "move left more", "move left", "tilt down a little more")
@@ -292,18 +292,18 @@ def test_grasping_the_spoon_through_the_app_and_every_key_after_it(app_factory):
 
 
 @pytest.mark.parametrize(
-    ("settings", "guess", "stage"),
+    ("settings", "stage"),
     [
-        ("paper", "no guess over 70% yet", "stage: needs right guess"),
-        ("confident", "no guess over 70% yet", "stage: needs sure guess"),
-        ("unfiltered", "no guess ≥ 70% yet", "stage after 3 commands"),
+        ("paper", "stage: needs right guess"),
+        ("confident", "stage: needs sure guess"),
+        ("unfiltered", "stage after 3 commands"),
     ],
 )
-def test_the_learner_panel_says_what_it_waits_for(app_factory, settings, guess, stage):
+def test_the_learner_panel_says_what_the_stage_waits_for(app_factory, settings, stage):
     async def run() -> None:
         app = app_factory(learner="offline", learner_settings=settings)
         async with app.run_test(size=(80, 24)):
             shown = str(app.query_one(LearnerPanel).render())
-            assert shown.splitlines() == [guess, stage]
+            assert shown.splitlines() == ["no guess yet", stage]
 
     asyncio.run(run())

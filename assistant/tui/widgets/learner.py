@@ -37,14 +37,11 @@ class LearnerPanel(Static):
         self.stage_probability = 0.0
         self.autonomy = "idle"
         """idle, announced, offered, moving, stopped, declined, done or refused."""
-        self.no_guess = "no guess yet"
         self.no_stage = "stage not known yet"
         self._paint()
 
     def explain(self, engine: Any) -> None:
-        """Say what the learner waits for, from its engine (``IntentEngine``) settings."""
-        sure = "over " if engine.strict else "≥ "
-        self.no_guess = f"no guess {sure}{engine.threshold * 100:.0f}% yet"
+        """Say what the stage waits for, from the engine's (``IntentEngine``) settings."""
         if not engine.filtered:
             self.no_stage = f"stage after {engine.test_window} commands"
         elif engine.filter_on == "right":
@@ -78,7 +75,7 @@ class LearnerPanel(Static):
             text.append(f"{name} {self.probability * 100:.0f}%", style="bold cyan")
             text.append(" Tab", style="dim")
         else:
-            text.append(self.no_guess, style="dim")
+            text.append("no guess yet", style="dim")
         text.append("\n")
         if self.stage is not None:
             name = STAGE_NAMES.get(self.stage, self.stage)
