@@ -307,3 +307,34 @@ def test_the_learner_panel_says_what_the_stage_waits_for(app_factory, settings, 
             assert shown.splitlines() == ["no guess yet", stage]
 
     asyncio.run(run())
+
+
+@pytest.mark.parametrize("halt", ["escape", "speech"])
+def test_the_learners_own_move_is_announced_and_halted_by_esc_or_by_speech(app_factory, halt):
+    """The safety of autonomy in the app: the move is announced before the arm moves, and a
+    key or the start of speech (anything said during a move may be a stop) halts it."""
+    from assistant.tui.messages import VoiceChanged
+    from assistant.tui.voice_feed import SpeechBegan
+
+    async def run() -> None:
+        # After these three the seed corpus's table, unfiltered, finds the approach stage.
+        app = app_factory(learner="offline", learner_settings="unfiltered", realtime=True)
+        async with app.run_test(size=(100, 32)) as pilot:
+            learner = app.query_one(LearnerPanel)
+            for line in ("move down", "move left", "move left"):
+                await until(pilot, lambda: not app._busy)
+                app.query_one("#command", Input).value = line
+                app.simulate_key("enter")
+            await until(pilot, lambda: learner.autonomy == "moving" and app.assistant.moving, 30)
+            lines = app.query_one(Transcript).lines_written
+            assert any(line.startswith("Heads up: I'm moving on my own") for line in lines)
+            if halt == "escape":
+                app.simulate_key("escape")
+            else:
+                app.post_message(VoiceChanged(SpeechBegan(time.monotonic())))
+            await until(pilot, lambda: not app._busy, 30)
+            assert learner.autonomy == "stopped", app.query_one(Transcript).lines_written[-6:]
+            moves = [e for e in log_events(app) if e["type"] == "autonomous_move"]
+            assert moves and moves[-1]["announced"] and moves[-1]["stopped"], moves
+
+    asyncio.run(run())
