@@ -11,7 +11,9 @@
   ``execute`` returning the stopped move are given;
 - launch → first frame (≤ 2 s): the console script in a fresh process on a pseudo-terminal,
   from the spawn to the scene panel's title on the screen;
-- CPU of the idle app (≤ 5 % of a core): that process's CPU time over a few idle seconds.
+- CPU of the idle app (≤ 5 % of a core): that process's CPU time over a few idle seconds,
+  typed only, and listening to a quiet room (a recording of silence played in real time
+  through the microphone path, as the app listens to a microphone by default).
 
 The in-process figures run the app headless (``run_test``) around a real-time PyBullet arm, so
 the worker thread competes with the UI as it does for a person.
@@ -34,6 +36,8 @@ import termios
 import time
 from pathlib import Path
 
+import numpy as np
+import soundfile as sf
 from textual.widgets import Input
 
 from assistant import paths
@@ -185,15 +189,17 @@ def _cpu_s(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
-def _launch(home: Path) -> tuple[float, float]:
-    """(seconds from spawn to the first frame, idle CPU share of one core)."""
+def _launch(home: Path, *listen: str) -> tuple[float, float]:
+    """(seconds from spawn to the first frame, idle CPU share of one core), typed only or
+    with ``run``'s options ``listen`` (``--speech FILE``: listening to a quiet room)."""
     script = Path(sys.executable).with_name("grasp-assistant")
     master, slave = pty.openpty()
     fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 80, 0, 0))
     os.set_blocking(master, False)
     started = time.perf_counter()
+    args = ["run", "--object", "spoon", "--no-record", "--no-voice-out", "--user", "b"]
     proc = subprocess.Popen(
-        [str(script), "run", "--object", "spoon", "--no-record", "--no-voice-out", "--user", "b"],
+        [str(script), *args, *(listen or ["--typed"])],
         stdin=slave,
         stdout=slave,
         stderr=slave,  # Textual draws on stderr
@@ -249,10 +255,14 @@ def run(quick: bool = False) -> dict[str, object]:
     spoken = [asyncio.run(_spoken_stop()) for _ in range(2 if quick else 5)]
     onset_ms = [x[0] for x in spoken if x is not None]
     end_ms = [x[1] for x in spoken if x is not None]
-    launches = []
+    launches, listening = [], []
     with tempfile.TemporaryDirectory() as home:
         for _ in range(2 if quick else 4):
             launches.append(_launch(Path(home)))
+        room = Path(home) / "quiet-room.wav"
+        sf.write(room, np.zeros(16_000 * (3 * int(IDLE_S) + 30), np.int16), 16_000)
+        for _ in range(1 if quick else 2):
+            listening.append(_launch(Path(home), "--speech", str(room))[1])
     frames = figures["frame"]
     return {
         "typed_to_motion_median_ms": statistics.median(figures["start"]),
@@ -270,4 +280,5 @@ def run(quick: bool = False) -> dict[str, object]:
         "launch_to_first_frame_median_s": statistics.median(x for x, _ in launches),
         "launch_to_first_frame_max_s": max(x for x, _ in launches),
         "idle_cpu_percent_of_a_core": 100 * statistics.median(y for _, y in launches),
+        "idle_listening_cpu_percent_of_a_core": 100 * statistics.median(listening),
     }

@@ -51,9 +51,16 @@ class VoicePanel(Static):
         self._paint()
 
     def level(self, db: float) -> None:
+        shown = self._cells()
         self.level_db = db
         self.loudest_db = max(self.loudest_db, db)
-        self._paint()
+        if self._cells() != shown:  # a quiet room changes nothing on the screen: no repaint
+            self._paint()
+
+    def _cells(self) -> int:
+        """How many of the meter's cells the level fills."""
+        span = (self.level_db - METER_FLOOR_DB) / -METER_FLOOR_DB
+        return round(max(0.0, min(1.0, span)) * METER_CELLS)
 
     def warn(self, text: str) -> None:
         self.warning = text
@@ -66,9 +73,7 @@ class VoicePanel(Static):
         )
         text.append(self.state, style=style)
         if self.state != "off":
-            filled = round(
-                max(0.0, min(1.0, (self.level_db - METER_FLOOR_DB) / -METER_FLOOR_DB)) * METER_CELLS
-            )
+            filled = self._cells()
             text.append(" ")
             text.append("█" * filled, style="green")
             text.append("░" * (METER_CELLS - filled), style="grey30")
