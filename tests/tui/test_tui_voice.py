@@ -144,3 +144,22 @@ def test_no_microphone_is_said_in_the_transcript_and_the_voice_panel(app_factory
             assert "no microphone" in str(panel.render())
 
     asyncio.run(run())
+
+
+def test_the_level_meter_fills_with_the_voice_and_a_quiet_room_repaints_nothing(app_factory):
+    async def run() -> None:
+        app = app_factory()
+        async with app.run_test(size=(80, 24)) as pilot:
+            panel = app.query_one(VoicePanel)
+            panel.listening("listening")
+            painted = []
+            panel.update = lambda text: painted.append(str(text))  # what reaches the screen
+            for db in (-100.0, -90.0, -70.0):  # a quiet room: below the meter's floor
+                panel.level(db)
+            assert painted == []
+            panel.level(-30.0)  # a voice: half the meter
+            await pilot.pause(0)
+            assert painted[-1].startswith("listening " + "█" * 5 + "░" * 5)
+            assert panel.loudest_db == -30.0
+
+    asyncio.run(run())
