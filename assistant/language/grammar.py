@@ -116,7 +116,6 @@ class Grammar:
     forget_patterns: tuple[str, ...]
     entries: dict[tuple[str, ...], Lexeme]
     """The lexicon: a word sequence (fillers kept as written) → what it means."""
-    max_entry_words: int
     aliases: dict[str, tuple[str, ...]]
     literal: frozenset[str]
     """Real words never fuzzily corrected into command words ("light")."""

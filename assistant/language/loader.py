@@ -178,7 +178,6 @@ def load(folder: Path) -> Grammar:
         teach_patterns=teach,
         forget_patterns=forget,
         entries=builder.entries,
-        max_entry_words=max(len(k) for k in builder.entries),
         aliases=aliases,
         literal=literal,
         resolve=resolve,
