@@ -75,4 +75,4 @@ if ! wait "$pip_pid"; then
   exit 1
 fi
 rm -f "$log"
-echo "install.sh: done in $((SECONDS - start)) s; start a session with .venv/bin/grasp-assistant run --typed" >&2
+echo "install.sh: done in $((SECONDS - start)) s; start a session with .venv/bin/grasp-assistant run" >&2
