@@ -2,12 +2,15 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import TYPE_CHECKING
 
 from rich.text import Text
 from textual.widgets import Static
 
 from assistant.dialogue.prompts import PRIMITIVE_NAMES
+
+if TYPE_CHECKING:
+    from assistant.learning.intent import IntentEngine
 
 STAGE_NAMES: dict[str, str] = {
     "R": "orient",
@@ -40,8 +43,8 @@ class LearnerPanel(Static):
         self.no_stage = "stage not known yet"
         self._paint()
 
-    def explain(self, engine: Any) -> None:
-        """Say what the stage waits for, from the engine's (``IntentEngine``) settings."""
+    def explain(self, engine: IntentEngine) -> None:
+        """Say what the stage waits for, from the engine's settings."""
         if not engine.filtered:
             self.no_stage = f"stage after {engine.test_window} commands"
         elif engine.filter_on == "right":
