@@ -389,9 +389,10 @@ class GraspApp(App[int]):
             self.refresh_scene()
             if event.autonomous:
                 result = event.result
-                learner.autonomy_is(
-                    "done" if result.ok else "stopped" if result.reason == "stopped" else "refused"
-                )
+                if result.reason == "stopped":
+                    learner.autonomy_is("stopped")
+                elif event.action.kind != "rotate":  # a turn is followed by the approach itself
+                    learner.autonomy_is("done" if result.ok else "refused")
         elif isinstance(event, IntentInferred):
             learner.staged(event.intent.stage, event.intent.stage_probability)
 

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from assistant.app import build_assistant
-from assistant.robot.pybullet_arm import PyBulletArm
+from assistant.robot.pybullet_arm import DEFAULT_JOINT_SPEED_SCALE, PyBulletArm
 from assistant.robot.scene import load_scene
 from assistant.tui.app import GraspApp
 
@@ -22,6 +22,8 @@ def make_app(
     learner: str = "off",
     learner_settings: str = "paper",
     realtime: bool = False,
+    speed_m_s: float = SLOW_M_S,
+    joint_speed_scale: float = DEFAULT_JOINT_SPEED_SCALE,
     voice=None,
     no_microphone: str | None = None,
     speaker=None,
@@ -33,7 +35,8 @@ def make_app(
     """
     robot = None
     if realtime:
-        robot = PyBulletArm(seed=0, realtime=True, linear_speed_m_s=SLOW_M_S)
+        robot = PyBulletArm(seed=0, realtime=True, linear_speed_m_s=speed_m_s,
+                            joint_speed_scale=joint_speed_scale)  # fmt: skip
     assistant = build_assistant(
         object_name=object_name,
         robot=robot,

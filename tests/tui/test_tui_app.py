@@ -318,16 +318,25 @@ def test_the_learners_own_move_is_announced_and_halted_by_esc_or_by_speech(app_f
 
     async def run() -> None:
         # After these three the seed corpus's table, unfiltered, finds the approach stage.
-        app = app_factory(learner="offline", learner_settings="unfiltered", realtime=True)
+        # A slow arm (2 cm/s, joints at 5 % of the A255's speeds): the learner's move lasts
+        # seconds, longer than the app lags behind the arm on a busy machine.
+        app = app_factory(learner="offline", learner_settings="unfiltered", realtime=True,
+                          speed_m_s=0.02, joint_speed_scale=0.05)  # fmt: skip
         async with app.run_test(size=(100, 32)) as pilot:
             learner = app.query_one(LearnerPanel)
-            for line in ("move down", "move left", "move left"):
-                await until(pilot, lambda: not app._busy)
-                app.query_one("#command", Input).value = line
-                app.simulate_key("enter")
-            await until(pilot, lambda: learner.autonomy == "moving" and app.assistant.moving, 30)
-            lines = app.query_one(Transcript).lines_written
-            assert any(line.startswith("Heads up: I'm moving on my own") for line in lines)
+            command = app.query_one("#command", Input)
+            for line in ("move down a little", "move left a little", "move left a little"):
+                await until(pilot, lambda: not app._busy, 30)
+                command.value = line
+                app.simulate_key("enter")  # not Pilot.press: it would wait out the moves
+                await until(pilot, lambda: command.value == "", 30)  # taken
+
+            def announced() -> bool:
+                lines = app.query_one(Transcript).lines_written
+                return any(line.startswith("Heads up: I'm moving on my own") for line in lines)
+
+            await until(pilot, announced, 30)  # said before the arm moves on its own
+            await until(pilot, lambda: app.assistant.moving, 30)
             if halt == "escape":
                 app.simulate_key("escape")
             else:
