@@ -153,16 +153,16 @@ def _draw(
     def outlines(each: ObjectView) -> list[list[Point]]:
         return [[to_dot(c) for c in each.corners(box)] for box in each.boxes]
 
-    shapes = [(each, outlines(each), layer) for each, layer in
-              [(obj, OBJECT), *((other, OTHER) for other in others)]]  # fmt: skip
-    for _, boxes, layer in shapes[1:]:  # the other objects first, under everything else
+    target = outlines(obj)
+    theirs = [(other, outlines(other)) for other in others]
+    for _, boxes in theirs:  # the other objects first, under everything else
         for corners in boxes:
-            canvas.fill_polygon(corners, layer)
+            canvas.fill_polygon(corners, OTHER)
     pose = gripper.pose
     canvas.line(to_dot((0.0, 0.0, kin.SHOULDER_HEIGHT_M)), to_dot(pose.elbow_xyz), ARM)
     canvas.line(to_dot(pose.elbow_xyz), to_dot(pose.wrist_xyz), ARM)
     canvas.line(to_dot(pose.wrist_xyz), to_dot(pose.xyz), ARM)
-    for corners in shapes[0][1]:
+    for corners in target:
         canvas.fill_polygon(corners, OBJECT)
     yaw = math.radians(obj.yaw_deg)
     reach = obj.length_m * 0.7
@@ -177,15 +177,17 @@ def _draw(
     canvas.line(to_dot(left_pad), to_dot(right_pad), JAW)
     name = "from above" if from_above else "from behind"
     canvas.label((0, 0), f"{name}, {canvas.width / scale * 100:.0f} cm across", LABEL)
-    if from_above:
-        for each, boxes, layer in shapes:
-            _name(canvas, each, [p for corners in boxes for p in corners], layer)
+    if from_above:  # the object's name first: it has the first pick of the room
+        _name(canvas, obj, target, OBJECT)
+        for other, boxes in theirs:
+            _name(canvas, other, boxes, OTHER)
     return canvas.to_text()
 
 
-def _name(canvas: Canvas, obj: ObjectView, dots: Sequence[Point], layer: int) -> None:
+def _name(canvas: Canvas, obj: ObjectView, boxes: Sequence[Sequence[Point]], layer: int) -> None:
     """Write the object's name under it (over it when there is no room under it), if it is in
     view and the name would hide no finger: the person learns which shape is which object."""
+    dots = [p for corners in boxes for p in corners]
     xs = [p[0] for p in dots]
     ys = [p[1] for p in dots]
     cx = (min(xs) + max(xs)) / 2
