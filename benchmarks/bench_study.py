@@ -30,6 +30,8 @@ def run(quick: bool = False) -> dict[str, object]:
             figures[f"{condition}_{key}"] = values[key]
     for key in (*usability_stats.REDUCTIONS, "p_time", "p_commands"):
         figures[key] = head[key]
+    for condition, ceiling in usability_stats.figures(result)["command_reduction_ceiling"].items():
+        figures[f"command_reduction_ceiling_{condition}"] = ceiling
     spread = usability_stats.per_seed(result.runs)["spread"]
     for key in usability_stats.REDUCTIONS:
         figures[f"{key}_seed_sd"] = spread[key]["sd"]

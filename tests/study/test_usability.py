@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 
 import pytest
@@ -127,6 +128,20 @@ def test_the_statistics_are_computed_from_the_runs():
               for r in runs]  # fmt: skip
     again = usability_stats.json_figures(usability.StudyResult(runs=slower, seeds=[1]))
     assert again["time_reduction"] < 0 < head["time_reduction"]
+
+
+def test_the_ceiling_is_the_commands_until_the_learner_moved_and_the_close():
+    """Only runs where the learner moved can gain, and a grasp still needs its close."""
+    off = [_run(1, f"u{i}", "off", 20, 80.0) for i in range(4)]
+    fired = _run(1, "u0", "auto", 12, 50.0)  # moved after command 5
+    never = [dataclasses.replace(_run(1, f"u{i}", "auto", 20, 80.0), first_trigger=None,
+                                 approaches=0) for i in (1, 2, 3)]  # fmt: skip
+    assert usability_stats.ceiling_commands(fired) == 6
+    assert usability_stats.ceiling_commands(never[0]) == 20
+    figures = usability_stats.figures(usability.StudyResult(runs=[*off, fired, *never], seeds=[1]))
+    assert figures["conditions"]["auto"]["ceiling_commands"] == (6 + 3 * 20) / 4
+    assert figures["command_reduction"] == pytest.approx(0.1)  # 1 - 68 / 80
+    assert figures["command_reduction_ceiling"] == {"auto": pytest.approx(0.175)}  # 1 - 66 / 80
 
 
 def test_recorded_sessions_pair_every_session_by_its_mean_per_user_object_and_condition():

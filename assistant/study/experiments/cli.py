@@ -320,10 +320,15 @@ def _study(args: argparse.Namespace) -> int:
     figures = usability_stats.figures(result)
     print(f"usability study: {len(result.runs)} runs, {source}, in {result.wall_s:.1f} s")
     for c, v in figures["conditions"].items():
+        moved = ""
+        if c != "off":
+            ceiling = figures["command_reduction_ceiling"][c]
+            moved = (f", moved the arm in {v['triggered_runs']} runs (ceiling "
+                     f"{_pct(ceiling)} fewer commands)")  # fmt: skip
         print(
             f"  {c:<12} {v['runs']:>4} runs, {v['grasped']:>4} grasped, "
             f"{_num(v['mean_commands'])} commands, {_num(v['mean_time_s'])} s, "
-            f"first trigger {_num(v['first_trigger_median'])}"
+            f"first trigger {_num(v['first_trigger_median'])}{moved}"
         )
     print(
         f"  time reduction {_pct(figures['time_reduction'])} (paper 38 %), commands "

@@ -111,6 +111,8 @@ def write_report(out: Path, result: usability.StudyResult, source: str) -> Path:
                 (f"satisfaction proxy: moves not undone ({c})", kept, paper["satisfied"]),
                 (f"runs within ten commands ({c})", f"{v['within_ten_commands']} of {v['runs']}",
                  "most, expected"),
+                (f"ceiling: command reduction had every move left only the close ({c})",
+                 figures["command_reduction_ceiling"][c], "-"),
             ]  # fmt: skip
     head += [(f"mean arm motion per run, s ({c})", conds[c]["mean_motion_s"], "-") for c in conds]
     lines += [md_table(["figure", "ours", "paper"], [[a, fmt(b), c] for a, b, c in head]), ""]

@@ -88,7 +88,17 @@ def condition_figures(runs: Sequence[Run]) -> dict[str, Any]:
         "undone": undone,
         "satisfied_share": None if not approaches else round(1 - undone / approaches, 4),
         "within_ten_commands": sum(r.commands <= 10 for r in runs),
+        "ceiling_commands": _mean([ceiling_commands(r) for r in runs]),
     }
+
+
+def ceiling_commands(run: Run) -> int:
+    """The run's commands had the learner's first move left only the close to say: the commands
+    given until it moved, and the close no move makes (all of them if it never moved). A learner
+    firing where this one did could save no more, so the mean bounds the command reduction."""
+    if run.first_trigger is None:
+        return run.commands
+    return min(run.first_trigger + 1, run.commands)
 
 
 @dataclass(frozen=True, slots=True)
@@ -236,8 +246,15 @@ def _headline(runs: Sequence[Run]) -> dict[str, Any]:
 def figures(result: StudyResult) -> dict[str, Any]:
     """Every figure: the ``--json`` keys first, then Table IV, Tables V–VI, seeds and the paper."""
     runs = result.runs
+    head = _headline(runs)
+    off = head["conditions"].get("off", {}).get("mean_commands")
     return {
-        **_headline(runs),
+        **head,
+        "command_reduction_ceiling": {
+            c: _reduction(off, v["ceiling_commands"])
+            for c, v in head["conditions"].items()
+            if c != "off"
+        },
         "table_iv": table_iv(runs),
         "tests_auto": tests(runs, "off", "auto"),
         "tests_orient": tests(runs, "off", "auto_orient"),
