@@ -221,6 +221,17 @@ def test_a_missing_folder_is_a_message(tmp_path):
         args.func(args)
 
 
+def test_a_folder_of_practice_sessions_only_is_a_message(tmp_path):
+    events = [{"type": "session_start", "v": 1, "t": 0.0, "user": "ann", "object": "comb",
+               "learner_mode": "off", "simulated": False}]  # fmt: skip
+    (tmp_path / "s.jsonl").write_text("".join(json.dumps(e) + "\n" for e in events))
+    parser = argparse.ArgumentParser()
+    cli.register(parser.add_subparsers())
+    args = parser.parse_args(["experiment", "study", "--sessions", str(tmp_path)])
+    with pytest.raises(ConfigError, match="practice object"):
+        args.func(args)
+
+
 def test_unknown_conditions_are_refused():
     with pytest.raises(ValueError, match="conditions"):
         usability.run_study([1], conditions=["sometimes"])

@@ -280,6 +280,14 @@ def _study(args: argparse.Namespace) -> int:
             runs = usability.runs_of(args.sessions, announce=args.announce)
         except SessionFormatError as e:
             raise ConfigError(str(e), key="--sessions") from e
+        if not runs:
+            from assistant.study.experiments.study import PRACTICE_OBJECTS
+
+            raise ConfigError(
+                f"{args.sessions.as_posix()!r} holds only sessions of the practice object "
+                f"({', '.join(PRACTICE_OBJECTS)}); the study counts the other objects",
+                key="--sessions",
+            )
         seeds = sorted({r.seed for r in runs if r.seed is not None})
         result = usability.StudyResult(runs=runs, seeds=seeds, folder=args.sessions.as_posix())
         source = args.sessions.as_posix()
