@@ -182,14 +182,12 @@ class CommandParser:
             return ParseResult(text=shown, kind="rejected", reason="empty")
         if len(tokens) > MAX_TOKENS:
             return ParseResult(text=shown, kind="rejected", reason="too_long")
-        if allow_teach and _TEACH_WORDS.intersection(said):
-            taught = self._teach(shown, said)
-            if taught is not None:
-                return taught
-        if allow_teach:  # the grammar's [forget] patterns say which words start one
-            forgotten = self._forget(shown, said)
-            if forgotten is not None:
-                return forgotten
+        if allow_teach:
+            taught = self._teach(shown, said) if _TEACH_WORDS.intersection(said) else None
+            # the grammar's [forget] patterns say which words start a forget
+            learned = taught if taught is not None else self._forget(shown, said)
+            if learned is not None:
+                return learned
         lexer = self._lexer(use_phrasebook)
         whole = self._whole_taught.get(" ".join(said)) if use_phrasebook else None
         if whole is not None:

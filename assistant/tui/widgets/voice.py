@@ -40,6 +40,8 @@ class VoicePanel(Static):
         self.push_to_talk = push_to_talk
         self.states: list[str] = [self.state]
         """Every state shown, in order (what the tests read)."""
+        self._filled = 0
+        """Meter cells last painted."""
         self._paint()
 
     def listening(self, state: str, detail: str = "") -> None:
@@ -51,10 +53,9 @@ class VoicePanel(Static):
         self._paint()
 
     def level(self, db: float) -> None:
-        shown = self._cells()
         self.level_db = db
         self.loudest_db = max(self.loudest_db, db)
-        if self._cells() != shown:  # a quiet room changes nothing on the screen: no repaint
+        if self._cells() != self._filled:  # a quiet room changes nothing on the screen
             self._paint()
 
     def _cells(self) -> int:
@@ -72,8 +73,8 @@ class VoicePanel(Static):
             self.state, "dim"
         )
         text.append(self.state, style=style)
+        self._filled = filled = self._cells()
         if self.state != "off":
-            filled = self._cells()
             text.append(" ")
             text.append("█" * filled, style="green")
             text.append("░" * (METER_CELLS - filled), style="grey30")
