@@ -30,6 +30,12 @@ Every clip goes through the whole ``SpeechPipeline`` (endpointer, recognizer, de
 - **CPU**: seconds of CPU per second of audio, whole pipeline, real clips (``rtf_*``).
 - **Synthetic voices** (``synthetic_*``): the fixtures' Festival/Flite (``natural``) and espeak-ng
   (``tune``, ``heldout``) voices, clean and at 20/10/5 dB: accuracy, false accepts, wrong commands.
+- **Code paths** (``paths_*``): CTranslate2 chooses its kernels by the CPU; Whisper runs on one
+  pinned path (``assistant/speech/cpu.py``). The real and synthetic clips are decided on it, on
+  the library's own choice for this CPU (``native``: AVX-512 and MKL on an Intel AVX-512 machine,
+  the pinned path itself on an AVX2 AMD one), and on two other paths a machine could take (AVX,
+  and MKL): how many clips get another decision (``decisions_differ_<path>``), and the CPU time
+  each takes against the pinned one (``cpu_ratio_<path>``).
 - Vosk: only the adapter's mechanics on the Korean model from PyPI (``vosk_ko_*``); resident
   memory of each recognizer (``*_rss_mb``).
 """
@@ -346,6 +352,48 @@ def _synthetic(pipeline, entries: list[dict]) -> dict[str, object]:
     return out
 
 
+OTHER_PATHS: dict[str, dict[str, str]] = {
+    "native": {"CT2_FORCE_CPU_ISA": "", "CT2_USE_MKL": "", "ONEDNN_MAX_CPU_ISA": ""},
+    "avx": {"CT2_FORCE_CPU_ISA": "AVX", "CT2_USE_MKL": "0", "ONEDNN_MAX_CPU_ISA": "AVX"},
+    "mkl": {"CT2_FORCE_CPU_ISA": "AVX2", "CT2_USE_MKL": "1", "ONEDNN_MAX_CPU_ISA": "AVX2"},
+}
+"""Code paths compared with the pinned one (an empty value: the library's own choice)."""
+
+
+def _paths(quick: bool) -> dict[str, object]:
+    """Each clip decided on the pinned path and on ``OTHER_PATHS``, two processes at a time."""
+    from assistant.speech.cpu import PINNED, best_isa, cpu_flags
+    from benchmarks.decisions import decide_in_process
+
+    every = 10 if quick else 1
+    runs = {"pinned": PINNED, **OTHER_PATHS}
+    decided: dict[str, dict] = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        names = list(runs)
+        for pair in (names[:2], names[2:]):
+            procs = {n: decide_in_process(runs[n], every, Path(tmp) / f"{n}.json") for n in pair}
+            for name, proc in procs.items():
+                if proc.wait() == 0:
+                    decided[name] = json.loads((Path(tmp) / f"{name}.json").read_text())
+    pinned = decided.get("pinned")
+    out: dict[str, object] = {"paths_cpu_best_isa": best_isa(cpu_flags())}
+    if pinned is None:
+        return {**out, "paths_skipped": "the pinned path did not run"}
+    out["paths_clips"] = len(pinned["clips"])
+    out["paths_pinned"] = pinned["path"]
+    for name in OTHER_PATHS:
+        other = decided.get(name)
+        if other is None:
+            out[f"paths_{name}"] = "did not run on this CPU"
+            continue
+        out[f"paths_{name}"] = other["path"]
+        out[f"decisions_differ_{name}"] = sum(
+            other["clips"][f] != heard for f, heard in pinned["clips"].items()
+        )
+        out[f"cpu_ratio_{name}"] = other["cpu_s"] / pinned["cpu_s"]
+    return out
+
+
 def run(quick: bool = False) -> dict[str, object]:
     from assistant import paths
     from assistant.app import build_speech_pipeline
@@ -374,6 +422,7 @@ def run(quick: bool = False) -> dict[str, object]:
             measured.update(rtf_figures(pipeline, real, "real"))
             measured.update(_synthetic(pipeline, synthetic))
         figures.update({f"{engine}_{k}": v for k, v in measured.items()})
+    figures.update(_paths(quick))
     figures.update(_vosk_ko())
     for engine in (*ENGINES, "vosk"):
         figures[f"{engine}_rss_mb"] = _rss_delta_mb(engine)

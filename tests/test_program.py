@@ -133,8 +133,11 @@ def test_speaking_from_a_file_moves_the_arm_as_typing_would(tmp_path):
     """The README's --speech path with committed recordings: heard, executed, logged — and the
     arm ends exactly where typing the heard words takes it."""
     fixtures = Path(__file__).parent.parent / "recordings" / "fixtures"
-    heard_texts = ["move down a little", "bring it left"]
-    clips = [fixtures / "cmd-011-tune-clean.flac", fixtures / "cmd-017-tune-clean.flac"]
+    # Clips PocketSphinx hears right and Whisper's stop check is clearly not a stop for (a share
+    # of 2e-4 and 1e-5 against the rule's 0.1): "bring it left", at 0.07, was a stop on another
+    # CPU (issue 29).
+    heard_texts = ["move down a little", "left a little further"]
+    clips = [fixtures / "cmd-011-tune-clean.flac", fixtures / "cmd-018-tune-clean.flac"]
     assert [_manifest_text(fixtures, c) for c in clips] == heard_texts
     speech_log = _session(
         tmp_path / "speech",

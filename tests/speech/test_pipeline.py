@@ -36,9 +36,11 @@ def test_a_person_saying_a_non_command_is_refused(pipeline, word):
         assert all(h.parse.kind == "rejected" for h in heard), (word, n)
 
 
-def test_a_person_reading_a_sentence_is_refused(pipeline):
+def test_a_person_reading_a_sentence_never_moves_the_arm(pipeline):
+    """Refused, or halted on as a stop (both safe): which one sits at the stop rule's threshold
+    for this clip, and moved between CPUs (issue 29); that it is no motion does not."""
     heard = pipeline.hear_file(FIXTURES_DIR / "real/pocketsphinx-testdata/real-003-clean.flac")
-    assert heard and all(h.parse.kind == "rejected" for h in heard)
+    assert heard and all(h.parse.kind == "rejected" or h.parse.is_stop for h in heard)
 
 
 def test_speech_started_comes_before_what_was_heard(pipeline):

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import shutil
+import subprocess
 import sys
 from pathlib import Path
 
@@ -45,11 +46,16 @@ def test_a_phrase_whisper_repeats_in_a_loop_is_kept_once():
     assert whisper.unrepeated("move down a little") == "move down a little"
 
 
-def test_a_looping_free_decode_still_finds_the_phrase(whisper):
-    """espeak-ng's "shift way left": Whisper writes it twice, and the phrase itself was not
-    among the candidates nearest to the doubled text."""
-    t = _transcript(whisper, FIXTURES_DIR / "cmd-016-tune-clean.flac")
-    assert t.text == "shift way left" and t.reason is None
+def test_a_phrase_written_twice_by_the_free_decode_is_found(whisper, tmp_path):
+    """Whisper's free decode writes a phrase twice ("Shift-way left, Shift-Way left."), and the
+    phrase was not among the candidates nearest to the doubled text. (Issue 29: the fixture this
+    was tested on, where Whisper looped on a single "shift way left", sat at a threshold and was
+    decided otherwise on another CPU; said twice, the text is doubled whatever the CPU.)"""
+    wav = tmp_path / "twice.wav"
+    subprocess.run(["espeak-ng", "-v", "en-us", "-w", str(wav), "shift way left, shift way left"],
+                   check=True)  # fmt: skip
+    t = _transcript(whisper, wav)
+    assert t.text == "shift way left" and t.reason is None and t.confidence > 0.9
 
 
 def test_the_confidences_are_a_posterior_over_the_hypotheses(whisper):
