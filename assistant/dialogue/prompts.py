@@ -6,6 +6,7 @@ turns them into sentences, so the wording can be changed, translated or spoken i
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from typing import Any
 
 PRIMITIVE_NAMES: dict[str, str] = {
@@ -239,7 +240,7 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
         text = REJECTIONS.get(str(p.get("reason")), REJECTIONS["no_match"])
         suggestions = [s for s in p.get("suggestions") or [] if s]
         if suggestions:
-            text += " Did you mean: " + ", ".join(f"'{s}'" for s in suggestions[:3]) + "?"
+            text += " Did you mean: " + quoted(suggestions[:3]) + "?"
         return text
     if key == "refused":
         text = CAUSES.get(str(p.get("cause"))) or REFUSALS.get(
@@ -305,7 +306,7 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
     if key == "forget_unknown":
         taught = list(p.get("taught") or [])
         yours = (
-            "Your words are " + ", ".join(f"'{t}'" for t in taught) + "."
+            "Your words are " + quoted(taught) + "."
             if taught
             else "You haven't taught me any words."
         )
@@ -488,6 +489,7 @@ APP_LINES: dict[str, str] = {
     "logging": "Logging this session to {path}",
     "after_move": "(after this move)",
     "once_ready": "(once I'm ready)",
+    "dropped": "Not done, because of the stop: {inputs}.",
     "failed": "Something went wrong handling that: {error}",
     "no_speech": "No speech input: {error}",
     "nothing_heard": "No speech was heard in the audio.",
@@ -504,6 +506,15 @@ APP_LINES: dict[str, str] = {
     "still says where the fingers are.",
 }
 """The full-screen app's own sentences (``assistant/tui/app.py``), beside the dialogue's."""
+
+
+def quoted(texts: Iterable[str]) -> str:
+    """Texts as a list the user reads: each in quotes, comma-separated.
+
+    >>> quoted(["move forward", "move down"])
+    "'move forward', 'move down'"
+    """
+    return ", ".join(f"'{t}'" for t in texts)
 
 
 def render_app(key: str, **params: Any) -> str:

@@ -5,7 +5,7 @@ drives). Each input — a typed line, a recognised utterance, a key such as Tab 
 handled on a worker thread, so the screen keeps drawing while the arm moves and a stop (Esc,
 space, or the word) halts it at once: the arm is stopped first, then the stop goes through the
 dialogue like any input (it cancels the rest of a compound command and is logged). Other inputs
-that arrive during a move wait their turn; a stop drops them.
+that arrive during a move wait their turn; a stop drops them, and the transcript says which.
 
 While the arm moves the scene is redrawn from the arm's snapshot at ``FRAME_HZ``; when it is
 still nothing is redrawn, so the idle app costs next to no CPU.
@@ -29,7 +29,7 @@ from textual.widgets import Footer, Input
 
 from assistant.dialogue.assistant import Assistant
 from assistant.dialogue.assistant import Message as AssistantMessage
-from assistant.dialogue.prompts import PRIMITIVE_NAMES, render, render_app
+from assistant.dialogue.prompts import PRIMITIVE_NAMES, quoted, render, render_app
 from assistant.dialogue.types import ActionCompleted, Event, IntentInferred, UtteranceHeard
 from assistant.robot.types import RobotState, Vec3
 from assistant.tui import voice_feed as vf
@@ -306,6 +306,9 @@ class GraspApp(App[int]):
                 transcript.understood(parse)  # before the halt it causes
                 self._stops_understood += 1
                 self._stop_now()
+                dropped = [self._parse_of(waiting).text for waiting in self._waiting]
+                if dropped:
+                    transcript.note(render_app("dropped", inputs=quoted(dropped)), "yellow")
                 self._waiting.clear()
                 self._waiting.append(item)
             else:

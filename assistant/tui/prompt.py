@@ -4,7 +4,11 @@ All decisions are the ``Assistant``'s; this module only reads inputs (typed line
 recognised from a microphone or a file) and prints replies. Inputs are read on their own thread
 and each is handled on a worker thread, so that "stop" (or Ctrl-C) said while the arm moves halts
 it at once. Other inputs that arrive during a move wait their turn; a stop drops them (stop means
-stop, not "stop, then carry on with what I said before").
+stop, not "stop, then carry on with what I said before"), and says which it dropped.
+
+A script (typed lines from a pipe or a file, not a terminal) is not live: how fast its lines
+arrive says nothing of when the person meant them. Each line is handled in order once the one
+before it has ended, and a "stop" in it stops what moves at that point of the script.
 """
 
 from __future__ import annotations
@@ -20,6 +24,7 @@ from typing import Generic, TextIO, TypeVar
 from rich.console import Console
 
 from assistant.dialogue.assistant import Assistant, Message, Reply
+from assistant.dialogue.prompts import quoted, render_app
 from assistant.tui.geometry import ObjectView, others_on_table, scene_boxes
 from assistant.tui.status import MESSAGE_STYLES, describe_next, describe_state
 
@@ -49,6 +54,9 @@ class Conversation(Generic[T]):
         is_stop: tells whether an input means "stop", to halt a running move without waiting.
         console: where to print (a rich Console; plain text when not a terminal).
         interactive: show a "> " prompt between inputs.
+        script: the inputs are a script, not live (module docstring): each waits for the one
+            before it, and nothing is pre-empted or dropped.
+        describe: an input as the user said it, to name what a stop dropped (None: unnamed).
         clock: seconds, for telling a second Ctrl-C within ``QUIT_WINDOW_S`` from a first.
     """
 
@@ -61,6 +69,8 @@ class Conversation(Generic[T]):
         is_stop: Callable[[T], bool],
         console: Console | None = None,
         interactive: bool = False,
+        script: bool = False,
+        describe: Callable[[T], str | None] = str,
         clock: Callable[[], float] = time.monotonic,
     ):
         self.assistant = assistant
@@ -71,6 +81,8 @@ class Conversation(Generic[T]):
         self._handle_one = handle
         self._is_stop = is_stop
         self._interactive = interactive
+        self._script = script
+        self._describe = describe
         self._lines: queue.Queue[T | None] = queue.Queue()
         self._replies: queue.Queue[Reply | BaseException] = queue.Queue()
         self._worker: threading.Thread | None = None
@@ -112,7 +124,7 @@ class Conversation(Generic[T]):
                 break
             except KeyboardInterrupt:
                 self.assistant.stop_now()
-                waiting.clear()
+                self._drop(waiting)
                 now = self._clock()
                 if last_interrupt is not None and now - last_interrupt <= QUIT_WINDOW_S:
                     if self._worker is not None:
@@ -158,12 +170,14 @@ class Conversation(Generic[T]):
             if isinstance(line, _ReaderFailed):
                 raise line.error
             if self._worker is not None:
-                if self._is_stop(line):
+                if self._script:
+                    waiting.append(line)  # its turn comes when what moves has ended
+                elif self._is_stop(line):
                     # Halt now; the stop itself then goes through the dialogue (which cancels
                     # the rest of a compound command and logs it) once the interrupted move has
                     # returned. What waited is dropped.
                     self.assistant.stop_now()
-                    waiting.clear()
+                    self._drop(waiting)
                     waiting.append(line)
                 else:
                     waiting.append(line)
@@ -172,6 +186,13 @@ class Conversation(Generic[T]):
         if self._worker is not None:
             self._worker.join()
             self._collect()
+
+    def _drop(self, waiting: deque[T]) -> None:
+        """Drop what waited for the move a stop halted, and say which inputs those were."""
+        names = [name for name in map(self._describe, waiting) if name]
+        waiting.clear()
+        if names:
+            self.console.print(render_app("dropped", inputs=quoted(names)), style="yellow")
 
     def _read(self, source: Iterable[T]) -> None:
         try:
@@ -210,9 +231,17 @@ def typed_prompt(
     *,
     lines: Iterable[str] | None = None,
     console: Console | None = None,
+    script: bool | None = None,
 ) -> Conversation[str]:
-    """The typed front end: one line per command, from ``lines`` or standard input."""
+    """The typed front end: one line per command, from ``lines`` or standard input.
+
+    Args:
+        script: the lines are a script (``Conversation``); by default, standard input that is
+            not a terminal is one, and ``lines`` given are live (typed as the arm moves).
+    """
     interactive = lines is None and sys.stdin.isatty()
+    if script is None:
+        script = lines is None and not interactive
     source = lines if lines is not None else _stdin_lines(sys.stdin)
 
     def is_stop(line: str) -> bool:
@@ -226,6 +255,7 @@ def typed_prompt(
         is_stop=is_stop,
         console=console,
         interactive=interactive,
+        script=script,
     )
 
 

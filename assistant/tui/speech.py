@@ -155,6 +155,7 @@ def speech_conversation(
         handle=handle,
         is_stop=lambda item: halts(item, assistant.moving_since),
         console=console,
+        describe=lambda item: item.acted_on.text or None if isinstance(item, Heard) else None,
     )
 
 

@@ -95,3 +95,65 @@ def test_a_stop_during_a_move_in_the_line_mode_goes_through_the_dialogue_and_is_
     assert ("command", "stopped") in kinds
     assert ("utterance", "stop") in kinds and ("meta", "stop") in kinds
     assert kinds.index(("command", "stopped")) < kinds.index(("meta", "stop"))
+
+
+def test_a_piped_script_answers_every_line_in_order(tmp_path):
+    """Issue 29: the lines queued behind the first move were dropped by the stop that arrived,
+    in the pipe, before that move ended. A script is run in order, at the speed of the arm."""
+    script = "move down a lot\nmove forward\nmove down\nmake me a sandwich\nstop\nundo\nquit\n"
+    out = subprocess.run(
+        [str(SCRIPT), "run", "--plain", "--object", "spoon", "--learner", "off",
+         "--sessions-dir", str(tmp_path), "--users-dir", str(tmp_path / "users")],
+        input=script, capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert out.returncode == 0 and "Traceback" not in out.stderr, out.stderr
+    answers = [
+        "Done: move down.",
+        "Done: move forward.",
+        "Done: move down.",
+        "I didn't understand that.",
+        "Stopped.",
+        "Undoing 'move down'.",
+        "Goodbye.",
+    ]
+    lines = out.stdout.splitlines()
+    found = [next(i for i, line in enumerate(lines) if line.startswith(a)) for a in answers[:1]]
+    for answer in answers[1:]:
+        after = found[-1] + 1
+        found.append(
+            next(i for i, line in enumerate(lines[after:], after) if line.startswith(answer))
+        )
+    assert found == sorted(found)
+    assert "Not done" not in out.stdout
+    (log,) = (tmp_path / "guest").glob("*.jsonl")
+    commands = [json.loads(line) for line in log.read_text().splitlines()]
+    commands = [e for e in commands if e["type"] == "command"]
+    assert [c["primitive"] for c in commands] == ["D", "F", "D"] and all(c["ok"] for c in commands)
+
+
+def test_a_stop_said_live_during_a_move_says_what_it_dropped(tmp_path):
+    """Live input keeps its rule, a stop drops what waited for the move, and now says which."""
+    from io import StringIO
+
+    from rich.console import Console
+
+    arm = PyBulletArm(seed=0, realtime=True, linear_speed_m_s=SLOW_M_S)
+    assistant = build_assistant(
+        robot=arm, seed=0, sessions_dir=tmp_path, users_dir=tmp_path, learner="off"
+    )
+    console = Console(file=StringIO(), highlight=False, width=200)
+    try:
+
+        def lines():
+            yield "move left a lot"
+            while not assistant.moving:
+                time.sleep(0.005)
+            yield "move forward"
+            yield "stop"
+
+        typed_prompt(assistant, lines=lines(), console=console).run()
+    finally:
+        arm.close()
+    printed = console.file.getvalue()
+    assert "Not done, because of the stop: 'move forward'." in printed
+    assert "Done: move forward." not in printed

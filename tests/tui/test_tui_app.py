@@ -148,6 +148,34 @@ def test_escape_during_a_move_halts_it_and_the_stop_is_logged(app_factory):
     asyncio.run(run())
 
 
+def test_a_stop_says_which_waiting_lines_it_dropped(app_factory):
+    """Issue 29: a line typed during a move waits for it; a stop drops it, and says so."""
+
+    async def run() -> None:
+        app = app_factory(realtime=True)
+        async with app.run_test(size=(80, 24)) as pilot:
+            command = app.query_one("#command", Input)
+            command.value = "move left a lot"
+            app.simulate_key("enter")
+            await until(pilot, lambda: app.assistant.moving)
+            command.value = "move forward"
+            app.simulate_key("enter")
+            lines = app.query_one(Transcript).lines_written
+            await until(pilot, lambda: "(after this move)" in lines)
+            assert app.assistant.moving
+            command.value = "stop"
+            app.simulate_key("enter")
+            await until(pilot, lambda: not app._busy)
+            lines = app.query_one(Transcript).lines_written
+            assert "(after this move)" in lines
+            assert "Not done, because of the stop: 'move forward'." in lines
+            assert "Done: move forward." not in lines
+            commands = [e for e in log_events(app) if e["type"] == "command"]
+            assert [(c["primitive"], c["reason"]) for c in commands] == [("L", "stopped")]
+
+    asyncio.run(run())
+
+
 def test_tab_accepts_the_learners_prediction(app_factory):
     async def run() -> None:
         app = app_factory(learner="offline")
