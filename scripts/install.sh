@@ -60,7 +60,10 @@ log=$(mktemp)
 # pip is quiet for about a minute on a fresh machine: say so, and show that it is still working.
 echo "install.sh: installing Grasp Assistant and its Python packages into .venv (about a minute the first time)" >&2
 start=$SECONDS
-.venv/bin/python -m pip install --quiet --disable-pip-version-check -e ".$extra" >"$log" 2>&1 &
+# The exact versions CI tested (constraints.txt, written by scripts/lock.sh), not whatever the
+# ranges of pyproject.toml admit on the day: the same install on every machine.
+.venv/bin/python -m pip install --quiet --disable-pip-version-check -c constraints.txt \
+  -e ".$extra" >"$log" 2>&1 &
 pip_pid=$!
 while kill -0 "$pip_pid" 2>/dev/null; do
   sleep 1
