@@ -144,6 +144,26 @@ def _load_phrasebook(user: str, users_dir: Path | None, notices: list[Message]) 
     return book
 
 
+def _load_own_table(folder: Path, notices: list[Message]) -> Any:
+    """The table of the person's own commands (``intent.OWN_PATTERNS_FILE``), None when they
+    have none yet; a damaged one is kept aside and noticed, and the session starts a new one."""
+    from assistant.errors import ModelMissing
+    from assistant.learning.intent import OWN_PATTERNS_FILE
+    from assistant.learning.patterns import PatternTable
+
+    path = folder / OWN_PATTERNS_FILE
+    if not path.exists():
+        return None
+    try:
+        return PatternTable.load(path)
+    except ModelMissing as e:
+        backup = keep_damaged(path)
+        _LOGGER.warning("damaged own table %s (%s); kept as %s", path, e, backup)
+        params = {"path": str(path), "backup": str(backup), "what": "learned habits"}
+        notices.append(Message("data_damaged", prompts.render("data_damaged", params), params))
+        return None
+
+
 PAST_GRASPS_READ = 20
 """How many of a user's most recent session logs are read for the pitch of their last grasp."""
 
@@ -164,17 +184,23 @@ def past_grasp_pitch(user: str, object_name: str, sessions_dir: Path | None = No
 
 
 def _orientation(
-    user: str, object_name: str, sessions_dir: Path | None, notices: list[Message]
+    user: str,
+    object_name: str,
+    sessions_dir: Path | None,
+    notices: list[Message],
+    *,
+    habit: bool = False,
 ) -> Any:
     """The predicted grasp orientation for a person's session (None: nobody grasped it yet),
-    noticed so the person knows the autonomous move will turn the gripper, and from what."""
+    noticed so the person knows the autonomous move will turn the gripper, and from what
+    (with ``habit``, that it comes after their first command when they grasped it before)."""
     from assistant.learning.grasp_history import predict_orientation
 
     prediction = predict_orientation(
         user, object_name, sessions_root(sessions_dir), paths.CORPUS_DIR
     )
     if prediction is not None:
-        params = {"object": object_name, **prediction.to_dict()}
+        params = {"object": object_name, **prediction.to_dict(), "habit": habit}
         notices.append(
             Message(
                 "orientation_predicted", prompts.render("orientation_predicted", params), params
@@ -245,7 +271,7 @@ def build_assistant(
     session_path: Path | None = None,
     record: bool = True,
     learner: str = "off",
-    learner_settings: str = "paper",
+    learner_settings: str = "personal",
     models_dir: Path | None = None,
     confirm_autonomous: bool = False,
     simulated: bool = False,
@@ -312,7 +338,12 @@ def build_assistant(
         personal = models_dir is None and folder != paths.MODELS_DIR
         settings = dict(SETTINGS[learner_settings])
         if orient and not simulated:
-            settings["orientation"] = _orientation(user, object_name, sessions_dir, notices)
+            habit = bool(settings.get("habit"))
+            settings["orientation"] = _orientation(
+                user, object_name, sessions_dir, notices, habit=habit
+            )
+        if settings.get("personal") and not simulated:
+            settings["own"] = _load_own_table(user_models_dir(user, users_dir), notices)
         intent = _load_learner(folder, learner, notices, personal=personal, settings=settings)
 
     writer = None

@@ -184,9 +184,10 @@ def _on_meta(config: DialogueConfig, state: DialogueState, event: UtteranceHeard
         if meta.name == "no":
             state = _declined(state)
             return state, (_record_autonomous(pending, accepted=False), Say("declined"))
-        state = replace(state, pending=None)
-        state = replace(state, in_flight=state.in_flight + 1, autonomous_rest=pending.rest)
-        params = _announced(config, pending.action, pending.rest, around=pending.around)
+        state = replace(state, pending=None, in_flight=state.in_flight + 1,
+                        autonomous_rest=pending.rest, autonomous_reason=pending.reason)  # fmt: skip
+        params = _announced(config, pending.action, pending.rest, around=pending.around,
+                            habit_grasps=pending.habit_grasps)  # fmt: skip
         return state, (
             Say("announce_autonomous", params),
             Execute(pending.action, autonomous=True),
@@ -211,7 +212,7 @@ def _on_completed(
         effects.append(
             Record(
                 AutonomousMoveLogged(
-                    "orientation" if turning else "approach_stage",
+                    "orientation" if turning else state.autonomous_reason,
                     _list(event.action.target_xyz),
                     accepted=True,
                     result=result,
@@ -416,7 +417,7 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
         effects.append(
             Record(
                 AutonomousMoveLogged(
-                    "approach_stage",
+                    intent.reason,
                     _list(target),
                     accepted=False,
                     announced=False,
@@ -429,7 +430,7 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
     # Said so: the move ends with the open fingers around the object, not above it.
     around = ends_around(target, event.object_xyz, config.endpoint_offset_m)
     params = {
-        **_announced(config, first, tuple(rest), around=around),
+        **_announced(config, first, tuple(rest), around=around, habit_grasps=intent.habit_grasps),
         "stage_probability": round(intent.stage_probability or 0.0, 3),
     }
     if config.confirm_autonomous:
@@ -437,15 +438,17 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
             return state, tuple(effects)
         pending = PendingMove(
             action=first,
-            reason="approach_stage",
+            reason=intent.reason,
             stage=intent.stage,
             rest=tuple(rest),
             around=around,
+            habit_grasps=intent.habit_grasps,
         )
         state = replace(state, pending=pending)
         effects.append(Say("offer_autonomous", params))
         return state, tuple(effects)
-    state = replace(state, in_flight=state.in_flight + 1, autonomous_rest=tuple(rest))
+    state = replace(state, in_flight=state.in_flight + 1, autonomous_rest=tuple(rest),
+                    autonomous_reason=intent.reason)  # fmt: skip
     effects += [Say("announce_autonomous", params), Execute(first, autonomous=True)]
     return state, tuple(effects)
 
@@ -575,11 +578,17 @@ def _target_params(action: RobotAction, rest: tuple[RobotAction, ...] = ()) -> d
 
 
 def _announced(
-    config: DialogueConfig, action: RobotAction, rest: tuple[RobotAction, ...], *, around: bool
+    config: DialogueConfig,
+    action: RobotAction,
+    rest: tuple[RobotAction, ...],
+    *,
+    around: bool,
+    habit_grasps: int = 0,
 ) -> dict[str, object]:
-    """What an autonomous move's offer and announcement say: its facts, the object, and
-    whether it ends around the object."""
-    return {**_target_params(action, rest), "object": config.object_name, "around": around}
+    """What an autonomous move's offer and announcement say: its facts, the object, whether it
+    ends around the object, and whether it goes where the person grasped it before."""
+    params = {**_target_params(action, rest), "object": config.object_name, "around": around}
+    return {**params, "habit_grasps": habit_grasps} if habit_grasps else params
 
 
 def _list(xyz: Vec3 | None) -> list[float] | None:

@@ -286,16 +286,31 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
         if p.get("primitive"):
             return f"Undoing '{PRIMITIVE_NAMES.get(p['primitive'], p['primitive'])}'."
         return "Undoing the last move."
+    if key == "announce_autonomous" and p.get("habit_grasps"):
+        return (
+            f"Heads up: you grasped the {p.get('object', 'object')} this way "
+            f"{_times(int(p['habit_grasps']))}, so I'm taking the gripper there. Say 'stop'."
+        )
     if key == "announce_autonomous":
         # The object, not coordinates: the sentence is read during the move, or spoken.
         turn = ", turning the gripper as it is usually grasped" if p.get("turns") else ""
         return f"Heads up: I'm moving on my own {_place(p)} {_the(p)}{turn}. Say 'stop'."
+    if key == "orientation_predicted" and p.get("habit") and p.get("source") == "own":
+        return (
+            f"You grasped the {p.get('object', 'object')} {_times(int(p.get('grasps', 1)))}: "
+            "after your first command I'll take the gripper there, turned as you had it."
+        )
     if key == "orientation_predicted":
         whose = "you" if p.get("source") == "own" else "people"
         n = p.get("grasps", 0)
         return (
             f"When I move on my own, I'll turn the gripper the way {whose} grasped the "
             f"{p.get('object', 'object')} before ({n} grasp{'s' if n != 1 else ''})."
+        )
+    if key == "offer_autonomous" and p.get("habit_grasps"):
+        return (
+            f"You grasped the {p.get('object', 'object')} this way "
+            f"{_times(int(p['habit_grasps']))}: shall I take the gripper there? (yes/no)"
         )
     if key == "offer_autonomous":
         return f"You seem to be approaching {_the(p)}. Shall I move {_place(p)} it? (yes/no)"
@@ -506,6 +521,15 @@ APP_LINES: dict[str, str] = {
     "still says where the fingers are.",
 }
 """The full-screen app's own sentences (``assistant/tui/app.py``), beside the dialogue's."""
+
+
+def _times(n: int) -> str:
+    """How often, in words.
+
+    >>> _times(1), _times(2), _times(4)
+    ('before', 'twice before', '4 times before')
+    """
+    return {1: "before", 2: "twice before"}.get(n, f"{n} times before")
 
 
 def quoted(texts: Iterable[str]) -> str:

@@ -50,6 +50,14 @@ class Intent:
     """How high above the object's geometric centre the approach should end (where earlier
     grasps of it closed, ``OrientationPrediction.height_m``), if the arm's check of the whole
     move passes; None: the paper's 2.3 cm (``DialogueConfig.endpoint_offset_m``)."""
+    habit_grasps: int = 0
+    """The approach is offered early, to where this person grasped the object before (their own
+    grasps of it, this many): the cue is their history, not the approach stage; 0: it is not."""
+
+    @property
+    def reason(self) -> str:
+        """Why an approach is offered, as logged: ``habit`` or ``approach_stage``."""
+        return "habit" if self.habit_grasps else "approach_stage"
 
 
 @dataclass(frozen=True, slots=True)
@@ -65,6 +73,8 @@ class PendingMove:
     turning the wrist to a predicted roll)."""
     around: bool = False
     """The move ends with the open fingers around the object (said so when it starts)."""
+    habit_grasps: int = 0
+    """The move goes to where the person grasped the object before, this many times (said so)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -123,6 +133,8 @@ class DialogueState:
     autonomous_rest: tuple[RobotAction, ...] = ()
     """The rest of an autonomous move under way, carried out one action at a time (so a stop or
     a refusal ends it)."""
+    autonomous_reason: str = "approach_stage"
+    """Why the autonomous move under way was made (``Intent.reason``), as its log says."""
     queued_stage: str | None = None
     queued_phrase: str | None = None
     """What was said for the queued commands (logged with each of them)."""

@@ -32,6 +32,18 @@ seventh"), the ``right`` reading in 15 (median 9).
 Modes: ``offline`` keeps the pattern table and extends it with every observed command and every
 learned session; ``online`` starts each session (``reset()``) with an empty table of the same
 parameters, so only the current session is known (the paper's two tables).
+
+Beyond the paper, the engine can weigh the person (``SETTINGS["personal"]``):
+
+- ``own``: a pattern table of the person's own commands only, which predicts first; the shared
+  table (the seed corpus, extended offline) is backed off to where the person's own history
+  does not know the pattern or predicts nothing above the threshold. A habit the person showed
+  twice is then predicted even where 1,119 commands of the corpus say otherwise.
+- ``habit``: when the orientation prediction comes from the person's own earlier grasps of this
+  object (``OrientationPrediction.source == "own"``), the approach is offered after their first
+  command of the session (``Intent.habit_grasps``), to where and as they grasped it, instead of
+  waiting for Phase II to find the approach stage; the dialogue checks it whole, announces it
+  (or asks), and it stays stoppable and undoable. A newcomer gets the paper's trigger.
 """
 
 from __future__ import annotations
@@ -58,9 +70,23 @@ SETTINGS: dict[str, dict[str, object]] = {
         "filtered": True,
         "filter_on": "confident",
     },
+    "personal": {
+        "threshold": 0.7,
+        "strict": True,
+        "test_window": 3,
+        "filtered": False,
+        "personal": True,
+        "habit": True,
+    },
 }
-"""Named engine configurations: the paper's (the default), the earlier unfiltered one, and the
-paper's with the other reading of its filter (``confident``)."""
+"""Named engine configurations: the paper's, the earlier unfiltered one, the paper's with the
+other reading of its filter (``confident``), and ``personal``: Phase II after every command, the
+person's own table first, and the early move for an object they grasped before (the module
+docstring)."""
+HABIT_AFTER_COMMANDS = 1
+"""The early move to a person's own grasp of the object is offered after this many commands:
+the first says they have started, and where they begin is still far from the object."""
+OWN_PATTERNS_FILE = "own_patterns.json"
 FILTER_ON: tuple[str, ...] = ("right", "confident")
 """Which commands the filter passes: those Phase I predicted right, or predicted at all."""
 ENDPOINT_ABOVE_M = 0.023
@@ -94,6 +120,10 @@ class IntentEngine:
         strict: predict only when p > threshold (the paper's "greater than"); else p >= it.
         orientation: the predicted grasp orientation for this session's user and object
             (``OrientationPredictor.predict``); None keeps the gripper's orientation.
+        personal: keep a table of the person's own commands (``own``) and predict from it first.
+        own: that table, as learned so far (an empty one when ``personal`` and None).
+        habit: offer the approach early when ``orientation`` comes from the person's own
+            grasps of the object (the module docstring).
     """
 
     def __init__(
@@ -108,6 +138,9 @@ class IntentEngine:
         strict: bool = True,
         orientation: OrientationPrediction | None = None,
         filter_on: str = "right",
+        personal: bool = False,
+        own: PatternTable | None = None,
+        habit: bool = False,
     ):
         if filter_on not in FILTER_ON:
             raise ValueError(f"expected filter_on in {FILTER_ON}, actually: {filter_on!r}")
@@ -124,6 +157,16 @@ class IntentEngine:
         self.orientation = orientation
         self.strict = strict
         self.filter_on = filter_on
+        self.personal = personal
+        self.own = own
+        self.habit = habit
+        if personal and own is None:
+            self.own = PatternTable(
+                min_length=patterns.min_length,
+                max_length=patterns.max_length,
+                min_count=patterns.min_count,
+            ).clear()
+        self._own_predictor = None if self.own is None else self._new_predictor(self.own)
         self._table = patterns
         self._predictor = self._new_predictor(patterns)
         self._observed: list[str] = []
@@ -146,10 +189,12 @@ class IntentEngine:
         return cls(patterns, stages, **options)  # type: ignore[arg-type]
 
     def save(self, models_dir: Path | str) -> None:
-        """Write the (extended) offline table and the classifier back as JSON."""
+        """Write the (extended) offline table, the person's own and the classifier as JSON."""
         models_dir = Path(models_dir)
         self.patterns.save(models_dir / PATTERNS_FILE)
         self.stages.save(models_dir / STAGES_FILE)
+        if self.own is not None:
+            self.own.save(models_dir / OWN_PATTERNS_FILE)
 
     @property
     def table(self) -> PatternTable:
@@ -166,8 +211,27 @@ class IntentEngine:
             ).clear()
             self._predictor = self._new_predictor(self._table)
         self._predictor.reset()
+        if self._own_predictor is not None:
+            self._own_predictor.reset()
         self._observed = []
         self._pending = None
+
+    def _predict(self) -> tuple[Prediction | None, PatternTable, tuple[str, ...]]:
+        """The next command from the person's own table, else the shared one: the prediction,
+        the table it came from and the pattern it was looked up with."""
+        own = self._own_predictor
+        if own is not None:
+            guess = own.predict()
+            if guess is not None:
+                return guess, own.table, own.pattern
+        return self._predictor.predict(), self._table, self._predictor.pattern
+
+    @property
+    def habit_move(self) -> bool:
+        """Whether this session's approach is offered early: the orientation prediction comes
+        from the person's own grasps of the object."""
+        hint = self.orientation
+        return self.habit and hint is not None and hint.source == "own"
 
     def observe(self, primitive: str) -> Intent:
         """The user gave ``primitive``: learn it, then say what comes next and where we are."""
@@ -175,27 +239,32 @@ class IntentEngine:
             self.filter_on == "confident" or self._pending.command == primitive
         )
         self._predictor.observe(primitive)
+        if self._own_predictor is not None:
+            self._own_predictor.observe(primitive)
         self._observed.append(primitive)
-        self._pending = self._predictor.predict()
+        self._pending, table, pattern = self._predict()
         stage: str | None = None
         stage_probability: float | None = None
         if len(self._observed) >= self.test_window and (not self.filtered or was_predicted):
             stage, stage_probability = self.stages.classify(self._observed[-self.test_window :])
         pending = self._pending
-        hint = self.orientation if stage == "T" else None
-        counts = {} if pending is None else self._table.next_counts(self._predictor.pattern)
+        early = self.habit_move and len(self._observed) == HABIT_AFTER_COMMANDS
+        approach = stage == "T" or early
+        hint = self.orientation if approach else None
+        counts = {} if pending is None else table.next_counts(pattern)
         intent = Intent(
             next_command=None if pending is None else pending.command,
             next_probability=None if pending is None else pending.probability,
             stage=stage,
             stage_probability=stage_probability,
-            approach=stage == "T",
+            approach=approach,
             pitch_deg=None if hint is None else hint.pitch_deg,
             roll_deg=None if hint is None else hint.roll_deg,
             offset_xy_m=None if hint is None else hint.offset_xy_m,
             height_m=None if hint is None else hint.height_m,
             next_seen=0 if pending is None else counts.get(pending.command, 0),
             next_total=sum(counts.values()),
+            habit_grasps=hint.grasps if early and hint is not None else 0,
         )
         _LOGGER.debug("observed %s -> %s", primitive, intent)
         return intent

@@ -104,12 +104,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--learner-settings",
-        choices=("paper", "unfiltered", "confident"),
-        default="paper",
-        help="paper (default): the stage after a command Phase I predicted right, from the last "
-        "2 commands, predictions with p > 0.7; unfiltered: the stage after every command, from "
-        "the last 3, p >= 0.7; confident: as paper, after every command Phase I predicted, right "
-        "or wrong",
+        choices=("personal", "paper", "unfiltered", "confident"),
+        default="personal",
+        help="personal (default): your own habits first, and for an object you grasped before "
+        "the gripper is taken there after your first command; paper: the stage after a command "
+        "Phase I predicted right, from the last 2 commands, predictions with p > 0.7; "
+        "unfiltered: the stage after every command, from the last 3, p >= 0.7; confident: as "
+        "paper, after every command Phase I predicted, right or wrong",
     )
     p.add_argument(
         "--no-orient",

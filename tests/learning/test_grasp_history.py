@@ -76,7 +76,9 @@ def test_run_predicts_announces_and_records_it_and_no_orient_turns_it_off(histor
             notices = [m for m in assistant.notices if m.key == "orientation_predicted"]
             if orient:
                 assert assistant.intent.orientation.source == "own"
-                assert "the way you grasped the spoon before (2 grasps)" in notices[0].text
+                # The default settings take the gripper there early (issue 30), and say so.
+                assert notices[0].text.startswith("You grasped the spoon twice before: after "
+                                                  "your first command")  # fmt: skip
                 assert start["orientation"]["roll_deg"] == pytest.approx(12.0)
             else:
                 assert assistant.intent.orientation is None and not notices

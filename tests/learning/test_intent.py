@@ -119,3 +119,42 @@ def test_the_default_is_the_papers_configuration():
         engine = IntentEngine(table.copy(), stages, **SETTINGS[name])
         engine.observe("A")
         assert engine.observe("B").next_command == predicted
+
+
+def test_a_habit_the_person_showed_twice_wins_over_the_corpus():
+    """Issue 30: two identical sessions barely moved a table of 1,119 corpus commands. With the
+    person's own table first, their twice-repeated habit is predicted where the seed corpus
+    predicts something else (or nothing)."""
+    from assistant import paths
+
+    shared = PatternTable.load(paths.MODELS_DIR / "patterns.json")
+    stages = StageClassifier.load(paths.MODELS_DIR / "stages.json")
+    habit = ["TD", "TD", "RL", "L", "B", "D", "D", "C", "U"]
+    corpus_guess = IntentEngine(shared.copy(), stages, **SETTINGS["paper"])
+    guesses = [corpus_guess.observe(p).next_command for p in habit[:-1]]
+    assert guesses != habit[1:]  # the corpus does not know this person
+    engine = IntentEngine(shared.copy(), stages, **SETTINGS["personal"])
+    for _ in range(2):
+        engine.reset()
+        for p in habit:
+            engine.observe(p)
+    engine.reset()
+    intents = [engine.observe(p) for p in habit[:-1]]
+    predicted = [i.next_command for i in intents]
+    # From the second command on (the paper's pattern starts with two) every next one is theirs.
+    assert predicted[1:] == habit[2:]
+    assert all(i.next_seen == i.next_total == 2 for i in intents[1:])
+    assert engine.own is not None and engine.own.n_commands_ == 3 * len(habit) - 1
+
+
+def test_the_early_move_is_offered_only_for_an_object_grasped_before():
+    from assistant.learning.orientation import OrientationPrediction
+
+    def early(source: str, settings: str) -> list[bool]:
+        hint = OrientationPrediction(-90.0, 30.0, source, grasps=2)
+        engine = _engine(**SETTINGS[settings], orientation=hint)
+        return [engine.observe(p).habit_grasps == 2 for p in HABIT[:4]]
+
+    assert early("own", "personal") == [True, False, False, False]  # after the first command
+    assert early("everyone", "personal") == [False] * 4  # nobody's but theirs
+    assert early("own", "paper") == [False] * 4  # the paper's trigger only
