@@ -5,7 +5,8 @@
   ``assistant.learning.evaluate``): the paper's algorithm at t = 0.3..0.8, the frequency
   baseline, IPAM and the back-off predictor; ``--per-line`` learns each line on its own.
 - ``learn fit [--sessions DIR] [--out DIR]``: the pattern table and the stage classifier from
-  session logs, written as ``patterns.json`` and ``stages.json``.
+  session logs, written as ``patterns.json`` and ``stages.json``, and beside them the stage
+  classifier that knows the arm (``pose_stages.json``, ``assistant.learning.pose_stages``).
 """
 
 from __future__ import annotations
@@ -65,7 +66,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         type=Path,
         default=None,
         metavar="DIR",
-        help="where to write patterns.json and stages.json (default: models/)",
+        help="where to write patterns.json, stages.json and pose_stages.json (default: models/)",
     )
     fit.add_argument(
         "--train-window",
@@ -140,6 +141,7 @@ def _fit(args: argparse.Namespace) -> int:
     from assistant.learning.data import has_labels, infer_stages, labelled_of, sequences_of
     from assistant.learning.intent import PATTERNS_FILE, STAGES_FILE
     from assistant.learning.patterns import PatternTable
+    from assistant.learning.pose_stages import POSE_STAGES_FILE, PoseStageClassifier, steps_of
     from assistant.learning.stages import StageClassifier
     from assistant.paths import MODELS_DIR
 
@@ -177,8 +179,14 @@ def _fit(args: argparse.Namespace) -> int:
             stages = StageClassifier(train_window=args.train_window, label=label).fit(labelled)
         except ValueError as again:
             raise ConfigError(str(again), key="--train-window") from again
+    steps = [(steps_of(s), stages_of) for s, (_, stages_of) in zip(sessions, labelled, strict=True)]
+    try:
+        pose = PoseStageClassifier(train_window=args.train_window, label=label).fit(steps)
+    except ValueError as e:
+        raise ConfigError(str(e), key="--train-window") from e
     patterns_path = table.save(out / PATTERNS_FILE)
     stages_path = stages.save(out / STAGES_FILE)
+    pose_path = pose.save(out / POSE_STAGES_FILE)
     summary = {
         "sessions": len(sessions),
         "commands": table.n_commands_,
@@ -189,6 +197,7 @@ def _fit(args: argparse.Namespace) -> int:
         "label": label,
         "patterns_file": str(patterns_path),
         "stages_file": str(stages_path),
+        "pose_stages_file": str(pose_path),
     }
     if args.json:
         print(json.dumps(summary))
@@ -207,4 +216,5 @@ def _fit(args: argparse.Namespace) -> int:
             f"wrote {stages_path} (stages {', '.join(stages.classes_)}, "
             f"train window {args.train_window})"
         )
+        print(f"wrote {pose_path} (stages from the commands, their magnitudes and the arm's pose)")
     return 0

@@ -13,5 +13,5 @@ from assistant.paths import MODELS_DIR
 def test_models_match_a_fresh_fit_of_the_seed_corpus(tmp_path, capsys):
     assert main(["learn", "fit", "--out", str(tmp_path)]) == 0
     capsys.readouterr()
-    for name in ("patterns.json", "stages.json"):
+    for name in ("patterns.json", "stages.json", "pose_stages.json"):
         assert (tmp_path / name).read_bytes() == (MODELS_DIR / name).read_bytes(), name

@@ -10,6 +10,7 @@ import pytest
 from assistant.errors import AssistantError
 from assistant.learning import cli
 from assistant.learning.intent import IntentEngine
+from assistant.learning.pose_stages import CommandStep, PoseStageClassifier
 
 KEYS = {
     "predictor",
@@ -83,6 +84,11 @@ def test_fit_writes_models_the_engine_loads(session_dir, tmp_path, capsys):
     summary = json.loads(capsys.readouterr().out)
     assert summary["sessions"] == 12 and summary["patterns"] > 0
     assert (out / "patterns.json").exists() and (out / "stages.json").exists()
+    # beside them, the classifier that knows the arm (issue 30, item 4); these logs have no pose
+    assert summary["pose_stages_file"] == str(out / "pose_stages.json")
+    pose = PoseStageClassifier.load(out / "pose_stages.json")
+    assert pose.train_window == 3 and pose.classes_ == summary["stages"]
+    assert pose.classify_recent([CommandStep("F"), CommandStep("D")]) is not None
     engine = IntentEngine.load(out)
     intent = engine.observe("F")
     assert intent.stage is None

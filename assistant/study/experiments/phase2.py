@@ -32,6 +32,13 @@ What is run (paper III-B.4-5, Figs. 14-17, Table III; our reading where the text
   filter has no filtered accuracy and is left out of that pair's mean and test.
 - Beside the paper's features, the ``recency`` encoding (counts + the last command) is scored
   unfiltered in the same batches (``recency`` in the CSV).
+- Beyond the paper, the classifier that knows what the arm knows
+  (:class:`~assistant.learning.pose_stages.PoseStageClassifier`: the window's codes and
+  magnitudes, the arm's pose after it, the session so far; never the object's pose) is fitted
+  on the same training sessions and windows and scored on the same test windows, unfiltered
+  (``pose``) and with the paper's filter (``filtered_pose``, the windows ``filtered`` passes).
+  Its steps are read from the study's session logs (``study.folder``); a session whose log
+  cannot be found is scored from its codes alone (the features of its poses left out).
 """
 
 from __future__ import annotations
@@ -45,6 +52,8 @@ from typing import Any
 import numpy as np
 
 from assistant.learning import PaperPredictor, PatternTable, StageClassifier, labelled_windows
+from assistant.learning.pose_stages import CommandStep, PoseStageClassifier, steps_of
+from assistant.sessions.store import iter_session_files, load_session
 from assistant.study.experiments.phase1 import paired_p
 from assistant.study.experiments.study import Study, StudySession
 
@@ -60,7 +69,11 @@ VARIANTS: tuple[str, ...] = (
     "filtered_confident",
     "filtered_frozen",
     "recency",
+    "pose",
+    "filtered_pose",
 )
+POSE_VARIANTS: tuple[str, ...] = ("pose", "filtered_pose")
+"""The classifier that knows the arm: unfiltered, and on the windows ``filtered`` passes."""
 FILTERS: tuple[str, ...] = ("filtered", "filtered_confident", "filtered_frozen")
 
 
@@ -112,6 +125,28 @@ def _labelled(sessions: Sequence[StudySession]) -> list[tuple[tuple[str, ...], t
     return [(s.commands, s.stages) for s in sessions]
 
 
+def session_steps(study: Study, sessions: Sequence[StudySession]) -> list[list[CommandStep]]:
+    """Each session's steps (commands with their magnitudes and poses) from its log in
+    ``study.folder``; codes alone (poses unknown) for a session whose log is not found there."""
+    paths: dict[str, list] = {}
+    if study.folder is not None and study.folder.is_dir():
+        for path in iter_session_files(study.folder):
+            paths.setdefault(path.name, []).append(path)
+    out: list[list[CommandStep]] = []
+    for s in sessions:
+        found = None
+        for path in paths.get(s.source, []):
+            steps = steps_of(load_session(path))
+            if tuple(step.primitive for step in steps) == s.commands:
+                found = steps
+                break
+        if found is None:
+            _LOGGER.warning("no log of %s in %s: its poses are unknown", s.source, study.folder)
+            found = [CommandStep(c) for c in s.commands]
+        out.append(found)
+    return out
+
+
 def run_phase2(
     study: Study,
     *,
@@ -128,6 +163,7 @@ def run_phase2(
         raise ValueError(
             f"phase 2 needs at least 3 sessions with stage labels, got {len(sessions)}"
         )
+    steps = session_steps(study, sessions)
     rng = np.random.default_rng(seed)
     result = Phase2Result(
         train_windows=tuple(train_windows), test_windows=tuple(test_windows), label=label
@@ -136,19 +172,23 @@ def run_phase2(
         train_idx, test_idx = split_sessions(len(sessions), rng)
         train = [sessions[i] for i in train_idx]
         test = [sessions[i] for i in test_idx]
+        test_steps = [steps[i] for i in test_idx]
         result.splits.append((len(train), len(test)))
         table = PatternTable().fit([s.commands for s in train])
         masks = [predicted_commands(table, s.commands, threshold, learn=True) for s in test]
         frozen = [predicted_commands(table, s.commands, threshold)[0] for s in test]
         # the test windows of each width, with their labels and filter flags
         tests: dict[int, tuple[list, list, dict[str, np.ndarray]]] = {}
+        pose_windows: dict[int, list[list[CommandStep]]] = {}
         for tw in test_windows:
             windows, labels = [], []
+            pose_windows[tw] = []
             flags: dict[str, list[bool]] = {name: [] for name in FILTERS}
-            for s, (ok, conf), still in zip(test, masks, frozen, strict=True):
+            for s, st, (ok, conf), still in zip(test, test_steps, masks, frozen, strict=True):
                 w, y, ends = labelled_windows(s.commands, s.stages, tw, label=label)
                 windows += w
                 labels += y
+                pose_windows[tw] += [st[: e + 1] for e in ends]  # each window's session so far
                 flags["filtered"] += [ok[e] for e in ends]
                 flags["filtered_confident"] += [conf[e] for e in ends]
                 flags["filtered_frozen"] += [still[e] for e in ends]
@@ -166,10 +206,27 @@ def run_phase2(
                     ).fit(_labelled(train))
                 except ValueError:
                     fitted[features] = None  # no training window that long
+            try:
+                pose: PoseStageClassifier | None = PoseStageClassifier(
+                    train_window=w, label=label
+                ).fit([(steps[i], sessions[i].stages) for i in train_idx])
+            except ValueError:
+                pose = None
             for tw in test_windows:
                 windows, labels, masks_tw = tests[tw]
                 y = np.asarray(labels)
+                posed = (
+                    None
+                    if pose is None or not windows
+                    else np.asarray(pose.predict(pose_windows[tw], window=tw))
+                )
                 for variant in VARIANTS:
+                    if variant in POSE_VARIANTS:
+                        mask = masks_tw["filtered"] if variant == "filtered_pose" else None
+                        result.accuracy.setdefault((variant, w, tw), []).append(
+                            _hits(posed, y, mask)
+                        )
+                        continue
                     clf = fitted["recency" if variant == "recency" else "counts"]
                     mask = masks_tw.get(variant)
                     result.accuracy.setdefault((variant, w, tw), []).append(
@@ -187,6 +244,17 @@ def _accuracy(clf: StageClassifier | None, windows: list, y: np.ndarray, mask) -
         windows = [w for w, m in zip(windows, mask, strict=True) if m]
         y = y[mask]
     predicted = np.asarray(clf.predict(windows))
+    return float(np.mean(predicted == y))
+
+
+def _hits(predicted: np.ndarray | None, y: np.ndarray, mask) -> float:
+    """The accuracy of ``predicted`` (every test window) on the windows ``mask`` passes."""
+    if predicted is None:
+        return math.nan
+    if mask is not None:
+        if not mask.any():
+            return math.nan
+        predicted, y = predicted[mask], y[mask]
     return float(np.mean(predicted == y))
 
 
@@ -254,6 +322,10 @@ def aggregate_test(result: Phase2Result, variant: str = "filtered") -> dict[str,
 
 
 def figures(result: Phase2Result) -> list[dict[str, Any]]:
-    """The ``--json`` form: the paper's two methods per (train, test) window pair."""
-    keep = ("train_window", "test_window", "filtered", "mean", "sd")
-    return [{k: r[k] for k in keep} for r in rows(result, ("unfiltered", "filtered"))]
+    """The ``--json`` form: per (train, test) window pair the paper's two methods
+    (``unfiltered``, ``filtered``) and beside them the classifier that knows the arm (``pose``,
+    ``filtered_pose``); ``variant`` says which."""
+    keep = ("train_window", "test_window", "variant", "filtered", "mean", "sd")
+    return [
+        {k: r[k] for k in keep} for r in rows(result, ("unfiltered", "filtered", *POSE_VARIANTS))
+    ]

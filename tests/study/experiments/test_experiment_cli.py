@@ -63,6 +63,14 @@ def test_phase2_report_folder_and_json(study_dir, tmp_path, capsys):
     }
     assert {r["filtered"] for r in rows} == {False, True}
     assert figures["per_seed"][0]["within"] != figures["per_seed"][1]["within"]
+    # issue 30, item 4: the classifier that knows the arm, printed beside the paper's
+    cell = {(r["variant"], r["train_window"], r["test_window"]): r for r in rows}
+    for variant in ("unfiltered", "filtered", "pose", "filtered_pose"):
+        assert cell[(variant, 3, 2)]["mean"] is not None, variant
+    across = {r["figure"]: r for r in figures["across_seeds"]}
+    for variant in ("unfiltered", "pose", "filtered_pose"):
+        row = across[f"within {variant} train 3 test 2: accuracy"]
+        assert row["low"] <= row["mean"] <= row["high"]  # mean and 95 % interval over the seeds
     for reading in ("within", "last"):
         for tw in range(2, 6):
             assert (out / "seed-3" / reading / f"fig14-17_test_window_{tw}.png").exists()

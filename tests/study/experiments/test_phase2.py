@@ -67,9 +67,52 @@ def test_filtered_windows_are_classified_better_on_habitual_streams(result):
 
 def test_json_figures(result):
     figures = phase2.figures(result)
-    assert len(figures) == 5 * 4 * 2
-    assert set(figures[0]) == {"train_window", "test_window", "filtered", "mean", "sd"}
+    assert len(figures) == 5 * 4 * 4
+    assert set(figures[0]) == {"train_window", "test_window", "variant", "filtered", "mean", "sd"}
+    assert {f["variant"] for f in figures} == {"unfiltered", "filtered", "pose", "filtered_pose"}
+    assert all(f["filtered"] == f["variant"].startswith("filtered") for f in figures)
     assert all(f["mean"] is None or not math.isnan(f["mean"]) for f in figures)
+
+
+@pytest.fixture(scope="module")
+def posed(tmp_path_factory):
+    """A third of the committed corpus (users u01..u05, real poses) and its Phase II, 2 batches."""
+    import shutil
+
+    from assistant.paths import CORPUS_DIR
+
+    folder = tmp_path_factory.mktemp("posed")
+    for path in sorted(CORPUS_DIR.glob("u0[1-5]-*.jsonl")):
+        shutil.copy(path, folder / path.name)
+    study = load_study(folder)
+    return study, phase2.run_phase2(study, seed=0, batches=2, train_windows=(3,))
+
+
+def test_the_arm_knowing_classifier_is_scored_beside_the_papers(posed):
+    """Issue 30, item 4: the same batches and test windows, with the arm's pose; better."""
+    study, result = posed
+    steps = phase2.session_steps(study, study.all_sessions())
+    assert all(s.after is not None for st in steps for s in st)  # read from the logs
+    rows = {(r["variant"], r["test_window"]): r for r in phase2.rows(result)}
+    for tw in (2, 3, 4, 5):
+        assert rows[("pose", tw)]["batches"] == 2
+        assert rows[("pose", tw)]["p_value"] is not None  # paired with the paper's, batch by batch
+    assert rows[("pose", 2)]["mean"] > rows[("unfiltered", 2)]["mean"] + 0.05
+    assert rows[("filtered_pose", 2)]["filtered"] and not rows[("pose", 2)]["filtered"]
+
+
+def test_the_pose_reading_is_seeded(posed):
+    study, result = posed
+    again = phase2.run_phase2(study, seed=0, batches=2, train_windows=(3,))
+    assert again.accuracy[("pose", 3, 2)] == result.accuracy[("pose", 3, 2)]
+    other = phase2.run_phase2(study, seed=1, batches=2, train_windows=(3,))
+    assert other.accuracy[("pose", 3, 2)] != result.accuracy[("pose", 3, 2)]
+
+
+def test_sessions_without_poses_are_scored_from_their_words(result):
+    """The synthetic folder logs no pose: the classifier still scores it, from its words."""
+    values = result.accuracy[("pose", 3, 2)]
+    assert all(0.0 < v <= 1.0 for v in values)
 
 
 def test_same_seed_same_figures(study_dir, result):
