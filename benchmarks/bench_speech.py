@@ -33,9 +33,10 @@ Every clip goes through the whole ``SpeechPipeline`` (endpointer, recognizer, de
 - **Code paths** (``paths_*``): CTranslate2 chooses its kernels by the CPU; Whisper runs on one
   pinned path (``assistant/speech/cpu.py``). The real and synthetic clips are decided on it, on
   the library's own choice for this CPU (``native``: AVX-512 and MKL on an Intel AVX-512 machine,
-  the pinned path itself on an AVX2 AMD one), and on two other paths a machine could take (AVX,
-  and MKL): how many clips get another decision (``decisions_differ_<path>``), and the CPU time
-  each takes against the pinned one (``cpu_ratio_<path>``).
+  the pinned path itself on an AVX2 AMD one), and on a lower instruction set (AVX: a probe of
+  how far decisions move with the arithmetic where the machine's best is the pinned one): how
+  many clips get another decision (``decisions_differ_<path>``), and the CPU time each takes
+  against the pinned one (``cpu_ratio_<path>``).
 - Vosk: only the adapter's mechanics on the Korean model from PyPI (``vosk_ko_*``); resident
   memory of each recognizer (``*_rss_mb``).
 """
@@ -355,13 +356,12 @@ def _synthetic(pipeline, entries: list[dict]) -> dict[str, object]:
 OTHER_PATHS: dict[str, dict[str, str]] = {
     "native": {"CT2_FORCE_CPU_ISA": "", "CT2_USE_MKL": "", "ONEDNN_MAX_CPU_ISA": ""},
     "avx": {"CT2_FORCE_CPU_ISA": "AVX", "CT2_USE_MKL": "0", "ONEDNN_MAX_CPU_ISA": "AVX"},
-    "mkl": {"CT2_FORCE_CPU_ISA": "AVX2", "CT2_USE_MKL": "1", "ONEDNN_MAX_CPU_ISA": "AVX2"},
 }
 """Code paths compared with the pinned one (an empty value: the library's own choice)."""
 
 
 def _paths(quick: bool) -> dict[str, object]:
-    """Each clip decided on the pinned path and on ``OTHER_PATHS``, two processes at a time."""
+    """Each clip decided on the pinned path and on ``OTHER_PATHS``, in processes side by side."""
     from assistant.speech.cpu import PINNED, best_isa, cpu_flags
     from benchmarks.decisions import decide_in_process
 
@@ -369,12 +369,12 @@ def _paths(quick: bool) -> dict[str, object]:
     runs = {"pinned": PINNED, **OTHER_PATHS}
     decided: dict[str, dict] = {}
     with tempfile.TemporaryDirectory() as tmp:
-        names = list(runs)
-        for pair in (names[:2], names[2:]):
-            procs = {n: decide_in_process(runs[n], every, Path(tmp) / f"{n}.json") for n in pair}
-            for name, proc in procs.items():
-                if proc.wait() == 0:
-                    decided[name] = json.loads((Path(tmp) / f"{name}.json").read_text())
+        procs = {
+            n: decide_in_process(env, every, Path(tmp) / f"{n}.json") for n, env in runs.items()
+        }
+        for name, proc in procs.items():
+            if proc.wait() == 0:
+                decided[name] = json.loads((Path(tmp) / f"{name}.json").read_text())
     pinned = decided.get("pinned")
     out: dict[str, object] = {"paths_cpu_best_isa": best_isa(cpu_flags())}
     if pinned is None:

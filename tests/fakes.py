@@ -103,6 +103,6 @@ class ScriptedIntent:
     def reset(self) -> None:
         self.resets += 1
 
-    def observe(self, primitive: str) -> Intent:
+    def observe(self, primitive: str, step: object = None) -> Intent:
         self.observed.append(primitive)
         return self.intents.pop(0) if self.intents else Intent()

@@ -55,7 +55,7 @@ class IntentSource(Protocol):
 
     def reset(self) -> None: ...
 
-    def observe(self, primitive: str) -> Intent: ...
+    def observe(self, primitive: str, step: Any = None) -> Intent: ...
 
 
 @dataclass(frozen=True, slots=True)
@@ -276,7 +276,12 @@ class Assistant:
         elif isinstance(effect, ObserveIntent):
             if self.intent is None:
                 return None
-            intent = self.intent.observe(effect.primitive)
+            step = None
+            if effect.result is not None:
+                from assistant.learning.pose_stages import CommandStep
+
+                step = CommandStep.from_result(effect.primitive, effect.magnitude, effect.result)
+            intent = self.intent.observe(effect.primitive, step)
             robot, object_xyz = self.robot.state(), self.robot.object_position()
             refusal, learned = (
                 self._approach_refusal(intent, object_xyz) if intent.approach else (None, True)

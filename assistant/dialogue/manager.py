@@ -248,7 +248,8 @@ def _on_completed(
             state = replace(state, autonomous_rest=tuple(rest), in_flight=state.in_flight + 1)
             effects.append(Execute(nxt, autonomous=True))
     if event.command is not None:
-        effects.append(ObserveIntent(event.command.primitive))
+        command = event.command
+        effects.append(ObserveIntent(command.primitive, command.magnitude.value, result))
     if state.queued:
         if result.ok:
             nxt, *rest = state.queued

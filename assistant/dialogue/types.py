@@ -260,6 +260,10 @@ class ObserveIntent:
     """Tell the learner the user's latest command and ask what it now believes."""
 
     primitive: str
+    magnitude: str = "default"
+    """The command's magnitude word (``Magnitude`` value)."""
+    result: ActionResult | None = None
+    """What the arm did with it (its pose before and after), for the arm-aware Phase II."""
 
 
 @dataclass(frozen=True, slots=True)

@@ -38,7 +38,11 @@ Beyond the paper, the engine can weigh the person (``SETTINGS["personal"]``):
 - ``own``: a pattern table of the person's own commands only, which predicts first; the shared
   table (the seed corpus, extended offline) is backed off to where the person's own history
   does not know the pattern or predicts nothing above the threshold. A habit the person showed
-  twice is then predicted even where 1,119 commands of the corpus say otherwise.
+  twice is then predicted even where a thousand commands of the corpus say otherwise.
+- ``pose_stages``: Phase II from what the arm knows, not the primitives alone
+  (``pose_stages.PoseStageClassifier``: the commands' magnitudes and the arm's pose and motion,
+  never the object's pose; 86 % against the paper's reading's 78 % unfiltered at test window 2,
+  ``docs/learner.md``), given each command's ``CommandStep``.
 - ``habit``: when the orientation prediction comes from the person's own earlier grasps of this
   object (``OrientationPrediction.source == "own"``), the approach is offered after their first
   command of the session (``Intent.habit_grasps``), to where and as they grasped it, instead of
@@ -54,6 +58,7 @@ from pathlib import Path
 from assistant.dialogue.types import Intent
 from assistant.learning.orientation import OrientationPrediction
 from assistant.learning.patterns import PatternTable
+from assistant.learning.pose_stages import POSE_STAGES_FILE, CommandStep, PoseStageClassifier
 from assistant.learning.predictors import PaperPredictor, Prediction
 from assistant.learning.stages import StageClassifier
 
@@ -78,11 +83,21 @@ SETTINGS: dict[str, dict[str, object]] = {
         "personal": True,
         "habit": True,
     },
+    "arm-aware": {
+        "threshold": 0.7,
+        "strict": True,
+        "test_window": 3,
+        "filtered": False,
+        "personal": True,
+        "habit": True,
+        "pose": True,
+    },
 }
 """Named engine configurations: the paper's, the earlier unfiltered one, the paper's with the
-other reading of its filter (``confident``), and ``personal``: Phase II after every command, the
+other reading of its filter (``confident``), ``personal``: Phase II after every command, the
 person's own table first, and the early move for an object they grasped before (the module
-docstring)."""
+docstring), and ``arm-aware``: as ``personal`` with Phase II from what the arm knows (``pose``:
+the commands' magnitudes and the arm's own pose, ``pose_stages``)."""
 HABIT_AFTER_COMMANDS = 1
 """The early move to a person's own grasp of the object is offered after this many commands:
 the first says they have started, and where they begin is still far from the object."""
@@ -93,6 +108,19 @@ ENDPOINT_ABOVE_M = 0.023
 """The target endpoint's height above the object's geometric centre (paper III-B.3), metres."""
 PATTERNS_FILE = "patterns.json"
 STAGES_FILE = "stages.json"
+
+
+def load_pose_stages(models_dir: Path) -> PoseStageClassifier:
+    """The arm-aware stage classifier of ``models_dir``, else the committed one (a person's
+    folder holds the tables learned from their sessions, not this classifier).
+
+    Raises:
+        ModelMissing: neither file can be read.
+    """
+    from assistant import paths
+
+    own = Path(models_dir) / POSE_STAGES_FILE
+    return PoseStageClassifier.load(own if own.exists() else paths.MODELS_DIR / POSE_STAGES_FILE)
 
 
 def target_endpoint(object_xyz: tuple[float, float, float]) -> tuple[float, float, float]:
@@ -124,6 +152,9 @@ class IntentEngine:
         own: that table, as learned so far (an empty one when ``personal`` and None).
         habit: offer the approach early when ``orientation`` comes from the person's own
             grasps of the object (the module docstring).
+        pose: classify the stage with ``pose_stages`` (``load`` reads ``pose_stages.json``).
+        pose_stages: the arm-aware stage classifier; given, it replaces ``stages`` for every
+            command whose step ``observe`` is told.
     """
 
     def __init__(
@@ -141,6 +172,8 @@ class IntentEngine:
         personal: bool = False,
         own: PatternTable | None = None,
         habit: bool = False,
+        pose: bool = False,
+        pose_stages: PoseStageClassifier | None = None,
     ):
         if filter_on not in FILTER_ON:
             raise ValueError(f"expected filter_on in {FILTER_ON}, actually: {filter_on!r}")
@@ -160,6 +193,8 @@ class IntentEngine:
         self.personal = personal
         self.own = own
         self.habit = habit
+        self.pose = pose
+        self.pose_stages = pose_stages
         if personal and own is None:
             self.own = PatternTable(
                 min_length=patterns.min_length,
@@ -186,6 +221,8 @@ class IntentEngine:
         models_dir = Path(models_dir)
         patterns = PatternTable.load(models_dir / PATTERNS_FILE)
         stages = StageClassifier.load(models_dir / STAGES_FILE)
+        if options.get("pose") and options.get("pose_stages") is None:
+            options["pose_stages"] = load_pose_stages(models_dir)
         return cls(patterns, stages, **options)  # type: ignore[arg-type]
 
     def save(self, models_dir: Path | str) -> None:
@@ -214,6 +251,7 @@ class IntentEngine:
         if self._own_predictor is not None:
             self._own_predictor.reset()
         self._observed = []
+        self._steps: list[CommandStep] = []
         self._pending = None
 
     def _predict(self) -> tuple[Prediction | None, PatternTable, tuple[str, ...]]:
@@ -233,8 +271,23 @@ class IntentEngine:
         hint = self.orientation
         return self.habit and hint is not None and hint.source == "own"
 
-    def observe(self, primitive: str) -> Intent:
-        """The user gave ``primitive``: learn it, then say what comes next and where we are."""
+    def _stage(self) -> tuple[str | None, float | None]:
+        """Phase II on the last ``test_window`` commands: from the arm-aware classifier when
+        it is given and every step of the window is known, else from the primitives."""
+        window = self.test_window
+        steps = self._steps[-window:]
+        if self.pose_stages is not None and all(s.after is not None for s in steps):
+            found = self.pose_stages.classify_recent(self._steps, window=window)
+            if found is not None:
+                return found
+        return self.stages.classify(self._observed[-window:])
+
+    def observe(self, primitive: str, step: CommandStep | None = None) -> Intent:
+        """The user gave ``primitive``: learn it, then say what comes next and where we are.
+
+        ``step``: the command as the arm carried it out (its magnitude and the arm's pose
+        before and after), for the arm-aware Phase II; None: the primitive alone.
+        """
         was_predicted = self._pending is not None and (
             self.filter_on == "confident" or self._pending.command == primitive
         )
@@ -242,11 +295,12 @@ class IntentEngine:
         if self._own_predictor is not None:
             self._own_predictor.observe(primitive)
         self._observed.append(primitive)
+        self._steps.append(step if step is not None else CommandStep(primitive))
         self._pending, table, pattern = self._predict()
         stage: str | None = None
         stage_probability: float | None = None
         if len(self._observed) >= self.test_window and (not self.filtered or was_predicted):
-            stage, stage_probability = self.stages.classify(self._observed[-self.test_window :])
+            stage, stage_probability = self._stage()
         pending = self._pending
         early = self.habit_move and len(self._observed) == HABIT_AFTER_COMMANDS
         approach = stage == "T" or early

@@ -37,18 +37,15 @@ span from ``session_start`` to ``session_end``.
 from __future__ import annotations
 
 import logging
-from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
+
+from assistant.study.assumptions import DEFAULT, Assumptions
 
 _LOGGER = logging.getLogger(__name__)
 
-THINK_S: Mapping[str, float] = {"beginner": 1.35, "intermediate": 1.35, "advanced": 1.35}
-"""Thinking time before each utterance, by group, seconds (KLM's M; see the module docstring)."""
-THINK_DEFAULT_S = 1.35
-"""Thinking time for a user of no known group, seconds (KLM's M)."""
-SPEAKING_RATE_WPS = 150.0 / 60.0
-"""Words spoken per second (150 words a minute, NCVS)."""
+SPEAKING_RATE_WPS = DEFAULT.speaking_wps
+"""Words spoken per second (150 words a minute, NCVS; ``assumptions.DEFAULT``)."""
 ENDPOINT_SILENCE_S = 0.5
 """The endpointer's closing silence, seconds (``EndpointerConfig.end_silence_ms``)."""
 RECOGNIZER_LATENCY_S = 0.0019
@@ -96,25 +93,30 @@ def words(text: str) -> int:
     return len(str(text).split())
 
 
-def speaking_s(text: str) -> float:
-    """Seconds to say ``text`` at ``SPEAKING_RATE_WPS``.
+def speaking_s(text: str, rate_wps: float = SPEAKING_RATE_WPS) -> float:
+    """Seconds to say ``text`` at ``rate_wps`` words a second.
 
     >>> speaking_s("move down a little bit")
     2.0
     """
-    return words(text) / SPEAKING_RATE_WPS
+    return words(text) / rate_wps
 
 
-def announcement(*, turns: bool = False, around: bool = False, object_name: str = "") -> str:
+def announcement(
+    *, turns: bool = False, around: bool = False, object_name: str = "", habit_grasps: int = 0
+) -> str:
     """The sentence said before an autonomous move (the assistant's own, ``prompts``).
 
     ``turns``: the move began by turning the gripper (``orientation`` events before it).
     ``around``: it went down around the object, to a learned height (:func:`went_around`).
     ``object_name``: the session's object, which the sentence names.
+    ``habit_grasps``: the move went to where the person grasped the object before (``habit``).
     """
     from assistant.dialogue import prompts
 
-    params = {"turns": turns, "around": around, "object": object_name}
+    params: dict[str, Any] = {"turns": turns, "around": around, "object": object_name}
+    if habit_grasps:
+        params["habit_grasps"] = habit_grasps
     return prompts.render("announce_autonomous", params)
 
 
@@ -132,21 +134,33 @@ def went_around(start: dict[str, Any], event: dict[str, Any]) -> bool:
     return ends_around(tuple(target), tuple(centre), ENDPOINT_ABOVE_M)
 
 
-def session_time(session: Any, *, announce: str = "shown") -> SessionTime:
+APPROACHES: frozenset[str] = frozenset({"approach_stage", "habit"})
+"""The reasons of an autonomous move that is an approach, announced (``orientation``: its turn)."""
+
+
+def session_time(
+    session: Any, *, announce: str | None = None, assumptions: Assumptions = DEFAULT
+) -> SessionTime:
     """The time of one session (an ``assistant.sessions.Session``).
 
-    Simulated sessions are modelled (see the module docstring); a person's are measured.
-    ``announce``: ``shown`` (read during the move, this assistant) or ``spoken`` (said before
-    it, the paper's operator).
+    Simulated sessions are modelled (see the module docstring) with ``assumptions`` (the
+    registered ones by default; ``announce`` overrides theirs: ``shown``, read during the move,
+    this assistant, or ``spoken``, said before it, the paper's operator); a person's are
+    measured. After each approach the person looks for ``assumptions.look_s``.
     """
-    if announce not in ANNOUNCEMENTS:
-        raise ValueError(f"expected announce in {ANNOUNCEMENTS}, actually: {announce!r}")
+    if announce is not None:
+        assumptions = replace(assumptions, announce=announce)
+    if assumptions.announce not in ANNOUNCEMENTS:
+        raise ValueError(
+            f"expected announce in {ANNOUNCEMENTS}, actually: {assumptions.announce!r}"
+        )
     events = session.events
     span = _span(events)
     if not session.start.get("simulated"):
         utterances = sum(1 for e in events if e.get("type") == "utterance")
         return SessionTime(span, 0.0, 0.0, 0.0, 0.0, 0.0, utterances, True)
-    think_one = THINK_S.get(str(session.group), THINK_DEFAULT_S)
+    think_one = assumptions.think_s
+    own = (session.start.get("orientation") or {}).get("grasps", 0)
     think = speak = recognize = announce_s = 0.0
     utterances = 0
     turning = False
@@ -156,21 +170,24 @@ def session_time(session: Any, *, announce: str = "shown") -> SessionTime:
         if kind == "utterance":
             utterances += 1
             think += think_one
-            speak += speaking_s(e.get("text") or "")
+            speak += speaking_s(e.get("text") or "", assumptions.speaking_wps)
             recognize += ENDPOINT_SILENCE_S + RECOGNIZER_LATENCY_S
         elif kind == "autonomous_move" and e.get("reason") == "orientation":
             turning = True
             moving += _motion_s(e)
-        elif kind == "autonomous_move" and e.get("reason") == "approach_stage":
+        elif kind == "autonomous_move" and e.get("reason") in APPROACHES:
             said = announcement(
                 turns=turning,
                 around=went_around(session.start, e),
                 object_name=str(session.start.get("object", "")),
+                habit_grasps=own if e.get("reason") == "habit" else 0,
             )
-            if announce == "spoken":
-                announce_s += speaking_s(said)
+            if assumptions.announce == "spoken":
+                announce_s += speaking_s(said, assumptions.speaking_wps)
             else:
                 announce_s += max(0.0, words(said) / READING_RATE_WPS - moving - _motion_s(e))
+            if e.get("accepted") and e.get("announced", True):
+                announce_s += assumptions.look_s
             turning, moving = False, 0.0
     total = think + speak + recognize + announce_s + span
     return SessionTime(total, think, speak, recognize, announce_s, span, utterances, False)

@@ -104,10 +104,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--learner-settings",
-        choices=("personal", "paper", "unfiltered", "confident"),
+        choices=("personal", "arm-aware", "paper", "unfiltered", "confident"),
         default="personal",
         help="personal (default): your own habits first, and for an object you grasped before "
-        "the gripper is taken there after your first command; paper: the stage after a command "
+        "the gripper is taken there after your first command; arm-aware: as personal, the stage "
+        "from your commands' sizes and the arm's pose too; paper: the stage after a command "
         "Phase I predicted right, from the last 2 commands, predictions with p > 0.7; "
         "unfiltered: the stage after every command, from the last 3, p >= 0.7; confident: as "
         "paper, after every command Phase I predicted, right or wrong",

@@ -90,7 +90,9 @@ def test_completion_records_the_command_then_asks_the_learner():
     record = effects[0]
     assert record.event_type == "command" and record.fields["primitive"] == "D"
     assert record.fields["pose_after"]["tool_xyz"] == [0.3, 0.0, 0.18]
-    assert effects[2] == ObserveIntent("D")
+    observe = effects[2]  # the command and what the arm did with it, for the learner
+    assert (observe.primitive, observe.magnitude) == ("D", "default")
+    assert observe.result is not None and observe.result.after.tool_xyz == (0.3, 0.0, 0.18)
     assert state.commands_executed == 1 and len(state.undo_stack) == 1 and state.in_flight == 0
 
 

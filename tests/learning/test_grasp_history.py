@@ -106,9 +106,9 @@ def test_the_autonomous_move_ends_in_the_predicted_world_roll_above_where_grasps
         hint = assistant.intent.orientation
         observe = assistant.intent.observe
 
-        def approaching(primitive: str):
+        def approaching(primitive: str, step=None):
             return replace(
-                observe(primitive),
+                observe(primitive, step),
                 stage="T",
                 approach=True,
                 pitch_deg=hint.pitch_deg,

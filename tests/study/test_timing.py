@@ -9,6 +9,7 @@ import pytest
 from assistant.sessions.store import Session
 from assistant.speech.endpoint import EndpointerConfig
 from assistant.study import timing
+from assistant.study.assumptions import CONSERVATIVE, DEFAULT
 
 
 def _session(simulated: bool, group: str = "beginner") -> Session:
@@ -20,7 +21,7 @@ def _session(simulated: bool, group: str = "beginner") -> Session:
         {"type": "autonomous_move", "t": 1.5, "reason": "orientation",
          "pose_before": {"sim_time_s": 1.5}, "pose_after": {"sim_time_s": 1.75}},
         {"type": "autonomous_move", "t": 2.0, "reason": "approach_stage",
-         "target_xyz": [0.3, 0.0, 0.03],
+         "target_xyz": [0.3, 0.0, 0.03], "accepted": True, "announced": True,
          "pose_before": {"sim_time_s": 1.75}, "pose_after": {"sim_time_s": 2.0}},
         {"type": "utterance", "t": 2.0, "text": "close"},
         {"type": "command", "t": 3.0, "primitive": "C"},
@@ -54,8 +55,29 @@ def test_a_persons_session_is_measured_by_its_own_clock():
 
 def test_the_constants_follow_the_code_they_cite():
     assert EndpointerConfig().end_silence_ms / 1000 == timing.ENDPOINT_SILENCE_S
-    assert set(timing.THINK_S) == {"beginner", "intermediate", "advanced"}
-    assert pytest.approx(150 / 60) == timing.SPEAKING_RATE_WPS
+    assert DEFAULT.think_s == 1.35  # KLM's M, the same for every group
+    assert pytest.approx(150 / 60) == timing.SPEAKING_RATE_WPS == DEFAULT.speaking_wps
+
+
+def test_the_conservative_model_charges_more_per_move_and_less_per_command():
+    plain = timing.session_time(_session(True))
+    low = timing.session_time(_session(True), assumptions=CONSERVATIVE)
+    assert low.think_s == pytest.approx(2 * 0.9) and low.speak_s == pytest.approx(5 / 3.0)
+    said = timing.announcement(turns=True)
+    # Said before the move at the faster rate, then a look: 2 s for the one approach.
+    assert low.announce_s == pytest.approx(len(said.split()) / 3.0 + 2.0)
+    assert low.announce_s > plain.announce_s
+
+
+def test_the_early_move_is_timed_by_the_sentence_it_says():
+    """An approach to where the person grasped the object before (``habit``) says so."""
+    session = _session(True)
+    session.events[0]["orientation"] = {"grasps": 2, "source": "own"}
+    session.events[4]["reason"] = "habit"
+    said = timing.announcement(turns=True, object_name="spoon", habit_grasps=2)
+    assert said.startswith("Heads up: you grasped the spoon this way twice before")
+    spoken = timing.session_time(session, announce="spoken")
+    assert spoken.announce_s == pytest.approx(len(said.split()) / 2.5)
 
 
 def test_a_move_to_the_learned_height_is_announced_as_going_down_around_the_object():

@@ -28,8 +28,8 @@ def small(tmp_path_factory: pytest.TempPathFactory):
     built: list[tuple[str, list[str], list[str]]] = []
     real = usability._tables
 
-    def spy(user, off_sessions):
-        tables = real(user, off_sessions)
+    def spy(user, off_sessions, **options):
+        tables = real(user, off_sessions, **options)
         others = [s for s in off_sessions if s.user != user]
         conditions = sorted({s.start.get("study_condition") for s in others})
         built.append((user, sorted({s.user for s in others}), conditions))
@@ -188,8 +188,12 @@ def test_json_has_exactly_the_issues_keys_and_sessions_reads_recorded_logs(small
     figures = json.loads(capsys.readouterr().out)
     assert set(figures) == {
         "conditions", "time_reduction", "command_reduction", "time_reduction_orient",
-        "command_reduction_orient", "p_time", "p_commands",
+        "command_reduction_orient", "p_time", "p_commands", "repetitions", "conservative",
+        "per_user_p_time", "per_user_p_commands",
     }  # fmt: skip
+    assert figures["conservative"] is None  # recorded sessions: their times are measured
+    assert [r["repetition"] for r in figures["repetitions"]] == [1]
+    assert figures["repetitions"][0]["conditions"] == figures["conditions"]
     assert set(figures["conditions"]) == set(usability.CONDITIONS)
     for value in figures["conditions"].values():
         assert set(value) == {

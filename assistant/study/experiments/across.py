@@ -234,7 +234,7 @@ def _phase2_lines(result: SeedsResult) -> list[str]:
     index = {r["figure"]: r for r in result.across}
     table = []
     for reading in result.findings:
-        for variant in ("unfiltered", "filtered"):
+        for variant in ("unfiltered", "filtered", *phase2.POSE_VARIANTS):
             cells = []
             for tw in phase2.TEST_WINDOWS:
                 row = index.get(f"{reading} {variant} train 3 test {tw}: accuracy")

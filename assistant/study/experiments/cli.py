@@ -17,7 +17,7 @@ import json
 import logging
 import time
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from assistant import arguments
 from assistant.errors import ConfigError, SessionFormatError
@@ -91,7 +91,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _register_study(sub: argparse._SubParsersAction) -> None:
-    from assistant.study.experiments.usability import CONDITIONS
+    from assistant.study.assumptions import ASSUMPTION_NAMES
+    from assistant.study.experiments.usability import CONDITIONS, LEARNER_SETTINGS
     from assistant.study.experiments.usability import DEFAULT_SEEDS as STUDY_SEEDS
 
     text = (
@@ -155,18 +156,39 @@ def _register_study(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--learner-settings",
-        choices=("paper", "unfiltered", "confident"),
+        choices=LEARNER_SETTINGS,
         default=None,
-        help="the learner's settings (default paper; --unfiltered is unfiltered): confident "
-        "reads the paper's filter as passing every command Phase I predicted with p > 0.7, "
-        "right or wrong",
+        help="the learner's settings (default personal, run's default: the person's own "
+        "history first and the early move to their own grasp; paper: the paper's; "
+        "--unfiltered is unfiltered; confident reads the paper's filter as passing every "
+        "command Phase I predicted with p > 0.7, right or wrong)",
+    )
+    p.add_argument(
+        "--repetitions",
+        type=arguments.positive,
+        default=3,
+        metavar="K",
+        help="each simulated user grasps each object K times, in turn (default %(default)s)",
     )
     p.add_argument(
         "--announce",
         choices=("shown", "spoken"),
-        default="shown",
-        help="time model: the announcement is read during the move (shown, this assistant) or "
-        "said before it (spoken, the paper's operator)",
+        default=None,
+        help="time model: the announcement is read during the move (shown, this assistant, "
+        "the registered default) or said before it (spoken, the paper's operator)",
+    )
+    p.add_argument(
+        "--assume",
+        default=None,
+        metavar="NAMES",
+        help=f"run with these unmeasured assumptions at their least favourable value "
+        f"(comma-separated, from {','.join(ASSUMPTION_NAMES)}; docs/study.md)",
+    )
+    p.add_argument(
+        "--no-conservative",
+        action="store_true",
+        help="skip the conservative run (every assumption least favourable, a look after each "
+        "autonomous move; its own sessions, of off and auto_orient)",
     )
     p.add_argument("--json", action="store_true", help="print the figures as JSON")
     p.set_defaults(func=_study)
@@ -270,11 +292,15 @@ def _p(p: float | None) -> str:
 
 
 def _study(args: argparse.Namespace) -> int:
+    from dataclasses import replace
+
     from assistant.paths import REPO_ROOT
+    from assistant.study.assumptions import CONSERVATIVE
     from assistant.study.experiments import usability, usability_stats
     from assistant.study.experiments.usability_report import write_report
 
     out = REPO_ROOT / "reports" / "study" if args.out is None else args.out
+    conservative = None
     if args.sessions is not None:
         try:
             runs = usability.runs_of(args.sessions, announce=args.announce)
@@ -303,27 +329,32 @@ def _study(args: argparse.Namespace) -> int:
                 key="--conditions",
             )
         users = None if args.users is None else [u.strip() for u in args.users.split(",")]
-        settings = args.learner_settings or ("unfiltered" if args.unfiltered else "paper")
+        settings = args.learner_settings or ("unfiltered" if args.unfiltered else "personal")
         if args.unfiltered and settings != "unfiltered":
             raise ConfigError(
                 f"--unfiltered contradicts --learner-settings {settings}", key="--unfiltered"
             )
+        assumptions = _assumptions(args.assume)
+        options = {"users": users, "jobs": args.jobs, "settings": settings,
+                   "repetitions": args.repetitions}  # fmt: skip
+        if args.announce is not None:
+            assumptions = replace(assumptions, announce=args.announce)
+        plans = [usability.StudyPlan(assumptions, conditions, args.keep_sessions)]
+        if not args.no_conservative and "auto_orient" in conditions:
+            keep = None if args.keep_sessions is None else args.keep_sessions / "conservative"
+            plans.append(usability.StudyPlan(CONSERVATIVE, ("off", "auto_orient"), keep))
         try:
-            result = usability.run_study(
-                seeds,
-                users=users,
-                conditions=conditions,
-                out=args.keep_sessions,
-                jobs=args.jobs,
-                announce=args.announce,
-                settings=settings,
-            )
+            result, *rest = usability.run_studies(seeds, plans, **options)
+            conservative = rest[0] if rest else None
         except ValueError as e:
             raise ConfigError(str(e), key="--users") from e
-        source = f"simulated (seeds {','.join(map(str, seeds))}; learner settings {settings})"
-    summary = write_report(out, result, source)
+        source = (
+            f"simulated (seeds {','.join(map(str, seeds))}; learner settings {settings}; "
+            f"{args.repetitions} repetition{'s' if args.repetitions != 1 else ''})"
+        )
+    summary = write_report(out, result, source, conservative)
     if args.json:
-        print(json.dumps(usability_stats.json_figures(result)))
+        print(json.dumps(usability_stats.json_figures(result, conservative)))
         return 0
     figures = usability_stats.figures(result)
     print(f"usability study: {len(result.runs)} runs, {source}, in {result.wall_s:.1f} s")
@@ -344,8 +375,40 @@ def _study(args: argparse.Namespace) -> int:
         f"{_pct(figures['time_reduction_orient'])} / {_pct(figures['command_reduction_orient'])}"
     )
     print(f"  p time {_p(figures['p_time'])}, p commands {_p(figures['p_commands'])}")
+    users = figures["per_user"]["auto"]
+    if users["users"]:
+        print(f"  paired by user ({users['users']}): p time {_p(users['p_time'])}, "
+              f"p commands {_p(users['p_commands'])}")  # fmt: skip
+    reps = figures["repetitions"]
+    if len(reps) > 1:
+        curve = ", ".join(
+            f"{_num(r['conditions'].get('auto_orient', {}).get('mean_commands'))}" for r in reps
+        )
+        print(f"  with orientation, commands by repetition: {curve}")
+    if conservative is not None:
+        low = usability_stats.json_figures(conservative)
+        print(f"  conservative: time {_pct(low['time_reduction_orient'])}, commands "
+              f"{_pct(low['command_reduction_orient'])} (with orientation)")  # fmt: skip
     print(f"report: {summary}")
     return 0
+
+
+def _assumptions(names: str | None) -> Any:
+    """``--assume``: the registered assumptions with these at their conservative values."""
+    from dataclasses import replace
+
+    from assistant.study.assumptions import ASSUMPTION_NAMES, CONSERVATIVE, DEFAULT
+
+    chosen = [] if names is None else [n.strip() for n in names.split(",") if n.strip()]
+    unknown = [n for n in chosen if n not in ASSUMPTION_NAMES]
+    if unknown:
+        raise ConfigError(
+            f"unknown assumptions {unknown!r}; choose from {','.join(ASSUMPTION_NAMES)}",
+            key="--assume",
+        )
+    if any(n.startswith("jitter") for n in chosen):
+        chosen += ["jitter_m", "jitter_deg"]
+    return replace(DEFAULT, **{n: getattr(CONSERVATIVE, n) for n in set(chosen)})
 
 
 def _num(value: float | None) -> str:

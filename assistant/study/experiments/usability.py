@@ -34,11 +34,12 @@ import math
 import tempfile
 import time
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from assistant.study.timing import session_time
+from assistant.study.assumptions import DEFAULT, Assumptions
+from assistant.study.timing import APPROACHES, session_time
 
 _LOGGER = logging.getLogger(__name__)
 
@@ -48,7 +49,7 @@ DEFAULT_SEEDS: tuple[int, ...] = (2010, 2011, 2012)
 """The rosters of simulated users the study runs by default."""
 TRAIN_WINDOW = 3
 """Phase II's training window, the paper's choice (III-B)."""
-LEARNER_SETTINGS: tuple[str, ...] = ("paper", "unfiltered", "confident")
+LEARNER_SETTINGS: tuple[str, ...] = ("paper", "unfiltered", "confident", "personal", "arm-aware")
 """The engine configurations the study can run (``assistant.learning.intent.SETTINGS``)."""
 UNDO_MARGIN_M = 0.01
 """A translation right after an autonomous move that takes the tool this much farther from the
@@ -79,6 +80,8 @@ class Run:
     undone: int
     """Of those, how many the user's next translation (or an undo) took back."""
     source: str = ""
+    repetition: int = 1
+    """Which time the user grasped the object in this condition (1: the first)."""
 
 
 @dataclass(slots=True)
@@ -89,6 +92,10 @@ class StudyResult:
     seeds: list[int | None] = field(default_factory=list)
     wall_s: float = 0.0
     folder: str | None = None
+    assumptions: Assumptions = DEFAULT
+    """The model the runs were made and timed with (``assistant.study.assumptions``)."""
+    sessions: list[Any] = field(default_factory=list)
+    """The logs the runs were read from (to time them again with other assumptions)."""
 
 
 def _condition_of(start: dict[str, Any]) -> str:
@@ -102,11 +109,11 @@ def _condition_of(start: dict[str, Any]) -> str:
     return "auto_orient" if start.get("orientation") else "auto"
 
 
-def run_of(session: Any, *, announce: str = "shown") -> Run:
+def run_of(session: Any, *, announce: str | None = None, assumptions: Assumptions = DEFAULT) -> Run:
     """One session log (``assistant.sessions.Session``) as a ``Run``.
 
-    ``announce``: how the time model counts an autonomous move's announcement
-    (``assistant.study.timing.session_time``).
+    ``assumptions``: the time model's (``assistant.study.timing.session_time``); ``announce``
+    overrides how it counts an autonomous move's announcement.
     """
     start = session.start
     object_xyz = start.get("object_xyz") or (0.0, 0.0, 0.0)
@@ -116,7 +123,7 @@ def run_of(session: Any, *, announce: str = "shown") -> Run:
     watching: tuple[float, float] | None = None  # (height, distance) after the last approach
     for e in session.events:
         kind = e.get("type")
-        if kind == "autonomous_move" and e.get("reason") == "approach_stage":
+        if kind == "autonomous_move" and e.get("reason") in APPROACHES:
             if e.get("accepted") and e.get("ok"):
                 approaches += 1
                 first = commands if first is None else first
@@ -138,7 +145,7 @@ def run_of(session: Any, *, announce: str = "shown") -> Run:
                     undone += 1
                 watching = None
     seed = start.get("study_seed")
-    spent = session_time(session, announce=announce)
+    spent = session_time(session, announce=announce, assumptions=assumptions)
     return Run(
         condition=_condition_of(start),
         seed=None if seed is None else int(seed),
@@ -154,10 +161,13 @@ def run_of(session: Any, *, announce: str = "shown") -> Run:
         approaches=approaches,
         undone=undone,
         source=session.path.name,
+        repetition=int(start.get("study_repetition") or 1),
     )
 
 
-def runs_of(folder: Path | str, *, announce: str = "shown") -> list[Run]:
+def runs_of(
+    folder: Path | str, *, announce: str | None = None, assumptions: Assumptions = DEFAULT
+) -> list[Run]:
     """Every session log under ``folder`` (practice objects left out) as runs.
 
     Raises:
@@ -167,44 +177,88 @@ def runs_of(folder: Path | str, *, announce: str = "shown") -> list[Run]:
     from assistant.study.experiments.study import PRACTICE_OBJECTS
 
     sessions = load_session_folder(folder)
-    return [run_of(s, announce=announce) for s in sessions if s.object_name not in PRACTICE_OBJECTS]
+    return [
+        run_of(s, announce=announce, assumptions=assumptions)
+        for s in sessions
+        if s.object_name not in PRACTICE_OBJECTS
+    ]
 
 
 # --- running the study --------------------------------------------------------------------------
 
 
-def _tables(user: str, off_sessions: Sequence[Any]) -> tuple[Any, Any, Any]:
-    """Pattern table, stage classifier and orientation history from the *other* users' sessions.
+def _tables(
+    user: str, off_sessions: Sequence[Any], *, pose: bool = False
+) -> tuple[Any, Any, Any, Any]:
+    """Pattern table, stage classifiers (the paper's; the arm-aware one with ``pose``, else
+    None) and orientation history from the *other* users' sessions.
 
     Raises:
         ValueError: no other user's session to learn from.
     """
     from assistant.learning import PatternTable, StageClassifier, labelled_of, sequences_of
     from assistant.learning.orientation import OrientationPredictor, grasp_poses
+    from assistant.learning.pose_stages import PoseStageClassifier, steps_of
 
     others = [s for s in off_sessions if s.user != user]
     if not others:
         raise ValueError("the learner-on conditions need at least two users (use --users)")
     table = PatternTable().fit(sequences_of(others))
-    stages = StageClassifier(train_window=TRAIN_WINDOW).fit(labelled_of(others))
+    labelled = labelled_of(others)
+    stages = StageClassifier(train_window=TRAIN_WINDOW).fit(labelled)
     orient = OrientationPredictor().fit(grasp_poses(others))
-    return table, stages, orient
+    arm_aware = None
+    if pose:
+        steps = [(steps_of(s), st) for s, (_, st) in zip(others, labelled, strict=True)]
+        arm_aware = PoseStageClassifier(train_window=TRAIN_WINDOW).fit(steps)
+    return table, stages, orient, arm_aware
 
 
-def _learner(condition: str, user: str, tables: tuple[Any, Any, Any], settings: str = "paper"):
-    """The per-object learner setting of a learner-on condition (a fresh engine per session)."""
+def _learner(
+    condition: str,
+    user: str,
+    tables: tuple[Any, Any, Any],
+    settings: str = "paper",
+    own_folder: Path | None = None,
+):
+    """The per-session learner setting of a learner-on condition (a fresh engine per session).
+
+    With settings that weigh the person (``SETTINGS[settings]["personal"]``), the engine also
+    gets the user's own history: their sessions in this condition so far (``own_folder``), as
+    their own table and, in ``auto_orient``, their own grasps of the object first (the early move
+    of ``habit``). Otherwise every session starts from the same tables (the paper did not update
+    them between experiments).
+    """
+    from assistant.learning import PatternTable, sequences_of
     from assistant.learning.intent import SETTINGS, IntentEngine
+    from assistant.learning.orientation import OrientationPredictor, grasp_poses
+    from assistant.sessions.store import load_session
 
-    table, stages, orient = tables
+    table, stages, orient, arm_aware = tables
+    options = dict(SETTINGS[settings])
+    if options.get("pose"):
+        options["pose_stages"] = arm_aware
+    personal = bool(options.get("personal"))
+    base_grasps = list(orient.poses_) if personal else []
 
-    def setting(object_name: str) -> dict[str, Any]:
-        hint = orient.predict(user, object_name) if condition == "auto_orient" else None
+    def setting(object_name: str, repetition: int) -> dict[str, Any]:
+        own: list[Any] = []
+        if personal and own_folder is not None:
+            own = [load_session(p) for p in sorted(own_folder.glob(f"{user}-*.jsonl"))]
+        hint = None
+        if condition == "auto_orient":
+            fitted = (
+                OrientationPredictor().fit([*base_grasps, *grasp_poses(own)]) if own else orient
+            )
+            hint = fitted.predict(user, object_name)
+        if personal:
+            options["own"] = PatternTable().fit(sequences_of(own)) if own else None
         engine = IntentEngine(
             table.copy(),
             stages,
             mode="offline",
             orientation=hint,
-            **SETTINGS[settings],  # type: ignore[arg-type]
+            **options,  # type: ignore[arg-type]
         )
         # Study 2 is the paper's move (the pitch kept); with orientation, the predicted pose.
         return {"learner": "offline", "intent": engine, "paper_approach": condition == "auto"}
@@ -222,6 +276,8 @@ class _Task:
     objects: tuple[str, ...]
     root: Path
     settings: str = "paper"
+    repetitions: int = 1
+    assumptions: Assumptions = DEFAULT
 
     def folder(self, condition: str | None = None) -> Path:
         return self.root / f"seed-{self.seed}" / (condition or self.condition)
@@ -240,16 +296,21 @@ def run_task(task: _Task) -> str:
     from assistant.study.users import Voice
 
     (participant,) = [p for p in corpus.roster(task.seed) if p.user == task.user]
+    out = task.folder()
     learner = None
     if task.condition != "off":
         off = load_session_folder(task.folder("off"))
-        tables = _tables(task.user, off)
-        learner = _learner(task.condition, task.user, tables, task.settings)
+        from assistant.learning.intent import SETTINGS
+
+        tables = _tables(task.user, off, pose=bool(SETTINGS[task.settings].get("pose")))
+        learner = _learner(task.condition, task.user, tables, task.settings, own_folder=out)
     grammar = load_grammar()
     parser = CommandParser(grammar)
-    out = task.folder()
     out.mkdir(parents=True, exist_ok=True)
-    with PyBulletArm(seed=task.seed) as arm:
+    a = task.assumptions
+    with PyBulletArm(
+        seed=task.seed, start_jitter_m=a.jitter_m, start_jitter_deg=a.jitter_deg
+    ) as arm:
         corpus.run_participant(
             participant,
             task.seed,
@@ -264,9 +325,22 @@ def run_task(task: _Task) -> str:
                 "study_condition": task.condition,
                 "study_seed": task.seed,
                 "study_learner_settings": task.settings if task.condition != "off" else None,
+                "study_assumptions": a.to_dict(),
             },
+            repetitions=task.repetitions,
+            placed_height_cap=a.placed_height_cap,
         )
     return task.user
+
+
+@dataclass(frozen=True, slots=True)
+class StudyPlan:
+    """One study to run beside others in the same processes: its model and its conditions."""
+
+    assumptions: Assumptions = DEFAULT
+    conditions: Sequence[str] = CONDITIONS
+    out: Path | None = None
+    """Where its logs go (``<out>/seed-<seed>/<condition>/``); None: a temporary folder."""
 
 
 def run_study(
@@ -277,13 +351,15 @@ def run_study(
     conditions: Sequence[str] = CONDITIONS,
     out: Path | None = None,
     jobs: int | None = None,
-    announce: str = "shown",
+    announce: str | None = None,
     settings: str = "paper",
+    repetitions: int = 1,
+    assumptions: Assumptions = DEFAULT,
 ) -> StudyResult:
     """Run the simulated study: every seed's roster in every condition; figures from the logs.
 
-    Every seed's learner-off sessions run first (the tables come from them), then every
-    learner-on session; each participant is one task, so ``jobs`` processes share the work
+    Every seed's learner-off sessions run first (the tables come from them), then its
+    learner-on sessions; each participant is one task, so ``jobs`` processes share the work
     evenly. A session depends only on its seed, user, object and condition, so the logs are the
     same however many jobs there are, in whatever order.
 
@@ -295,68 +371,153 @@ def run_study(
         out: where the logs go (``<out>/seed-<seed>/<condition>/uNN-object.jsonl``); default a
             temporary folder, removed afterwards.
         jobs: processes (default: the CPUs).
-        announce: how the time model counts announcements (``timing.ANNOUNCEMENTS``).
+        announce: how the time model counts announcements (``timing.ANNOUNCEMENTS``), over the
+            one ``assumptions`` say.
         settings: the engine's configuration: ``paper`` (Phase II reports a stage only after a
             command Phase I predicted right with p > 0.7, test window 2), ``unfiltered`` (a
             stage after every command, test window 3, p >= 0.7: a sensitivity check) or
             ``confident`` (the paper's, a stage after every command Phase I predicted with
-            p > 0.7, right or wrong: the other reading of its filter).
+            p > 0.7, right or wrong: the other reading of its filter), or ``personal`` (the
+            person's own history first, and the early move to their own grasp of an object).
+        repetitions: how many times each user grasps each object, in turn (a learner that
+            weighs the person learns from the user's earlier ones).
+        assumptions: the unmeasured parts of the model (``assistant.study.assumptions``): the
+            time model's, the simulated user's reaction to the arm's own move, the objects'
+            pose jitter.
 
     Raises:
         ValueError: an unknown condition, user or object, or fewer than two users with the
             learner on.
     """
-    import os
-    from concurrent.futures import ProcessPoolExecutor
-    from multiprocessing import get_context
+    if announce is not None:
+        assumptions = replace(assumptions, announce=announce)
+    (result,) = run_studies(
+        seeds,
+        [StudyPlan(assumptions, conditions, out)],
+        users=users,
+        objects=objects,
+        jobs=jobs,
+        settings=settings,
+        repetitions=repetitions,
+    )
+    return result
 
-    from assistant.sessions.store import load_session_folder
+
+def run_studies(
+    seeds: Iterable[int],
+    plans: Sequence[StudyPlan],
+    *,
+    users: Iterable[str] | None = None,
+    objects: Sequence[str] | None = None,
+    jobs: int | None = None,
+    settings: str = "paper",
+    repetitions: int = 1,
+) -> list[StudyResult]:
+    """Run several studies of the same rosters side by side (``run_study``'s arguments), e.g.
+    the registered model and the conservative one: one pool of processes, and each seed's
+    learner-on sessions of a plan start as soon as its learner-off ones have ended."""
+    import os
+
     from assistant.study import corpus
     from assistant.study.timing import ANNOUNCEMENTS
 
     seeds = list(seeds)
-    if announce not in ANNOUNCEMENTS:
-        raise ValueError(f"expected announce in {ANNOUNCEMENTS}, actually: {announce!r}")
+    for plan in plans:
+        if plan.assumptions.announce not in ANNOUNCEMENTS:
+            raise ValueError(
+                f"expected announce in {ANNOUNCEMENTS}, actually: {plan.assumptions.announce!r}"
+            )
+        unknown = [c for c in plan.conditions if c not in CONDITIONS]
+        if unknown:
+            raise ValueError(f"expected conditions from {CONDITIONS}, actually: {unknown!r}")
+    if repetitions < 1:
+        raise ValueError(f"expected repetitions >= 1, actually: {repetitions!r}")
     if settings not in LEARNER_SETTINGS:
         raise ValueError(f"expected settings in {LEARNER_SETTINGS}, actually: {settings!r}")
-    unknown = [c for c in conditions if c not in CONDITIONS]
-    if unknown:
-        raise ValueError(f"expected conditions from {CONDITIONS}, actually: {unknown!r}")
     objects = tuple(objects or corpus.OBJECTS)
     wrong = [o for o in objects if o not in corpus.OBJECTS]
     if wrong:
         raise ValueError(f"expected objects from {corpus.OBJECTS}, actually: {wrong!r}")
     started = time.perf_counter()
-    result = StudyResult(seeds=list(seeds))
-    on = [c for c in CONDITIONS if c in conditions and c != "off"]
     with tempfile.TemporaryDirectory() as scratch:
-        root = Path(scratch) if out is None else Path(out)
-        rounds: list[list[_Task]] = [[], []]
-        for seed in seeds:
-            roster = [p.user for p in corpus.roster(seed)]
-            chosen = roster if users is None else [u for u in roster if u in set(users)]
-            if users is not None and len(chosen) < len(set(users)):
-                missing = sorted(set(users) - set(roster))
-                raise ValueError(f"no such simulated users {missing!r}; use u01..u15")
-            if on and len(chosen) < 2:
-                raise ValueError("the learner-on conditions need at least two users (use --users)")
-            rounds[0] += [_Task(seed, "off", u, objects, root) for u in chosen]
-            rounds[1] += [_Task(seed, c, u, objects, root, settings) for c in on for u in chosen]
-        jobs = max(1, min(len(rounds[0]), jobs or os.cpu_count() or 1))
-        if jobs == 1:
-            for task in rounds[0] + rounds[1]:
+        roots = [
+            Path(scratch) / f"plan-{i}" if plan.out is None else Path(plan.out)
+            for i, plan in enumerate(plans)
+        ]
+        # (plan, seed) -> its learner-off tasks, then its learner-on tasks
+        stages: dict[tuple[int, int], tuple[list[_Task], list[_Task]]] = {}
+        for i, plan in enumerate(plans):
+            on = [c for c in CONDITIONS if c in plan.conditions and c != "off"]
+            for seed in seeds:
+                chosen = _users(seed, users, need_two=bool(on))
+                a = plan.assumptions
+                stages[i, seed] = (
+                    [_Task(seed, "off", u, objects, roots[i], "paper", repetitions, a)
+                     for u in chosen],
+                    [_Task(seed, c, u, objects, roots[i], settings, repetitions, a)
+                     for c in on for u in chosen],
+                )  # fmt: skip
+        n_off = sum(len(off) for off, _ in stages.values())
+        jobs = max(1, min(n_off, jobs or os.cpu_count() or 1))
+        _run_tasks(stages, jobs)
+        results = []
+        for i, plan in enumerate(plans):
+            results.append(_collect(roots[i], seeds, plan, started))
+            results[-1].folder = None if plan.out is None else Path(plan.out).as_posix()
+    _LOGGER.info("%d seeds, %d plans in %.1f s (%d jobs)", len(seeds), len(plans),
+                 time.perf_counter() - started, jobs)  # fmt: skip
+    return results
+
+
+def _users(seed: int, users: Iterable[str] | None, *, need_two: bool) -> list[str]:
+    """The users of ``seed``'s roster the study runs (all, or those asked for)."""
+    from assistant.study import corpus
+
+    roster = [p.user for p in corpus.roster(seed)]
+    wanted = None if users is None else set(users)
+    chosen = roster if wanted is None else [u for u in roster if u in wanted]
+    if wanted is not None and len(chosen) < len(wanted):
+        missing = sorted(wanted - set(roster))
+        raise ValueError(f"no such simulated users {missing!r}; use u01..u15")
+    if need_two and len(chosen) < 2:
+        raise ValueError("the learner-on conditions need at least two users (use --users)")
+    return chosen
+
+
+def _run_tasks(stages: dict[Any, tuple[list[_Task], list[_Task]]], jobs: int) -> None:
+    """Run every task; a group's learner-on tasks once all its learner-off tasks have ended."""
+    if jobs == 1:
+        for off, on in stages.values():
+            for task in [*off, *on]:
                 run_task(task)
-        else:
-            with ProcessPoolExecutor(jobs, mp_context=get_context("spawn")) as pool:
-                for tasks in rounds:
-                    list(pool.map(run_task, tasks))
-        for seed in seeds:
-            for condition in ("off", *on):
-                if condition in conditions:
-                    folder = root / f"seed-{seed}" / condition
-                    sessions = load_session_folder(folder)
-                    result.runs += [run_of(s, announce=announce) for s in sessions]
-    result.folder = None if out is None else Path(out).as_posix()
+        return
+    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+    from multiprocessing import get_context
+
+    with ProcessPoolExecutor(jobs, mp_context=get_context("spawn")) as pool:
+        waiting = {key: {pool.submit(run_task, t) for t in off} for key, (off, _) in stages.items()}
+        running = set().union(*waiting.values())
+        while running:
+            done, running = wait(running, return_when=FIRST_COMPLETED)
+            for future in done:
+                future.result()  # a failed task fails the study
+            for key, futures in list(waiting.items()):
+                if not futures & running:
+                    del waiting[key]
+                    running |= {pool.submit(run_task, t) for t in stages[key][1]}
+
+
+def _collect(root: Path, seeds: Sequence[int], plan: StudyPlan, started: float) -> StudyResult:
+    """A plan's runs, read from its logs, timed with its assumptions."""
+    from assistant.sessions.store import load_session_folder
+
+    result = StudyResult(seeds=list(seeds), assumptions=plan.assumptions)
+    on = [c for c in CONDITIONS if c in plan.conditions and c != "off"]
+    for seed in seeds:
+        for condition in [c for c in ("off", *on) if c in plan.conditions]:
+            folder = root / f"seed-{seed}" / condition
+            sessions = load_session_folder(folder)
+            result.sessions += sessions
+            result.runs += [run_of(s, assumptions=plan.assumptions) for s in sessions]
     result.wall_s = time.perf_counter() - started
-    _LOGGER.info("%d seeds in %.1f s (%d jobs)", len(seeds), result.wall_s, jobs)
     return result

@@ -61,7 +61,12 @@ def box_plots(out: Path, result: usability.StudyResult) -> list[Path]:
     return paths
 
 
-def write_report(out: Path, result: usability.StudyResult, source: str) -> Path:
+def write_report(
+    out: Path,
+    result: usability.StudyResult,
+    source: str,
+    conservative: usability.StudyResult | None = None,
+) -> Path:
     """Write runs.csv, the box plots and summary.md into ``out``; returns summary.md's path."""
     out.mkdir(parents=True, exist_ok=True)
     write_csv(out / "runs.csv", usability_stats.rows(result))
@@ -145,6 +150,9 @@ def write_report(out: Path, result: usability.StudyResult, source: str) -> Path:
             "p cmds",
         ]
         lines += [md_table(header, body), ""]
+    lines += _learning_curve(figures)
+    lines += _per_user(figures)
+    lines += _assumptions(figures, conservative)
     spread = figures["per_seed"]["spread"]
     lines += ["## Spread across seeds", ""]
     lines += [
@@ -166,3 +174,67 @@ def write_report(out: Path, result: usability.StudyResult, source: str) -> Path:
 def _side(row: dict[str, Any], name: str) -> list[str]:
     v = row.get(name) or {}
     return [fmt(v.get("mean_time_s"), 1), fmt(v.get("sd_time_s"), 1), fmt(v.get("se_time_s"), 2)]
+
+
+def _learning_curve(figures: dict[str, Any]) -> list[str]:
+    """The K-th time each user grasped each object: mean commands and time per condition."""
+    reps = figures["repetitions"]
+    if len(reps) < 2:
+        return []
+    header = ["repetition", *[f"{LABELS[c]}: commands / time (s)" for c in usability.CONDITIONS]]
+    body = []
+    for rep in reps:
+        cells = [str(rep["repetition"])]
+        for c in usability.CONDITIONS:
+            v = rep["conditions"].get(c)
+            cells.append(
+                "-" if v is None else f"{fmt(v['mean_commands'], 2)} / {fmt(v['mean_time_s'], 1)}"
+            )
+        body.append(cells)
+    return ["## The learning curve: each user grasps each object again", "",
+            md_table(header, body), ""]  # fmt: skip
+
+
+def _per_user(figures: dict[str, Any]) -> list[str]:
+    """Paired t-tests with one pair per user (the mean of their objects), beside the per-run."""
+    rows = [
+        [c, v["users"], fmt(v["p_time"], 4), fmt(v["p_commands"], 4)]
+        for c, v in figures["per_user"].items()
+        if v["users"]
+    ]
+    if not rows:
+        return []
+    return [
+        "## Paired by user (a user's objects are not independent)",
+        "",
+        md_table(["off vs", "users", "p time", "p commands"], rows),
+        "",
+    ]
+
+
+def _assumptions(figures: dict[str, Any], conservative: usability.StudyResult | None) -> list[str]:
+    """Each unmeasured assumption on and off, and the conservative run with all of them."""
+    lines = ["## Unmeasured assumptions, registered and least favourable (docs/study.md)", ""]
+    body = [
+        [
+            row["assumption"],
+            str(row["registered"]),
+            str(row["conservative"]),
+            fmt(row["time_reduction_orient"]),
+            "needs its own run (--assume)"
+            if row["time_reduction_orient_conservative"] is None
+            else fmt(row["time_reduction_orient_conservative"]),
+        ]
+        for row in figures["assumptions"]
+    ]
+    header = ["assumption", "registered", "conservative", "time reduction (orient)", "with it"]
+    lines += [md_table(header, body), ""]
+    if conservative is not None:
+        low = usability_stats.json_figures(conservative)
+        lines += [
+            f"All at once (the conservative run, its own sessions): time reduction with "
+            f"orientation {fmt(low['time_reduction_orient'])}, command reduction "
+            f"{fmt(low['command_reduction_orient'])}.",
+            "",
+        ]
+    return lines

@@ -16,6 +16,7 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from typing import Any
 
+from assistant.study.assumptions import ASSUMPTION_NAMES, DEFAULT, Assumptions, one_conservative
 from assistant.study.experiments.usability import CONDITIONS, Run, StudyResult
 
 REDUCTIONS: tuple[str, ...] = (
@@ -88,6 +89,7 @@ def condition_figures(runs: Sequence[Run]) -> dict[str, Any]:
         "undone": undone,
         "satisfied_share": None if not approaches else round(1 - undone / approaches, 4),
         "within_ten_commands": sum(r.commands <= 10 for r in runs),
+        "within_five_commands": sum(r.commands <= 5 for r in runs),
         "ceiling_commands": _mean([ceiling_commands(r) for r in runs]),
     }
 
@@ -243,6 +245,78 @@ def _headline(runs: Sequence[Run]) -> dict[str, Any]:
     }
 
 
+def per_repetition(runs: Sequence[Run]) -> list[dict[str, Any]]:
+    """Each repetition's ``--json`` conditions (the learning curve): the runs of the K-th time
+    each user grasped each object."""
+    out = []
+    for repetition in sorted({r.repetition for r in runs}):
+        mine = [r for r in runs if r.repetition == repetition]
+        out.append({"repetition": repetition, "conditions": _json_conditions(mine)})
+    return out
+
+
+def user_cells(runs: Sequence[Run], condition: str) -> dict[tuple[Any, str], Cell]:
+    """The runs of ``condition`` by (seed, user): the mean over the user's objects and
+    repetitions, one unit per person, as a paired test across people needs them (a user's
+    objects are not independent of each other)."""
+    grouped: dict[tuple[Any, str], list[Run]] = {}
+    for r in runs:
+        if r.condition == condition:
+            grouped.setdefault((r.seed, r.user), []).append(r)
+    return {
+        key: Cell(
+            key[0],
+            key[1],
+            group=rs[0].group,
+            object_name="*",
+            condition=condition,
+            runs=len(rs),
+            commands=statistics.fmean(r.commands for r in rs),
+            time_s=statistics.fmean(r.time_s for r in rs),
+        )
+        for key, rs in grouped.items()
+    }
+
+
+def per_user_p(runs: Sequence[Run], a: str = "off", b: str = "auto") -> dict[str, Any]:
+    """Paired t-tests of ``a`` against ``b`` with one pair per user (``user_cells``)."""
+    left, right = user_cells(runs, a), user_cells(runs, b)
+    pp = [(cell, right[key]) for key, cell in left.items() if key in right]
+    return {"users": len(pp), "p_time": _p(pp, "time_s"), "p_commands": _p(pp, "commands")}
+
+
+def retimed(result: StudyResult, assumptions: Assumptions) -> list[Run]:
+    """The study's runs with the time model's ``assumptions`` (its logs read again): the same
+    sessions, so only an assumption of the time model can be changed so."""
+    from assistant.study.experiments.usability import run_of
+
+    return [run_of(s, assumptions=assumptions) for s in result.sessions]
+
+
+def assumption_table(result: StudyResult) -> list[dict[str, Any]]:
+    """Each unmeasured assumption at its registered and its conservative value: the headline
+    with orientation, from the same logs where it is the time model's (None where it changes
+    the sessions themselves: run ``--assume NAME``)."""
+    base = _headline(result.runs)
+    rows = []
+    for name in ASSUMPTION_NAMES:
+        if name == "jitter_deg":
+            continue  # reported with jitter_m, together
+        changed = one_conservative(name)
+        row: dict[str, Any] = {
+            "assumption": name,
+            "registered": getattr(DEFAULT, name),
+            "conservative": getattr(changed, name),
+            "time_reduction_orient": base["time_reduction_orient"],
+            "time_reduction_orient_conservative": None,
+        }
+        if changed.time_only and result.sessions:
+            head = _headline(retimed(result, changed))
+            row["time_reduction_orient_conservative"] = head["time_reduction_orient"]
+        rows.append(row)
+    return rows
+
+
 def figures(result: StudyResult) -> dict[str, Any]:
     """Every figure: the ``--json`` keys first, then Table IV, Tables V–VI, seeds and the paper."""
     runs = result.runs
@@ -255,6 +329,12 @@ def figures(result: StudyResult) -> dict[str, Any]:
             for c, v in head["conditions"].items()
             if c != "off"
         },
+        "repetitions": per_repetition(runs),
+        "per_user": {
+            "auto": per_user_p(runs, "off", "auto"),
+            "auto_orient": per_user_p(runs, "off", "auto_orient"),
+        },
+        "assumptions": assumption_table(result),
         "table_iv": table_iv(runs),
         "tests_auto": tests(runs, "off", "auto"),
         "tests_orient": tests(runs, "off", "auto_orient"),
@@ -266,13 +346,34 @@ def figures(result: StudyResult) -> dict[str, Any]:
     }
 
 
-def json_figures(result: StudyResult) -> dict[str, Any]:
-    """Exactly the keys of ``--json`` (issue 18): conditions and the reductions and p-values."""
+JSON_CONDITION_KEYS: tuple[str, ...] = (
+    "runs", "grasped", "mean_commands", "mean_time_s", "first_trigger_median",
+)  # fmt: skip
+"""The figures of each condition in ``--json``."""
+
+
+def _json_conditions(runs: Sequence[Run]) -> dict[str, dict[str, Any]]:
+    head = _headline(runs)["conditions"]
+    return {c: {k: v[k] for k in JSON_CONDITION_KEYS} for c, v in head.items()}
+
+
+def json_figures(result: StudyResult, conservative: StudyResult | None = None) -> dict[str, Any]:
+    """Exactly the keys of ``--json`` (issues 18 and 30): the conditions, the reductions and
+    p-values (over every repetition), each repetition's conditions, the per-user p-values (off
+    against auto), and the ``conservative`` run's reductions with orientation (None without one)."""
     head = _headline(result.runs)
-    keys = ("runs", "grasped", "mean_commands", "mean_time_s", "first_trigger_median")
+    users = per_user_p(result.runs, "off", "auto")
+    extra = None
+    if conservative is not None:
+        low = _headline(conservative.runs)
+        extra = {k: low[k] for k in ("time_reduction_orient", "command_reduction_orient")}
     return {
-        "conditions": {c: {k: v[k] for k in keys} for c, v in head["conditions"].items()},
+        "conditions": _json_conditions(result.runs),
         **{k: v for k, v in head.items() if k != "conditions"},
+        "repetitions": per_repetition(result.runs),
+        "conservative": extra,
+        "per_user_p_time": users["p_time"],
+        "per_user_p_commands": users["p_commands"],
     }
 
 

@@ -89,6 +89,9 @@ class SimulatedUser(GraspPhase):
         self._pitch_floor_deg = -180.0
         """The user has learned the wrist will not tilt down to this pitch (or below)."""
         self._pitch_ceiling_deg = 180.0
+        self.placed_height_cap = True
+        """Whether a gripper the arm put below this user's hover height stays there (the study's
+        registered assumption, ``assumptions.Assumptions.placed_height_cap``)."""
         self._table_stop_z: float | None = None
         """Fingertip height at which the arm refused to go lower near the table (remembered from
         object to object, if the user took note of it: ``GroupParams.p_remember_table``)."""
@@ -112,6 +115,7 @@ class SimulatedUser(GraspPhase):
         self._refused: set[tuple[str, Magnitude]] = set()
         self._last: Utterance | None = None
         self._last_gap: float | None = None
+        self._last_roll_error: float | None = None
         self._last_tool: tuple[float, float, float] | None = None
         self._last_distance = 0.0
         self._lowest_z: float | None = None
@@ -159,6 +163,8 @@ class SimulatedUser(GraspPhase):
         self.commands += 1
         axis = _axis_of(utterance.command.primitive)
         self._last_gap = None if axis is None else self._target_gap(percept)[axis]
+        turning = utterance.command.primitive in ("RL", "RR")
+        self._last_roll_error = percept.roll_error_deg if turning else None
         self._last_tool = percept.view.tool_xyz
         self._last_distance = percept.distance_m
 
@@ -224,6 +230,15 @@ class SimulatedUser(GraspPhase):
             # an overshoot of the command's (the same user, learner off, never meets this).
             self._placed_height = percept.height_m
             return
+        before = self._last_roll_error
+        if before is not None:
+            now = percept.roll_error_deg
+            if now * before < 0 and abs(now) > self.params.tolerance_deg:
+                # Turned past the alignment: the way back takes a smaller word, as for a
+                # translation (without it a user whose words seem shorter than they are turns
+                # 27 degrees left, right, left... around a 13-degree error).
+                self.overshoots += 1
+                self._refused.add(("RL" if now > 0 else "RR", last.command.magnitude))
         if axis is not None and self._last_gap is not None:
             now = self._target_gap(percept)[axis]
             if now * self._last_gap < 0 and abs(now) > APPROACH_TOLERANCE_M[axis] / 2:
@@ -277,7 +292,7 @@ class SimulatedUser(GraspPhase):
                 gz = 0.0
             return gx, gy, gz
         up = gz + self.habits.hover_m
-        if self._placed_height is not None:
+        if self._placed_height is not None and self.placed_height_cap:
             # The arm brought the gripper down below the height where this user slows down
             # before the grasp: nobody raises it back to that height only to come down again;
             # the arm's height stands in for it. A user's own overshoot stays
