@@ -16,7 +16,6 @@ from assistant.dialogue.types import (
     Forget,
     Intent,
     IntentInferred,
-    ObserveIntent,
     Record,
     Say,
     StopMotion,
