@@ -228,7 +228,7 @@ def _on_completed(
             primitive = None if event.command is None else event.command.primitive
             stack = (*state.undo_stack, UndoStep(inverse, primitive))[-config.max_undo :]
             state = replace(state, undo_stack=stack)
-    effects.append(_say_result(config, event))
+    effects.append(_say_result(config, event, habit=state.autonomous_reason == "habit"))
 
     holding = result.after.holding
     if holding is not None and holding == config.object_name:
@@ -288,9 +288,10 @@ def _command_logged(state: DialogueState, event: ActionCompleted) -> CommandLogg
     )
 
 
-def _say_result(config: DialogueConfig, event: ActionCompleted) -> Say:
+def _say_result(config: DialogueConfig, event: ActionCompleted, *, habit: bool = False) -> Say:
     result = event.result
     params = {
+        "habit": event.autonomous and habit,
         "action": event.action.kind,
         "primitive": None if event.command is None else event.command.primitive,
         "reason": result.reason,

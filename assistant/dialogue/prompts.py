@@ -253,12 +253,13 @@ def render(key: str, params: dict[str, Any] | None = None) -> str:
     if key == "halted":
         return "Stopped. The arm holds where it is."
     if key == "moved":
+        how = "you grasped it" if p.get("habit") else "it is usually grasped"
         if p.get("autonomous") and p.get("action") == "rotate":
-            return "I turned the gripper the way this object is usually grasped."
+            return f"I turned the gripper the way {how}."
         if p.get("autonomous") and p.get("around"):
             return (
                 f"I moved down around {_the(p)}, the fingers either side of it, turned the way "
-                "it is usually grasped. Line them up if need be, then 'close the gripper'."
+                f"{how}. Line them up if need be, then 'close the gripper'."
             )
         if p.get("autonomous"):
             return (
