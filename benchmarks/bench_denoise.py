@@ -36,6 +36,7 @@ def run(quick: bool = False) -> dict[str, object]:
     import numpy as np
 
     from assistant.app import build_speech_pipeline
+    from assistant.config import SpeechConfig
     from assistant.speech.evaluate import load_manifest, rtf_figures
 
     rng = np.random.default_rng(0)
@@ -51,6 +52,7 @@ def run(quick: bool = False) -> dict[str, object]:
     clips = [e for e in load_manifest() if e.get("split") == "natural" and e.get("snr_db") == 10]
     clips = clips[:: 6 if quick else 1]
     for name, denoise in (("denoise", True), ("nodenoise", False)):
-        with build_speech_pipeline("pocketsphinx", denoise=denoise) as pipeline:
+        speech = SpeechConfig(engine="pocketsphinx", denoise=denoise)
+        with build_speech_pipeline(speech) as pipeline:
             figures.update(rtf_figures(pipeline, clips, f"path_10db_{name}"))
     return figures

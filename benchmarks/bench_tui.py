@@ -42,6 +42,7 @@ from textual.widgets import Input
 
 from assistant import paths
 from assistant.app import build_assistant
+from assistant.config import Config
 from assistant.robot.pybullet_arm import PyBulletArm
 from assistant.robot.scene import load_scene
 from assistant.tui.app import GraspApp
@@ -83,7 +84,7 @@ async def _until(pilot, condition, timeout: float = 20.0) -> None:
 
 async def _in_app(repeats: int) -> dict[str, list[float]]:
     arm = _TimedArm(seed=0, realtime=True)
-    assistant = build_assistant(robot=arm, seed=0, record=False, learner="off")
+    assistant = build_assistant(Config.of(seed=0, record=False, learner="off"), robot=arm)
     app = GraspApp(
         assistant,
         object_name="spoon",
@@ -118,7 +119,7 @@ async def _in_app(repeats: int) -> dict[str, list[float]]:
                 still_moving = assistant.moving
                 if still_moving:
                     app.simulate_key("escape")
-                await _until(pilot, lambda: not app._busy)
+                await _until(pilot, lambda: not app.busy)
                 call_start, call_end = arm.starts[n], arm.calls[n][1]
                 start_ms.append((call_start - pressed) * 1000)
                 if still_moving and arm.calls[n][2] == "stopped":
@@ -153,7 +154,7 @@ async def _spoken_stop() -> tuple[float, float] | None:
     """(ms from the start of a spoken stop to the arm halted, ms from its end), or None if
     the arm was not stopped by it."""
     arm = _TimedArm(seed=0, realtime=True, linear_speed_m_s=0.05)  # a 3 s move
-    assistant = build_assistant(robot=arm, seed=0, record=False, learner="off")
+    assistant = build_assistant(Config.of(seed=0, record=False, learner="off"), robot=arm)
     app = GraspApp(
         assistant,
         object_name="spoon",
@@ -173,7 +174,7 @@ async def _spoken_stop() -> tuple[float, float] | None:
         async with app.run_test(size=(80, 24)) as pilot:
             app.query_one("#command", Input).value = "move left a lot"
             await pilot.press("enter")
-            await _until(pilot, lambda: bool(heard) and not app._busy, timeout=30)
+            await _until(pilot, lambda: bool(heard) and not app.busy, timeout=30)
     finally:
         assistant.finish("quit")
         arm.close()

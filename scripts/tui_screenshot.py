@@ -17,6 +17,7 @@ sys.path.insert(0, str(ROOT))
 from textual.widgets import Input  # noqa: E402
 
 from assistant.app import build_assistant  # noqa: E402
+from assistant.config import Config  # noqa: E402
 from assistant.robot.scene import load_scene  # noqa: E402
 from assistant.tui.app import GraspApp  # noqa: E402
 
@@ -28,7 +29,7 @@ LINES = (
 
 
 async def main(out: Path) -> None:
-    assistant = build_assistant(object_name="spoon", seed=0, record=False, learner="off")
+    assistant = build_assistant(Config.of(object_name="spoon", seed=0, record=False, learner="off"))
     app = GraspApp(assistant, object_name="spoon", object_urdf=load_scene().object("spoon").urdf)
     try:
         async with app.run_test(size=(80, 24)) as pilot:
@@ -38,7 +39,7 @@ async def main(out: Path) -> None:
                 command.value = line
                 await pilot.press("enter")
                 deadline = time.monotonic() + 20
-                while app._busy and time.monotonic() < deadline:
+                while app.busy and time.monotonic() < deadline:
                     await pilot.pause(0.05)
             await pilot.pause(0.2)
             app.save_screenshot(filename=out.name, path=str(out.parent))

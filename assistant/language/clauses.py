@@ -200,68 +200,111 @@ def _command(clause: Clause, group_verb: str | None, grammar: Grammar) -> Comman
 
 def split_clauses(content: list[Item]) -> list[Clause]:
     """Split content items into clauses of one target each (see the module docstring)."""
-    clauses: list[Clause] = []
-    current = Clause()
-
-    def close() -> Clause:
-        if not current.empty:
-            clauses.append(current)
-            return Clause()
-        return current
-
+    cutter = _Cutter()
     for item in content:
+        cutter.add(item)
+    cutter.close()
+    if not cutter.clauses:
+        raise Rejected("no_match")
+    return _merge_targetless(cutter.clauses)
+
+
+class _Cutter:
+    """Cuts content items into clauses, one item at a time: a clause ends where a conjunction
+    or a break says so, or where an item would give it a second target, verb or amount."""
+
+    def __init__(self) -> None:
+        self.clauses: list[Clause] = []
+        self.current = Clause()
+
+    def close(self) -> None:
+        """End the current clause (an empty one is kept open: nothing was said in it)."""
+        if not self.current.empty:
+            self.clauses.append(self.current)
+            self.current = Clause()
+
+    def add(self, item: Item) -> None:
+        """Add one item: a joint, a verb, a target or an amount; other kinds belong to no
+        clause."""
         kind = item.kind
         if kind in {"conj", "break"}:
-            current = close()
-            joined = "and" if kind == "break" or item.words in _AND_WORDS else "then"
-            if current.joined != "then":
-                current.joined = joined
-            continue
+            self._join(item)
+            return
         if kind == "verb":
-            if current.has_target:
-                current = close()
-            elif current.own_verb and current.verb != item.value:
-                raise Rejected("ambiguous")  # "rotate it move right": which verb?
-            current.verb, current.own_verb = str(item.value), True
+            self._verb(item)
         elif kind in {"dir", "implied"}:
-            direction = item.value[1] if kind == "implied" else item.value  # type: ignore[index]
-            if current.grip is not None or current.direction not in {None, direction}:
-                current = close()
-            if kind == "implied" and current.verb is None:
-                current.verb, current.own_verb = str(item.value[0]), True  # type: ignore[index]
-            current.direction = str(direction)
+            self._direction(item)
         elif kind == "grip":
-            if current.direction is not None or current.grip not in {None, item.value}:
-                current = close()
-            current.grip = str(item.value)
+            self._grip(item)
         elif kind in {"mag", "amount"}:
-            if current.amount is not None:
-                if current.has_target:
-                    current = close()
-                elif current.amount.value != item.value:
-                    raise Rejected("ambiguous")
-            current.amount = item
+            self._amount(item)
         else:
-            continue
-        current.items.append(item)
-    close()
-    if not clauses:
-        raise Rejected("no_match")
+            return
+        self.current.items.append(item)
+
+    def _join(self, item: Item) -> None:
+        """A conjunction or break ends the clause and says how the next one joins it; a "then"
+        among several joints wins (a shared magnitude never crosses it)."""
+        self.close()
+        joined = "and" if item.kind == "break" or item.words in _AND_WORDS else "then"
+        if self.current.joined != "then":
+            self.current.joined = joined
+
+    def _verb(self, item: Item) -> None:
+        """A verb after a target starts the next clause; two different verbs before one are
+        ambiguous."""
+        if self.current.has_target:
+            self.close()
+        elif self.current.own_verb and self.current.verb != item.value:
+            raise Rejected("ambiguous")  # "rotate it move right": which verb?
+        self.current.verb, self.current.own_verb = str(item.value), True
+
+    def _direction(self, item: Item) -> None:
+        """A direction (or a word implying a verb and direction, "lower") after a gripper word
+        or another direction starts the next clause ("down left" is two)."""
+        implied = item.kind == "implied"
+        direction = item.value[1] if implied else item.value  # type: ignore[index]
+        if self.current.grip is not None or self.current.direction not in {None, direction}:
+            self.close()
+        if implied and self.current.verb is None:
+            self.current.verb, self.current.own_verb = str(item.value[0]), True  # type: ignore[index]
+        self.current.direction = str(direction)
+
+    def _grip(self, item: Item) -> None:
+        """A gripper word after a direction or the other gripper word starts the next clause."""
+        if self.current.direction is not None or self.current.grip not in {None, item.value}:
+            self.close()
+        self.current.grip = str(item.value)
+
+    def _amount(self, item: Item) -> None:
+        """A second amount starts the next clause after a target; before one it must agree."""
+        if self.current.amount is not None:
+            if self.current.has_target:
+                self.close()
+            elif self.current.amount.value != item.value:
+                raise Rejected("ambiguous")
+        self.current.amount = item
+
+
+def _merge_targetless(clauses: list[Clause]) -> list[Clause]:
+    """Give an amount said on its own ("move down, a little") to the clause before when that
+    has none; any other clause without a direction or gripper word is refused."""
     merged: list[Clause] = []
     for clause in clauses:
-        if not clause.has_target:
-            previous = merged[-1] if merged else None
-            if (
-                clause.amount is not None
-                and clause.verb is None
-                and previous is not None
-                and previous.amount is None
-            ):
-                previous.amount = clause.amount
-                previous.items.extend(clause.items)
-                continue
-            raise Rejected("no_direction")
-        merged.append(clause)
+        if clause.has_target:
+            merged.append(clause)
+            continue
+        previous = merged[-1] if merged else None
+        if (
+            clause.amount is not None
+            and clause.verb is None
+            and previous is not None
+            and previous.amount is None
+        ):
+            previous.amount = clause.amount
+            previous.items.extend(clause.items)
+            continue
+        raise Rejected("no_direction")
     return merged
 
 

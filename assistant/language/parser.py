@@ -29,7 +29,6 @@ How an utterance is read (``grammar/*.toml`` holds the words):
 
 from __future__ import annotations
 
-import contextlib
 import logging
 import re
 from collections.abc import Sequence
@@ -38,6 +37,7 @@ from typing import Any
 
 from rapidfuzz import fuzz, process
 
+from assistant.language._partial import partial_suggestions
 from assistant.language.clauses import (
     MAX_COMMANDS,
     Clause,
@@ -50,10 +50,7 @@ from assistant.language.grammar import Grammar, Lexeme, load_grammar
 from assistant.language.lexer import Item, Lexer
 from assistant.language.normalize import BREAK, decode, tokenize, words
 from assistant.language.types import (
-    MAGNITUDE_FACTORS,
     PRIMITIVES,
-    ROTATIONS,
-    TRANSLATIONS,
     Command,
     Magnitude,
     Meta,
@@ -183,18 +180,44 @@ class CommandParser:
         if len(tokens) > MAX_TOKENS:
             return ParseResult(text=shown, kind="rejected", reason="too_long")
         if allow_teach:
-            taught = self._teach(shown, said) if _TEACH_WORDS.intersection(said) else None
-            # the grammar's [forget] patterns say which words start a forget
-            learned = taught if taught is not None else self._forget(shown, said)
+            learned = self._learned(shown, said)
             if learned is not None:
                 return learned
-        lexer = self._lexer(use_phrasebook)
-        whole = self._whole_taught.get(" ".join(said)) if use_phrasebook else None
-        if whole is not None:
-            meant = self._parse(whole, use_phrasebook=False, allow_teach=False)
-            if meant.accepted:
-                return replace(meant, text=shown)
+        lexer = self._lexer(use_phrasebook)  # first: it re-reads a changed phrase book
+        if use_phrasebook:
+            whole = self._whole_meaning(shown, said)
+            if whole is not None:
+                return whole
         items = _expand_taught(lexer.lex(tokens))
+        early = self._before_structure(shown, said, tokens, items, use_phrasebook)
+        if early is not None:
+            return early
+        return self._read(shown, said, tokens, items)
+
+    def _learned(self, shown: str, said: list[str]) -> ParseResult | None:
+        """A teach or forget sentence (read first: its phrase may be any words), else None."""
+        taught = self._teach(shown, said) if _TEACH_WORDS.intersection(said) else None
+        # the grammar's [forget] patterns say which words start a forget
+        return taught if taught is not None else self._forget(shown, said)
+
+    def _whole_meaning(self, shown: str, said: list[str]) -> ParseResult | None:
+        """A taught phrase holding built-in words takes its meaning only as the whole utterance."""
+        whole = self._whole_taught.get(" ".join(said))
+        if whole is None:
+            return None
+        meant = self._parse(whole, use_phrasebook=False, allow_teach=False)
+        return replace(meant, text=shown) if meant.accepted else None
+
+    def _before_structure(
+        self,
+        shown: str,
+        said: list[str],
+        tokens: list[str],
+        items: list[Item],
+        use_phrasebook: bool,
+    ) -> ParseResult | None:
+        """What decides before the structure is read: an exact stop word anywhere, a whole
+        utterance close to a taught phrase, a grasp of an unknown object; else None."""
         for item in items:
             if item.kind == "meta" and item.value == "stop" and item.similarity == 1.0:
                 return ParseResult(text=shown, kind="meta", meta=Meta("stop"), confidence=1.0)
@@ -203,21 +226,21 @@ class CommandParser:
             if fuzzy is not None:
                 return fuzzy
         named = _unknown_object(items, tokens)
-        if named is not None:
-            # "grab the fork": a grasp of something that is not on the table is not a close.
-            rejected = self._reject(shown, said, "unknown_object", ("close the gripper",))
-            return replace(rejected, subject=named, suggestions=("close the gripper",))
+        if named is None:
+            return None
+        # "grab the fork": a grasp of something that is not on the table is not a close.
+        rejected = self._reject(shown, said, "unknown_object", ("close the gripper",))
+        return replace(rejected, subject=named, suggestions=("close the gripper",))
+
+    def _read(
+        self, shown: str, said: list[str], tokens: list[str], items: list[Item]
+    ) -> ParseResult:
+        """Read the content words' structure; accept it only as confident as the threshold asks."""
         content = [i for i in items if i.kind not in {"filler", "unknown"}]
         try:
             outcome, clauses = self._interpret(content)
         except Rejected as e:
-            reason = e.reason
-            if confidence(tokens, items, ()) < self.threshold:
-                # too few words understood to blame the structure ("make me a sandwich")
-                targets = {i.kind for i in content} & {"dir", "implied", "grip", "meta"}
-                reason = "low_confidence" if targets else "no_match"
-            first = e.suggestions or tuple(self._partial(content))
-            return self._reject(shown, said, reason, first)
+            return self._refuse_structure(shown, said, tokens, items, content, e)
         score = confidence(tokens, items, clauses)
         if isinstance(outcome, Meta):
             if score < self.threshold:
@@ -228,6 +251,25 @@ class CommandParser:
             return self._reject(shown, said, "low_confidence", guess, confidence=score)
         _LOGGER.debug("parsed %r as %s (%.3f)", shown, outcome, score)
         return ParseResult(text=shown, kind="command", commands=outcome, confidence=score)
+
+    def _refuse_structure(
+        self,
+        shown: str,
+        said: list[str],
+        tokens: list[str],
+        items: list[Item],
+        content: list[Item],
+        rejected: Rejected,
+    ) -> ParseResult:
+        """Refuse content that makes no command, for the structure's reason unless too few words
+        were understood to blame the structure; offer what the understood words fit first."""
+        reason = rejected.reason
+        if confidence(tokens, items, ()) < self.threshold:
+            # too few words understood to blame the structure ("make me a sandwich")
+            targets = {i.kind for i in content} & {"dir", "implied", "grip", "meta"}
+            reason = "low_confidence" if targets else "no_match"
+        first = rejected.suggestions or tuple(self._partial(content))
+        return self._reject(shown, said, reason, first)
 
     def _lexer(self, use_phrasebook: bool) -> Lexer:
         if not use_phrasebook or self.phrasebook is None:
@@ -361,43 +403,7 @@ class CommandParser:
     def _partial(self, content: list[Item]) -> list[str]:
         """Commands that fit the words that were understood ("rotate a bit" → "rotate left a
         little"...), to offer first when the whole did not make a command."""
-        with contextlib.suppress(Rejected):
-            content = fold_amounts(content)
-        verbs = {i.value for i in content if i.kind == "verb"}
-        verbs |= {i.value[0] for i in content if i.kind == "implied"}  # type: ignore[index]
-        dirs = {i.value for i in content if i.kind == "dir"}
-        dirs |= {i.value[1] for i in content if i.kind == "implied"}  # type: ignore[index]
-        codes = [str(i.value) for i in content if i.kind == "grip"]
-        mags = [Magnitude(i.value) for i in content if i.kind == "mag"]
-        amounts = [i.value for i in content if i.kind in {"amount", "unit"}]
-        if not (verbs or dirs or codes or mags or amounts):
-            return []
-        classes = [v for v in ("move", "rotate", "tilt") if v in verbs]
-        if not classes:
-            angles = any(a[0] == "angle" for a in amounts)  # type: ignore[index]
-            classes = ["move"] if dirs else ["rotate", "tilt"] if angles else ["move", "rotate"]
-        for verb in classes:
-            for direction, code in self.grammar.resolve[verb].items():
-                if not dirs or direction in dirs:
-                    codes.append(code)
-        out = []
-        for code in dict.fromkeys(codes):
-            command = Command(code, mags[0] if mags else Magnitude.DEFAULT)
-            if mags:
-                command = replace(command, factor=MAGNITUDE_FACTORS[mags[0]])
-            if amounts:
-                kind, size = amounts[0]  # type: ignore[misc]
-                cap = (
-                    self.grammar.max_distance_m if kind == "length" else self.grammar.max_angle_deg
-                )
-                if not 0 < size <= cap:
-                    pass  # never suggest the amount that was refused
-                elif kind == "length" and code in TRANSLATIONS:
-                    command = Command(code, Magnitude.EXPLICIT, None, distance_m=size)
-                elif kind == "angle" and code in ROTATIONS:
-                    command = Command(code, Magnitude.EXPLICIT, None, angle_deg=size)
-            out.append(self.grammar.describe(command))
-        return out
+        return partial_suggestions(content, self.grammar)
 
     def _meta_words(self, meta: Meta) -> str:
         return self.grammar.meta[meta.name][0]

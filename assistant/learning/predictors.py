@@ -32,7 +32,8 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
-from assistant.learning.patterns import PatternTable, TableStream
+from assistant.learning.patterns import PatternTable
+from assistant.learning.table_stream import TableStream
 
 _LOGGER = logging.getLogger(__name__)
 

@@ -19,7 +19,7 @@ from assistant.robot.scene import Scene
 from assistant.robot.types import GraspStatus, Vec3
 
 if TYPE_CHECKING:
-    from assistant.robot.trajectory import Box
+    from assistant.robot.gripper_geometry import Box
 
 _LOGGER = logging.getLogger(__name__)
 

@@ -105,44 +105,91 @@ def count_patterns(sequences: Sequence[Sequence[str]]) -> tuple[int, dict[int, i
 
 def compute_stats(sessions: Sequence[Session], folder: str = "") -> CorpusStats:
     """Every figure of ``corpus stats`` for already loaded sessions."""
-    stats = CorpusStats(folder=folder)
-    stats.sessions = len(sessions)
     sequences = [s.primitives for s in sessions]
-    stats.commands = sum(len(q) for q in sequences)
-    stats.refused = sum(1 for s in sessions for c in s.commands if c.get("ok") is False)
-    stats.grasped = sum(1 for s in sessions if s.grasped)
-    stats.gave_up = stats.sessions - stats.grasped
-    stats.users = len({s.user for s in sessions})
-    flags = {bool(s.start.get("simulated")) for s in sessions}
-    stats.simulated = flags.pop() if len(flags) == 1 else None
-    stats.patterns, stats.patterns_by_length = count_patterns(sequences)
-
-    groups = [g for g in GROUP_NAMES if any(s.group == g for s in sessions)] or list(GROUP_NAMES)
+    commands = sum(len(q) for q in sequences)
+    grasped = sum(1 for s in sessions if s.grasped)
+    patterns, patterns_by_length = count_patterns(sequences)
     objects = sorted({s.object_name for s in sessions}, key=_object_order)
+    means, sds = _commands_per_group(sessions)
+    stage_share, unlabelled = _stage_shares(sessions, commands)
+    return CorpusStats(
+        folder=folder,
+        sessions=len(sessions),
+        commands=commands,
+        refused=sum(1 for s in sessions for c in s.commands if c.get("ok") is False),
+        grasped=grasped,
+        gave_up=len(sessions) - grasped,
+        users=len({s.user for s in sessions}),
+        patterns=patterns,
+        patterns_by_length=patterns_by_length,
+        mean_commands_per_group=means,
+        sd_commands_per_group=sds,
+        mean_commands_per_object=_commands_per_object(sessions, objects),
+        commands_per_group_object=_commands_per_group_object(sessions, objects),
+        stage_share=stage_share,
+        unlabelled=unlabelled,
+        primitive_share=_primitive_share(sequences, commands),
+        simulated=_simulated(sessions),
+    )
+
+
+def _simulated(sessions: Sequence[Session]) -> bool | None:
+    """Whether the sessions are of simulated users (True) or of people (False); None for a mix
+    (or no sessions), where neither answer would be true."""
+    flags = {bool(s.start.get("simulated")) for s in sessions}
+    return flags.pop() if len(flags) == 1 else None
+
+
+def _commands_per_group(
+    sessions: Sequence[Session],
+) -> tuple[dict[str, float | None], dict[str, float | None]]:
+    """Mean and SD of the commands per session of every group, present or not (None), so the
+    paper's three groups always line up beside its figures."""
+    means: dict[str, float | None] = {}
+    sds: dict[str, float | None] = {}
     for g in GROUP_NAMES:
         counts = [len(s.commands) for s in sessions if s.group == g]
-        stats.mean_commands_per_group[g] = _mean(counts)
-        stats.sd_commands_per_group[g] = _sd(counts)
-    for o in objects:
-        stats.mean_commands_per_object[o] = _mean(
-            [len(s.commands) for s in sessions if s.object_name == o]
-        )
-    for g in groups:
-        stats.commands_per_group_object[g] = {
+        means[g] = _mean(counts)
+        sds[g] = _sd(counts)
+    return means, sds
+
+
+def _commands_per_object(
+    sessions: Sequence[Session], objects: Sequence[str]
+) -> dict[str, float | None]:
+    """Mean commands per session of each object, in ``objects``' order."""
+    return {o: _mean([len(s.commands) for s in sessions if s.object_name == o]) for o in objects}
+
+
+def _commands_per_group_object(
+    sessions: Sequence[Session], objects: Sequence[str]
+) -> dict[str, dict[str, float | None]]:
+    """Mean commands per session of each group and object: the groups that have sessions (all
+    three when none has a group), each over every object (None where it has no session)."""
+    groups = [g for g in GROUP_NAMES if any(s.group == g for s in sessions)] or list(GROUP_NAMES)
+    return {
+        g: {
             o: _mean([len(s.commands) for s in sessions if s.group == g and s.object_name == o])
             for o in objects
         }
+        for g in groups
+    }
 
+
+def _stage_shares(sessions: Sequence[Session], commands: int) -> tuple[dict[str, float], int]:
+    """Each stage's share of the labelled commands, and how many of ``commands`` have no stage
+    label (real sessions of people): unlabelled commands would dilute every share."""
     stages = Counter(st for s in sessions for st in s.stages)
     labelled = sum(n for st, n in stages.items() if st in STAGES)
-    stats.unlabelled = stats.commands - labelled
-    stats.stage_share = {
-        st: round(stages.get(st, 0) / labelled, 4) if labelled else 0.0 for st in STAGES
-    }
+    share = {st: round(stages.get(st, 0) / labelled, 4) if labelled else 0.0 for st in STAGES}
+    return share, commands - labelled
+
+
+def _primitive_share(sequences: Sequence[Sequence[str]], commands: int) -> dict[str, float]:
+    """Each primitive's share of all ``commands``, the most said first."""
     primitives = Counter(p for q in sequences for p in q)
     ranked = sorted(primitives.items(), key=lambda kv: -kv[1])
-    stats.primitive_share = {p: round(n / stats.commands, 4) for p, n in ranked}
-    return stats
+    return {p: round(n / commands, 4) for p, n in ranked}
 
 
 _ORDER = ("comb", "spoon", "tweezers", "key", "clip")

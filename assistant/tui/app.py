@@ -4,8 +4,9 @@ The app renders and routes; every decision is the ``Assistant``'s (the same one 
 drives). Each input — a typed line, a recognised utterance, a key such as Tab or ``u`` — is
 handled on a worker thread, so the screen keeps drawing while the arm moves and a stop (Esc,
 space, or the word) halts it at once: the arm is stopped first, then the stop goes through the
-dialogue like any input (it cancels the rest of a compound command and is logged). Other inputs
-that arrive during a move wait their turn; a stop drops them, and the transcript says which.
+dialogue like any input (it cancels the rest of a compound command and is logged). What happens
+to an input that arrives meanwhile is the session driver's rule (``dialogue.driver``), the line
+mode's too: it waits its turn, and a stop drops what waited (the transcript says which).
 
 While the arm moves the scene is redrawn from the arm's snapshot at ``FRAME_HZ``; when it is
 still nothing is redrawn, so the idle app costs next to no CPU.
@@ -15,7 +16,6 @@ from __future__ import annotations
 
 import functools
 import logging
-from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, ClassVar
@@ -29,6 +29,7 @@ from textual.widgets import Footer, Input
 
 from assistant.dialogue.assistant import Assistant
 from assistant.dialogue.assistant import Message as AssistantMessage
+from assistant.dialogue.driver import Halt, InputQueue, Start, speech_halts
 from assistant.dialogue.prompts import PRIMITIVE_NAMES, quoted, render, render_app
 from assistant.dialogue.types import ActionCompleted, Event, IntentInferred, UtteranceHeard
 from assistant.robot.types import RobotState, Vec3
@@ -142,8 +143,7 @@ class GraspApp(App[int]):
         self._others: tuple[ObjectView, ...] = ()
         self._hints: tuple[Hint, ...] | None = None
         self._object_tool: Vec3 = (0.0, 0.0, 0.0)
-        self._waiting: deque[Any] = deque()
-        self._busy = False
+        self._inputs: InputQueue[Any] = InputQueue(self._is_stop, self._said)
         self._frames: Any = None
         self.errors: list[BaseException] = []
         """Failures of a handled input (shown in the transcript; kept for the tests)."""
@@ -187,7 +187,7 @@ class GraspApp(App[int]):
         self._frames = self.set_interval(1.0 / FRAME_HZ, self._frame, pause=True)
         self.query_one("#command", Input).focus()
         if self.assistant is None:
-            self._busy = True  # what is typed before the session is ready waits for it
+            self._inputs.busy = True  # what is typed before the session is ready waits for it
             self.query_one(Transcript).note(render_app("starting"))
             self._build_session()
         else:
@@ -213,10 +213,10 @@ class GraspApp(App[int]):
         self._attach(assistant)
         if self._make_voice is not None:
             self.voice = voice
-        self._busy = False
         self._session_ready()
-        if self._waiting:
-            self._start(self._waiting.popleft())
+        waiting = self._inputs.finished()
+        if waiting is not None:
+            self._start(waiting)
 
     def _session_ready(self) -> None:
         assert self.assistant is not None
@@ -300,22 +300,28 @@ class GraspApp(App[int]):
         if self.assistant is not None and self.assistant.done and self._is_meta(item, "quit"):
             self.exit(0)  # the session is over (grasped): the dialogue has nothing left to do
             return
-        if self._busy:
-            parse = self._parse_of(item) if self.assistant is not None else None
-            if parse is not None and parse.is_stop:
-                transcript.understood(parse)  # before the halt it causes
-                self._stops_understood += 1
-                self._stop_now()
-                dropped = [self._parse_of(waiting).text for waiting in self._waiting]
-                if dropped:
-                    transcript.note(render_app("dropped", inputs=quoted(dropped)), "yellow")
-                self._waiting.clear()
-                self._waiting.append(item)
-            else:
-                self._waiting.append(item)
-                transcript.note(render_app("after_move" if self.assistant else "once_ready"))
-            return
-        self._start(item)
+        decision = self._inputs.submit(item)
+        if isinstance(decision, Start):
+            self._start(item)
+        elif isinstance(decision, Halt):
+            transcript.understood(self._parse_of(item))  # before the halt it causes
+            self._stops_understood += 1
+            self._stop_now()
+            if decision.dropped:
+                transcript.note(render_app("dropped", inputs=quoted(decision.dropped)), "yellow")
+        else:
+            transcript.note(render_app("after_move" if self.assistant else "once_ready"))
+
+    @property
+    def busy(self) -> bool:
+        """An input is being handled (or the session being built): others wait for it."""
+        return self._inputs.busy
+
+    def _is_stop(self, item: Any) -> bool:
+        return self.assistant is not None and self._parse_of(item).is_stop
+
+    def _said(self, item: Any) -> str | None:
+        return None if self.assistant is None else self._parse_of(item).text
 
     def _is_meta(self, item: Any, name: str) -> bool:
         if self.assistant is None:
@@ -328,7 +334,6 @@ class GraspApp(App[int]):
         return self.assistant.parser.parse(item.text) if isinstance(item, _Typed) else item.parse
 
     def _start(self, item: Any) -> None:
-        self._busy = True
         self._frames.resume()
         self.refresh_bindings()
         self._handle(item)
@@ -406,12 +411,12 @@ class GraspApp(App[int]):
             self.query_one(Transcript).note(
                 render_app("failed", error=message.error), style="bold red"
             )
-        self._busy = False
         self.refresh_scene()
         assert self.assistant is not None
         if self.assistant.done:
+            self._inputs.drop()
+            self._inputs.finished()
             self._frames.pause()
-            self._waiting.clear()
             self._stops_understood = 0
             if self.assistant.end_reason == "quit":
                 self.exit(0)
@@ -419,8 +424,9 @@ class GraspApp(App[int]):
             self.query_one(Transcript).note(render("finished"), "bold")
             self.refresh_bindings()
             return
-        if self._waiting:
-            self._start(self._waiting.popleft())
+        following = self._inputs.finished()
+        if following is not None:
+            self._start(following)
             return
         self._frames.pause()
         self.refresh_bindings()
@@ -452,7 +458,7 @@ class GraspApp(App[int]):
             # Anything said during a move may be a stop: halt now, decide when it is heard.
             # Speech begun before the move is the next command, not a reaction to it.
             since = getattr(self.assistant, "moving_since", None)
-            if self._busy and since is not None and event.at >= since:
+            if self.busy and speech_halts(event.at, since):
                 self._stop_now()
         elif isinstance(event, vf.UtteranceRecognized):
             self.query_one(Transcript).heard(event.heard, ignored=event.ignored)
@@ -469,11 +475,11 @@ class GraspApp(App[int]):
     def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
         typing = isinstance(self.focused, Input)
         if action == "stop":  # on every screen: a stop is never held back
-            return self._busy and self.assistant is not None
+            return self.busy and self.assistant is not None
         if self.screen is not self.screen_stack[0]:
             return action in ("quit", "interrupt") and None  # the palette's own keys act
         if action == "keys":
-            return not self._busy and typing
+            return not self.busy and typing
         if action == "type":
             return not typing
         if action == "accept":
@@ -488,7 +494,7 @@ class GraspApp(App[int]):
         self.submit(_Typed("stop"))
 
     def action_interrupt(self) -> None:
-        if self._busy:
+        if self.busy:
             self.action_stop()
         else:
             self.exit(0)
@@ -528,7 +534,7 @@ class GraspApp(App[int]):
         self.refresh_bindings()
 
     async def action_quit(self) -> None:
-        if self._busy:
+        if self.busy:
             self._stop_now()
         self.exit(0)
 

@@ -7,12 +7,23 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from assistant.arguments import seed, user_name
+from assistant.config import (
+    Config,
+    Group,
+    LearnerMode,
+    LearnerSettings,
+    Motion,
+    SpeechConfig,
+    object_names,
+)
 from assistant.speech.engines import ENGINE_HELP, ENGINES, WHISPER_MODEL_HELP
 
 if TYPE_CHECKING:
     from assistant.dialogue.assistant import Assistant
 
-OBJECTS = ("comb", "spoon", "tweezers", "key", "clip")
+
+def _values(enum: type) -> tuple[str, ...]:
+    return tuple(e.value for e in enum)
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -73,7 +84,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         action="store_true",
         help="PocketSphinx: do not clean the audio with RNNoise before recognition",
     )
-    p.add_argument("--object", default="spoon", choices=OBJECTS, help="what to grasp")
+    p.add_argument("--object", default="spoon", choices=object_names(), help="what to grasp")
     p.add_argument(
         "--user",
         type=user_name,
@@ -82,13 +93,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--group",
-        choices=("beginner", "intermediate", "advanced"),
+        choices=_values(Group),
         default=None,
         help="your experience, recorded with the session",
     )
     p.add_argument(
         "--learner",
-        choices=("off", "offline", "online"),
+        choices=_values(LearnerMode),
         default="offline",
         help="offline (default): predict your next command from the seed corpus and your own "
         "past sessions, and move on its own (announced) when you approach; online: learn from "
@@ -96,7 +107,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--motion",
-        choices=("toward", "paper"),
+        choices=_values(Motion),
         default="toward",
         help="how far a move goes: toward (default) moves a fraction of the object's offset "
         "along the direction when the object lies that way, else of its distance; paper: always "
@@ -104,7 +115,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     p.add_argument(
         "--learner-settings",
-        choices=("personal", "arm-aware", "paper", "unfiltered", "confident"),
+        choices=_values(LearnerSettings),
         default="personal",
         help="personal (default): your own habits first, and for an object you grasped before "
         "the gripper is taken there after your first command; arm-aware: as personal, the stage "
@@ -151,21 +162,12 @@ def _run_speech(args: argparse.Namespace, assistant, console) -> int:
     """Speak to the arm; without a usable microphone, say why and carry on typing."""
     import contextlib
 
-    from assistant.app import build_speech_pipeline
+    from assistant.app import session_pipeline
     from assistant.errors import AudioUnavailable
     from assistant.tui.prompt import typed_prompt
     from assistant.tui.speech import open_audio, speech_conversation
 
-    taught = list(assistant.phrasebook.phrases()) if assistant.phrasebook is not None else []
-    pipeline = build_speech_pipeline(
-        args.engine,
-        parser=assistant.parser,
-        extra_phrases=taught,
-        vosk_model=args.vosk_model,
-        whisper_model=args.whisper_model,
-        push_to_talk=args.push_to_talk,
-        denoise=not args.no_denoise,
-    )
+    pipeline = session_pipeline(assistant, speech_config(args))
     with contextlib.ExitStack() as stack:
         stack.callback(pipeline.close)
         try:
@@ -196,9 +198,12 @@ def plain_mode(args: argparse.Namespace) -> bool:
 def _run_app(args: argparse.Namespace) -> Assistant | None:
     """The full-screen app; the session is built after its first frame, speech runs in its
     worker thread. Returns the session (None if it could not be built)."""
-    from assistant.app import build_assistant
+    import functools
+
+    from assistant.app import build_assistant, session_pipeline
     from assistant.robot.scene import load_scene
     from assistant.tui.app import GraspApp, run_with_log
+    from assistant.tui.speech import MIC
     from assistant.tui.voice_feed import VoiceFeed
     from assistant.tui.voice_out import Speaker
 
@@ -208,27 +213,24 @@ def _run_app(args: argparse.Namespace) -> Assistant | None:
 
     source, no_microphone = voice_source(args)
 
+    config = config_of(args)
+    speech = speech_config(args, push_to_talk=args.push_to_talk and source == MIC)
+
     def make_voice(assistant: Assistant) -> VoiceFeed | None:
         if source is None:
             return None
-        taught = list(assistant.phrasebook.phrases()) if assistant.phrasebook is not None else []
         voice = VoiceFeed(
             source,
-            assistant.parser,
-            engine=args.engine,
-            vosk_model=args.vosk_model,
-            whisper_model=args.whisper_model,
-            extra_phrases=taught,
+            functools.partial(session_pipeline, assistant, speech),
             device=args.device,
             push_to_talk=args.push_to_talk,
-            denoise=not args.no_denoise,
         )
         if speaker is not None:
             voice.spoke_recently = speaker.spoke_recently
         return voice
 
     app = GraspApp(
-        lambda: build_assistant(**_session_options(args)),
+        lambda: build_assistant(config),
         object_name=args.object,
         object_urdf=load_scene().object(args.object).urdf,
         voice=make_voice if source is not None else None,
@@ -263,23 +265,40 @@ def voice_source(args: argparse.Namespace) -> tuple[str | None, str | None]:
     return (MIC, None) if found else (None, render_app("no_microphone"))
 
 
-def _session_options(args: argparse.Namespace) -> dict:
+def config_of(args: argparse.Namespace) -> Config:
+    """The session's settings, from ``run``'s arguments: built once, passed down."""
+    return Config.of(
+        object_name=args.object,
+        user=args.user,
+        group=args.group,
+        gui=args.gui,
+        realtime=not args.fast,
+        seed=args.seed,
+        sessions_dir=args.sessions_dir,
+        record=not args.no_record,
+        learner=args.learner,
+        learner_settings=args.learner_settings,
+        confirm_autonomous=args.confirm,
+        users_dir=args.users_dir,
+        motion=args.motion,
+        orient=not args.no_orient,
+        **_speech_options(args),
+    )
+
+
+def _speech_options(args: argparse.Namespace) -> dict[str, object]:
     return {
-        "object_name": args.object,
-        "user": args.user,
-        "group": args.group,
-        "gui": args.gui,
-        "realtime": not args.fast,
-        "seed": args.seed,
-        "sessions_dir": args.sessions_dir,
-        "record": not args.no_record,
-        "learner": args.learner,
-        "learner_settings": args.learner_settings,
-        "confirm_autonomous": args.confirm,
-        "users_dir": args.users_dir,
-        "motion": args.motion,
-        "orient": not args.no_orient,
+        "engine": args.engine,
+        "vosk_model": args.vosk_model,
+        "whisper_model": args.whisper_model,
+        "push_to_talk": args.push_to_talk,
+        "denoise": not args.no_denoise,
     }
+
+
+def speech_config(args: argparse.Namespace, **overrides: object) -> SpeechConfig:
+    """The speech pipeline's settings, from ``run``'s (or ``replay``'s) arguments."""
+    return SpeechConfig(**{**_speech_options(args), **overrides})  # type: ignore[arg-type]
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -303,7 +322,8 @@ def _run(args: argparse.Namespace) -> int:
         if assistant is not None:
             _finish(args, assistant, console)
         return 0
-    assistant = build_assistant(**_session_options(args))
+    config = config_of(args)
+    assistant = build_assistant(config)
     try:
         how = "Say" if args.speech is not None and not args.typed else "Type"
         console.print(
@@ -325,13 +345,13 @@ def _run(args: argparse.Namespace) -> int:
 
 def _finish(args: argparse.Namespace, assistant: Assistant, console) -> None:
     """End the session: the log's last event, the arm released, what was learned kept."""
-    from assistant.app import save_learned
     from assistant.errors import NotKept
+    from assistant.user_store import UserStore
 
     assistant.finish("quit")
     assistant.robot.close()
     try:
-        learned = save_learned(assistant, args.user, args.users_dir)
+        learned = UserStore(args.user, config_of(args).storage).save_learned(assistant)
     except NotKept as e:
         learned = None
         console.print(f"What I learned of your habits could not be kept: {e}", style="yellow")

@@ -3,12 +3,9 @@
 All decisions are the ``Assistant``'s; this module only reads inputs (typed lines, or utterances
 recognised from a microphone or a file) and prints replies. Inputs are read on their own thread
 and each is handled on a worker thread, so that "stop" (or Ctrl-C) said while the arm moves halts
-it at once. Other inputs that arrive during a move wait their turn; a stop drops them (stop means
-stop, not "stop, then carry on with what I said before"), and says which it dropped.
-
-A script (typed lines from a pipe or a file, not a terminal) is not live: how fast its lines
-arrive says nothing of when the person meant them. Each line is handled in order once the one
-before it has ended, and a "stop" in it stops what moves at that point of the script.
+it at once; what happens to an input that arrives meanwhile is the session driver's rule
+(``dialogue.driver.InputQueue``), the same as the full-screen app's: live, a stop drops what
+waited and says which; a script (typed lines from a pipe or a file) runs in order.
 """
 
 from __future__ import annotations
@@ -17,13 +14,13 @@ import queue
 import sys
 import threading
 import time
-from collections import deque
 from collections.abc import Callable, Iterable, Iterator
 from typing import Generic, TextIO, TypeVar
 
 from rich.console import Console
 
 from assistant.dialogue.assistant import Assistant, Message, Reply
+from assistant.dialogue.driver import Halt, InputQueue, Start
 from assistant.dialogue.prompts import quoted, render_app
 from assistant.tui.geometry import ObjectView, others_on_table, scene_boxes
 from assistant.tui.status import MESSAGE_STYLES, describe_next, describe_state
@@ -79,10 +76,8 @@ class Conversation(Generic[T]):
         self.console = console or Console(highlight=False)
         self._source = inputs
         self._handle_one = handle
-        self._is_stop = is_stop
         self._interactive = interactive
-        self._script = script
-        self._describe = describe
+        self._inputs: InputQueue[T] = InputQueue(is_stop, describe, script)
         self._lines: queue.Queue[T | None] = queue.Queue()
         self._replies: queue.Queue[Reply | BaseException] = queue.Queue()
         self._worker: threading.Thread | None = None
@@ -116,15 +111,14 @@ class Conversation(Generic[T]):
         self.show_status()
         self._prompt()
         reader.start()
-        waiting: deque[T] = deque()
         last_interrupt: float | None = None
         while True:
             try:
-                self._loop(waiting)
+                self._loop()
                 break
             except KeyboardInterrupt:
                 self.assistant.stop_now()
-                self._drop(waiting)
+                self._say_dropped(self._inputs.drop())
                 now = self._clock()
                 if last_interrupt is not None and now - last_interrupt <= QUIT_WINDOW_S:
                     if self._worker is not None:
@@ -150,13 +144,11 @@ class Conversation(Generic[T]):
             self.assistant.finish("quit")
         return 0
 
-    def _loop(self, waiting: deque[T]) -> None:
+    def _loop(self) -> None:
         """Take inputs and handle them one at a time until the session or the input ends."""
         while not self.assistant.done:
             if self._worker is not None and not self._worker.is_alive():
                 self._collect()
-            if self._worker is None and waiting:
-                self._start(waiting.popleft())
                 continue
             if self._worker is None and self._at_end:
                 return
@@ -169,30 +161,22 @@ class Conversation(Generic[T]):
                 continue
             if isinstance(line, _ReaderFailed):
                 raise line.error
-            if self._worker is not None:
-                if self._script:
-                    waiting.append(line)  # its turn comes when what moves has ended
-                elif self._is_stop(line):
-                    # Halt now; the stop itself then goes through the dialogue (which cancels
-                    # the rest of a compound command and logs it) once the interrupted move has
-                    # returned. What waited is dropped.
-                    self.assistant.stop_now()
-                    self._drop(waiting)
-                    waiting.append(line)
-                else:
-                    waiting.append(line)
-                continue
-            self._start(line)
+            decision = self._inputs.submit(line)
+            if isinstance(decision, Start):
+                self._start(decision.item)
+            elif isinstance(decision, Halt):
+                # Halt now; the stop itself then goes through the dialogue (which cancels the
+                # rest of a compound command and logs it) once the interrupted move has
+                # returned.
+                self.assistant.stop_now()
+                self._say_dropped(decision.dropped)
         if self._worker is not None:
             self._worker.join()
             self._collect()
 
-    def _drop(self, waiting: deque[T]) -> None:
-        """Drop what waited for the move a stop halted, and say which inputs those were."""
-        names = [name for name in map(self._describe, waiting) if name]
-        waiting.clear()
-        if names:
-            self.console.print(render_app("dropped", inputs=quoted(names)), style="yellow")
+    def _say_dropped(self, dropped: tuple[str, ...]) -> None:
+        if dropped:
+            self.console.print(render_app("dropped", inputs=quoted(dropped)), style="yellow")
 
     def _read(self, source: Iterable[T]) -> None:
         try:
@@ -219,11 +203,16 @@ class Conversation(Generic[T]):
         self._worker = None
         outcome = self._replies.get()
         if isinstance(outcome, BaseException):
+            self._inputs.drop()
+            self._inputs.finished()
             raise outcome
         if outcome.results:
             self.show_status()
         if not self.assistant.done:
             self._prompt()
+        following = self._inputs.finished()
+        if following is not None and not self.assistant.done:
+            self._start(following)
 
 
 def typed_prompt(

@@ -13,8 +13,8 @@ import sys
 from pathlib import Path
 
 from assistant.arguments import user_name
+from assistant.config import object_names
 from assistant.speech.engines import ENGINE_HELP, ENGINES, WHISPER_MODEL_HELP
-from assistant.tui.cli import OBJECTS
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -47,7 +47,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--object",
         default="spoon",
-        choices=OBJECTS,
+        choices=object_names(),
         help="the object for --execute (default spoon)",
     )
     p.add_argument("--record", action="store_true", help="with --execute, write a session log")
@@ -56,6 +56,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def _replay(args: argparse.Namespace) -> int:
     from assistant.app import build_assistant, build_speech_pipeline
+    from assistant.config import Config, SpeechConfig
     from assistant.dialogue.prompts import noise_hint
     from assistant.language.parser import CommandParser
     from assistant.speech.phrases import user_phrases
@@ -66,18 +67,17 @@ def _replay(args: argparse.Namespace) -> int:
         from assistant.language.phrasebook import PhraseBook
 
         parser = CommandParser(phrasebook=PhraseBook.load(args.user))
-    pipeline = build_speech_pipeline(
-        args.engine,
-        parser=parser,
-        extra_phrases=user_phrases(args.user),
+    speech = SpeechConfig(
+        engine=args.engine,
         vosk_model=args.vosk_model,
         whisper_model=args.whisper_model,
         denoise=not args.no_denoise,
     )
+    pipeline = build_speech_pipeline(speech, parser=parser, extra_phrases=user_phrases(args.user))
     assistant = None
     if args.execute:
         assistant = build_assistant(
-            object_name=args.object, user=args.user or "replay", record=args.record
+            Config.of(object_name=args.object, user=args.user or "replay", record=args.record)
         )
     failed = 0
     try:

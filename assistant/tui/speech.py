@@ -23,6 +23,7 @@ from typing import Any
 from rich.console import Console
 
 from assistant.dialogue.assistant import Assistant, Reply
+from assistant.dialogue.driver import speech_halts
 from assistant.speech.endpoint import SpeechStarted
 from assistant.speech.pipeline import SpeechPipeline
 from assistant.speech.types import Heard
@@ -95,7 +96,7 @@ def halts(item: Any, moving_since: float | None) -> bool:
     speech that started after the motion did (speech begun before it is the next command, said
     while the last was being recognized, not a reaction to the motion)."""
     if isinstance(item, SpeechStarted):
-        return moving_since is not None and item.at >= moving_since
+        return speech_halts(item.at, moving_since)
     return isinstance(item, Heard) and item.parse.is_stop
 
 

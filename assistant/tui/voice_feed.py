@@ -76,30 +76,23 @@ class VoiceFeed:
 
     Args:
         source: ``mic``, ``-`` (raw PCM on stdin) or an audio file (``run --speech``).
-        parser: the session's parser (``Assistant.parser``).
-        engine, vosk_model, whisper_model, extra_phrases: the recogniser (``make_recognizer``).
-        device, push_to_talk, denoise: as ``run``'s options.
+        make_pipeline: builds the speech pipeline (``app.voice_pipeline``, the wiring's): it is
+            called on the worker thread that listens, as loading a recognizer takes a second.
+        device, push_to_talk: as ``run``'s options.
     """
 
     def __init__(
         self,
         source: str,
-        parser: Any,
+        make_pipeline: Callable[[], Any],
         *,
-        engine: str = "auto",
-        vosk_model: Any = None,
-        whisper_model: Any = None,
-        extra_phrases: list[str] | None = None,
         device: str | int | None = None,
         push_to_talk: bool = False,
-        denoise: bool = True,
     ) -> None:
         self.source = source
         self.push_to_talk = push_to_talk
-        self._parser = parser
-        self._engine = (engine, vosk_model, whisper_model, list(extra_phrases or []))
+        self._make_pipeline = make_pipeline
         self._device = device
-        self._denoise = denoise
         self.spoke_recently: Callable[[], bool] = lambda: False
         """True while the assistant speaks (``Speaker.spoke_recently``): only a stop is taken."""
         self.paused = threading.Event()
@@ -114,22 +107,11 @@ class VoiceFeed:
         Raises:
             AudioUnavailable, AudioFormatError: the source cannot be opened (before any event).
         """
-        from assistant.app import build_speech_pipeline
         from assistant.dialogue.prompts import noise_hint
         from assistant.speech.endpoint import SpeechStarted
         from assistant.tui.speech import open_audio
 
-        engine, vosk_model, whisper_model, phrases = self._engine
-        push = self.push_to_talk and self.source == "mic"
-        pipeline = build_speech_pipeline(
-            engine,
-            parser=self._parser,
-            extra_phrases=phrases,
-            vosk_model=vosk_model,
-            whisper_model=whisper_model,
-            push_to_talk=push,
-            denoise=self._denoise,
-        )
+        pipeline = self._make_pipeline()
         with contextlib.ExitStack() as stack:
             stack.callback(pipeline.close)
             # Not open_audio's push-to-talk: it reads Enter from stdin, which is the app's.

@@ -8,6 +8,7 @@ import time
 import pytest
 
 from assistant.app import build_assistant
+from assistant.config import Config
 from assistant.dialogue.assistant import Assistant
 from assistant.dialogue.types import DialogueConfig, Intent
 from assistant.language.parser import CommandParser
@@ -44,12 +45,14 @@ def arm():
 def test_typing_grasps_the_spoon_and_logs_every_event(arm, tmp_path, motion):
     path = tmp_path / "s.jsonl"
     assistant = build_assistant(
-        object_name="spoon",
-        user="ana",
+        Config.of(
+            object_name="spoon",
+            user="ana",
+            session_path=path,
+            users_dir=tmp_path / "users",
+            motion=motion,
+        ),
         robot=arm,
-        session_path=path,
-        users_dir=tmp_path / "users",
-        motion=motion,
     )
     replies = [assistant.handle_text(line) for line in SPOON_BY_TYPING]
     assert all(r.parse.kind == "command" for r in replies)
@@ -84,7 +87,8 @@ def test_typing_grasps_the_spoon_and_logs_every_event(arm, tmp_path, motion):
 
 def test_nonsense_never_moves_the_arm(arm, tmp_path):
     assistant = build_assistant(
-        object_name="key", user="ana", robot=arm, record=False, users_dir=tmp_path / "users"
+        Config.of(object_name="key", user="ana", record=False, users_dir=tmp_path / "users"),
+        robot=arm,
     )
     before = arm.state()
     for text in ["make me a sandwich", "", "!!!!", "x" * 10_000, b"\xff\xfe move", "go"]:
@@ -96,7 +100,8 @@ def test_nonsense_never_moves_the_arm(arm, tmp_path):
 
 def test_a_refused_move_says_why_and_moves_nothing(arm, tmp_path):
     assistant = build_assistant(
-        object_name="spoon", user="ana", robot=arm, record=False, users_dir=tmp_path / "users"
+        Config.of(object_name="spoon", user="ana", record=False, users_dir=tmp_path / "users"),
+        robot=arm,
     )
     before = arm.state()
     reply = assistant.handle_text("move down forty centimetres")
@@ -109,7 +114,8 @@ def test_a_refused_move_says_why_and_moves_nothing(arm, tmp_path):
 def test_stop_from_another_thread_halts_a_move_midway(tmp_path):
     with PyBulletArm(realtime=True) as arm:
         assistant = build_assistant(
-            object_name="spoon", user="ana", robot=arm, record=False, users_dir=tmp_path / "users"
+            Config.of(object_name="spoon", user="ana", record=False, users_dir=tmp_path / "users"),
+            robot=arm,
         )
         start = arm.state().tool_xyz
         threading.Timer(0.15, assistant.stop_now).start()
@@ -127,21 +133,27 @@ def test_stop_from_another_thread_halts_a_move_midway(tmp_path):
 
 def test_teaching_a_phrase_persists_for_the_user(arm, tmp_path):
     users = tmp_path / "users"
-    a = build_assistant(object_name="spoon", user="Ana", robot=arm, record=False, users_dir=users)
+    a = build_assistant(
+        Config.of(object_name="spoon", user="Ana", record=False, users_dir=users), robot=arm
+    )
     assert a.handle_text("when I say scoot, I mean move left").lines[-1].startswith("Got it")
-    b = build_assistant(object_name="spoon", user="Ana", robot=arm, record=False, users_dir=users)
+    b = build_assistant(
+        Config.of(object_name="spoon", user="Ana", record=False, users_dir=users), robot=arm
+    )
     reply = b.handle_text("scoot a little")
     assert [c.primitive for c in reply.parse.commands] == ["L"]
     assert reply.results[0].ok
     other = build_assistant(
-        object_name="spoon", user="Bo", robot=arm, record=False, users_dir=users
+        Config.of(object_name="spoon", user="Bo", record=False, users_dir=users), robot=arm
     )
     assert other.handle_text("scoot").parse.kind == "rejected"
 
 
 def test_a_taught_phrase_can_be_forgotten_and_is_gone_for_good(arm, tmp_path):
     users = tmp_path / "users"
-    a = build_assistant(object_name="spoon", user="Ana", robot=arm, record=False, users_dir=users)
+    a = build_assistant(
+        Config.of(object_name="spoon", user="Ana", record=False, users_dir=users), robot=arm
+    )
     a.handle_text("when I say scoot, I mean move left")
     a.handle_text("when I say zorp, I mean close the gripper")
     assert a.handle_text("forget scoot").lines[-1] == "Forgotten: 'scoot' means nothing to me now."
@@ -149,7 +161,9 @@ def test_a_taught_phrase_can_be_forgotten_and_is_gone_for_good(arm, tmp_path):
     assert a.handle_text("forget scoot").lines[-1] == (
         "You haven't taught me 'scoot'. Your words are 'zorp'."
     )
-    b = build_assistant(object_name="spoon", user="Ana", robot=arm, record=False, users_dir=users)
+    b = build_assistant(
+        Config.of(object_name="spoon", user="Ana", record=False, users_dir=users), robot=arm
+    )
     assert b.handle_text("scoot").parse.kind == "rejected"
     assert b.handle_text("zorp").parse.commands[0].primitive == "C"
 

@@ -6,6 +6,7 @@ from __future__ import annotations
 import pytest
 
 from assistant.app import build_assistant
+from assistant.config import Config
 from assistant.robot.pybullet_arm import PyBulletArm
 from assistant.sessions import load_session
 
@@ -19,12 +20,14 @@ def arm():
 @pytest.fixture
 def session(arm, tmp_path):
     assistant = build_assistant(
-        object_name="spoon",
-        user="ana",
+        Config.of(
+            object_name="spoon",
+            user="ana",
+            learner="off",
+            session_path=tmp_path / "s.jsonl",
+            users_dir=tmp_path / "u",
+        ),
         robot=arm,
-        learner="off",
-        session_path=tmp_path / "s.jsonl",
-        users_dir=tmp_path / "u",
     )
     yield assistant
     assistant.finish()

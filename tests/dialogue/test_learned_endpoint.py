@@ -120,10 +120,18 @@ def test_a_persons_autonomous_move_never_knocks_the_object(tmp_path):
     straight down from 2.3 cm above the learned point, the open fingers end around the spoon,
     which stays where it was, and a close holds it."""
     from assistant.app import build_assistant
+    from assistant.config import Config
 
-    a = build_assistant(object_name="spoon", user="pat", learner="offline",
-                        learner_settings="unfiltered", sessions_dir=tmp_path / "s",
-                        users_dir=tmp_path / "u")  # fmt: skip
+    a = build_assistant(
+        Config.of(
+            object_name="spoon",
+            user="pat",
+            learner="offline",
+            learner_settings="unfiltered",
+            sessions_dir=tmp_path / "s",
+            users_dir=tmp_path / "u",
+        )
+    )
     try:
         where = a.robot.object_position()
         moved = []
@@ -162,10 +170,18 @@ def test_undoing_the_move_around_the_object_goes_back_up_the_way_it_came(tmp_pat
     up that line before turning the gripper back (turning it on the way up swung the fingers
     into the spoon: "Something blocked the arm")."""
     from assistant.app import build_assistant
+    from assistant.config import Config
 
-    a = build_assistant(object_name="spoon", user="pat", learner="offline",
-                        learner_settings="unfiltered", sessions_dir=tmp_path / "s",
-                        users_dir=tmp_path / "u")  # fmt: skip
+    a = build_assistant(
+        Config.of(
+            object_name="spoon",
+            user="pat",
+            learner="offline",
+            learner_settings="unfiltered",
+            sessions_dir=tmp_path / "s",
+            users_dir=tmp_path / "u",
+        )
+    )
     try:
         for line in ("move left a lot", "move back a little"):
             a.handle_text(line)

@@ -11,9 +11,11 @@ import pytest
 
 from assistant import paths
 from assistant.app import build_assistant
+from assistant.config import Config, StorageConfig
 from assistant.dialogue.types import Intent
 from assistant.robot.pybullet_arm import PyBulletArm
 from assistant.sessions import load_session
+from assistant.user_store import UserStore
 from tests.fakes import ScriptedIntent
 
 
@@ -26,7 +28,8 @@ def arm():
 def _session(arm, tmp_path, object_name="spoon", **kwargs):
     kwargs.setdefault("session_path", tmp_path / "s.jsonl")
     return build_assistant(
-        object_name=object_name, user="ana", robot=arm, users_dir=tmp_path / "users", **kwargs
+        Config.of(object_name=object_name, user="ana", users_dir=tmp_path / "users", **kwargs),
+        robot=arm,
     )
 
 
@@ -222,9 +225,7 @@ def test_a_wrong_amount_says_why_and_offers_only_fitting_commands(arm, tmp_path,
 
 @pytest.mark.parametrize("damaged", ["patterns.json", "stages.json"])
 def test_a_damaged_personal_table_is_kept_aside_and_the_session_starts(arm, tmp_path, damaged):
-    from assistant.app import user_models_dir
-
-    own = user_models_dir("ana", tmp_path / "users")
+    own = UserStore("ana", StorageConfig(users_dir=tmp_path / "users")).models_dir
     own.mkdir(parents=True)
     for name in ("patterns.json", "stages.json"):
         (own / name).write_bytes((paths.MODELS_DIR / name).read_bytes())
@@ -248,11 +249,12 @@ def test_a_damaged_phrase_book_is_kept_aside(arm, tmp_path):
 
 def test_what_the_learner_learns_is_saved_after_every_command(arm, tmp_path):
     """No exit needed: a crash after a command loses nothing of it."""
-    from assistant.app import user_models_dir
     from assistant.learning.patterns import PatternTable
 
     assistant = _session(arm, tmp_path, "spoon", learner="offline", record=False)
-    saved = user_models_dir("ana", tmp_path / "users") / "patterns.json"
+    saved = (
+        UserStore("ana", StorageConfig(users_dir=tmp_path / "users")).models_dir / "patterns.json"
+    )
     assert not saved.exists()
     assistant.handle_text("tilt down")
     after_one = saved.read_bytes()  # saved already, before any exit
@@ -265,8 +267,6 @@ def test_what_the_learner_learns_is_saved_after_every_command(arm, tmp_path):
 def test_per_user_data_defaults_to_the_users_data_folder_and_reads_the_old_place(
     arm, tmp_path, monkeypatch
 ):
-    from assistant.app import learner_models_dir
-
     monkeypatch.setenv("XDG_DATA_HOME", str(tmp_path / "xdg"))
     legacy = tmp_path / "recordings" / "users"
     monkeypatch.setattr(paths, "USERS_DIR", legacy)
@@ -276,8 +276,10 @@ def test_per_user_data_defaults_to_the_users_data_folder_and_reads_the_old_place
     )
     for name in ("patterns.json", "stages.json"):
         (legacy / "ana" / name).write_bytes((paths.MODELS_DIR / name).read_bytes())
-    assert learner_models_dir("ana") == legacy / "ana"
-    assistant = build_assistant(object_name="spoon", user="ana", robot=arm, learner="offline")
+    assert UserStore("ana").learner_dir() == legacy / "ana"
+    assistant = build_assistant(
+        Config.of(object_name="spoon", user="ana", learner="offline"), robot=arm
+    )
     assert [c.primitive for c in assistant.parser.parse("scoot").commands] == ["L"]
     assistant.handle_text("when I say zoom, I mean move forward")
     assistant.handle_text("move down")
@@ -288,7 +290,7 @@ def test_per_user_data_defaults_to_the_users_data_folder_and_reads_the_old_place
     assert "scoot" in phrases and "zoom" in phrases  # the old book moved, with the new phrase
     assert (home / "users" / "ana" / "patterns.json").exists()
     assert list((home / "sessions" / "ana").glob("*.jsonl"))
-    assert learner_models_dir("ana") == home / "users" / "ana"
+    assert UserStore("ana").learner_dir() == home / "users" / "ana"
 
 
 # --- 5. a missed grasp says why -------------------------------------------------------------------

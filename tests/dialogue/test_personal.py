@@ -13,6 +13,7 @@ import json
 import pytest
 
 from assistant.app import build_assistant
+from assistant.config import Config
 from assistant.dialogue.prompts import render_guidance
 from assistant.robot.pybullet_arm import PyBulletArm
 from assistant.robot.types import ActionResult
@@ -31,9 +32,17 @@ def arm():
 
 
 def _session(arm, tmp_path, name: str, **options):
-    return build_assistant(object_name=name, user="ana", robot=arm, learner="offline",
-                           sessions_dir=tmp_path / "sessions", users_dir=tmp_path / "users",
-                           **options)  # fmt: skip
+    return build_assistant(
+        Config.of(
+            object_name=name,
+            user="ana",
+            learner="offline",
+            sessions_dir=tmp_path / "sessions",
+            users_dir=tmp_path / "users",
+            **options,
+        ),
+        robot=arm,
+    )
 
 
 def _hint(assistant, name: str) -> str:

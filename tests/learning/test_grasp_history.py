@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from assistant.app import build_assistant
+from assistant.config import Config
 from assistant.learning.grasp_history import CORPUS_PREFIX, predict_orientation, recorded_grasps
 from assistant.learning.orientation import roll_turn_deg, world_roll_deg
 
@@ -70,7 +71,7 @@ def test_run_predicts_announces_and_records_it_and_no_orient_turns_it_off(histor
     dirs = {"sessions_dir": sessions, "users_dir": tmp_path / "users"}
     for orient in (True, False):
         log = tmp_path / f"orient-{orient}.jsonl"
-        assistant = build_assistant(**options, **dirs, orient=orient, session_path=log)
+        assistant = build_assistant(Config.of(**options, **dirs, orient=orient, session_path=log))
         try:
             start = json.loads(log.read_text().splitlines()[0])
             notices = [m for m in assistant.notices if m.key == "orientation_predicted"]
@@ -95,12 +96,14 @@ def test_the_autonomous_move_ends_in_the_predicted_world_roll_above_where_grasps
     during it, and the jaw still ends at the predicted world roll (the bug was J5 alone)."""
     sessions, _ = history
     assistant = build_assistant(
-        user="ann",
-        object_name="spoon",
-        learner="offline",
-        record=False,
-        sessions_dir=sessions,
-        users_dir=tmp_path / "users",
+        Config.of(
+            user="ann",
+            object_name="spoon",
+            learner="offline",
+            record=False,
+            sessions_dir=sessions,
+            users_dir=tmp_path / "users",
+        )
     )
     try:
         hint = assistant.intent.orientation

@@ -7,6 +7,7 @@ from pathlib import Path
 import pytest
 
 from assistant.app import build_assistant
+from assistant.config import Config
 from assistant.robot.pybullet_arm import DEFAULT_JOINT_SPEED_SCALE, PyBulletArm
 from assistant.robot.scene import load_scene
 from assistant.tui.app import GraspApp
@@ -38,14 +39,16 @@ def make_app(
         robot = PyBulletArm(seed=0, realtime=True, linear_speed_m_s=speed_m_s,
                             joint_speed_scale=joint_speed_scale)  # fmt: skip
     assistant = build_assistant(
-        object_name=object_name,
+        Config.of(
+            object_name=object_name,
+            seed=0,
+            learner=learner,
+            learner_settings=learner_settings,
+            record=tmp_path is not None,
+            sessions_dir=tmp_path,
+            users_dir=tmp_path,
+        ),
         robot=robot,
-        seed=0,
-        learner=learner,
-        learner_settings=learner_settings,
-        record=tmp_path is not None,
-        sessions_dir=tmp_path,
-        users_dir=tmp_path,
     )
     return GraspApp(
         assistant,

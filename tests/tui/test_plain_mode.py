@@ -11,6 +11,7 @@ from pathlib import Path
 
 from assistant import cli
 from assistant.app import build_assistant
+from assistant.config import Config
 from assistant.robot.pybullet_arm import PyBulletArm
 from assistant.tui import cli as run_cli
 from assistant.tui.prompt import typed_prompt
@@ -77,7 +78,7 @@ def test_a_stop_during_a_move_in_the_line_mode_goes_through_the_dialogue_and_is_
     """Issue 17: the front end used to halt the arm and drop the line, so it was never logged."""
     arm = PyBulletArm(seed=0, realtime=True, linear_speed_m_s=SLOW_M_S)
     assistant = build_assistant(
-        robot=arm, seed=0, sessions_dir=tmp_path, users_dir=tmp_path, learner="off"
+        Config.of(seed=0, sessions_dir=tmp_path, users_dir=tmp_path, learner="off"), robot=arm
     )
     try:
 
@@ -139,7 +140,7 @@ def test_a_stop_said_live_during_a_move_says_what_it_dropped(tmp_path):
 
     arm = PyBulletArm(seed=0, realtime=True, linear_speed_m_s=SLOW_M_S)
     assistant = build_assistant(
-        robot=arm, seed=0, sessions_dir=tmp_path, users_dir=tmp_path, learner="off"
+        Config.of(seed=0, sessions_dir=tmp_path, users_dir=tmp_path, learner="off"), robot=arm
     )
     console = Console(file=StringIO(), highlight=False, width=200)
     try:

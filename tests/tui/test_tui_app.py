@@ -78,7 +78,7 @@ def test_a_small_window_keeps_the_words_and_says_where_the_scene_went(app_factor
             await type_line(pilot, "move left a lot")
             await until(pilot, lambda: "Done: move left." in transcript.lines_written)
             await type_line(pilot, "help")
-            await until(pilot, lambda: not app._busy)
+            await until(pilot, lambda: not app.busy)
             await pilot.resize_terminal(80, 24)
             await pilot.pause()
             assert app.query_one(ScenePanel).display and app.query_one("#status").display
@@ -121,7 +121,7 @@ def test_escape_during_a_move_halts_it_and_the_stop_is_logged(app_factory):
             app.simulate_key("escape")
             await until(pilot, lambda: not app.assistant.moving)
             halted_ms = (time.perf_counter() - pressed) * 1000
-            await until(pilot, lambda: not app._busy)
+            await until(pilot, lambda: not app.busy)
             moved = app.assistant.robot.state().tool_xyz[1] - start[1]
             lines = app.query_one(Transcript).lines_written
             assert 0.0 < moved < 0.075, (moved, halted_ms, lines[2:])  # stopped in its first half
@@ -165,7 +165,7 @@ def test_a_stop_says_which_waiting_lines_it_dropped(app_factory):
             assert app.assistant.moving
             command.value = "stop"
             app.simulate_key("enter")
-            await until(pilot, lambda: not app._busy)
+            await until(pilot, lambda: not app.busy)
             lines = app.query_one(Transcript).lines_written
             assert "(after this move)" in lines
             assert "Not done, because of the stop: 'move forward'." in lines
@@ -189,13 +189,13 @@ def test_tab_accepts_the_learners_prediction(app_factory):
             opening = ("move down", "move left more", "move left", "tilt down a little more")
             for line in opening:
                 await type_line(pilot, line)
-                await until(pilot, lambda: not app._busy)
+                await until(pilot, lambda: not app.busy)
             await until(pilot, lambda: learner.prediction is not None)
             assert learner.prediction == "TD"
             assert str(learner.render()).startswith("tilt down "), str(learner.render())
             await pilot.press("tab")
             await until(pilot, lambda: app.assistant.state.commands_executed == 5)
-            await until(pilot, lambda: not app._busy)
+            await until(pilot, lambda: not app.busy)
             assert "> tilt down" in app.query_one(Transcript).lines_written
             commands = [e for e in log_events(app) if e["type"] == "command"]
             assert [c["primitive"] for c in commands] == ["D", "L", "L", "TD", "TD"]
@@ -254,15 +254,15 @@ def test_no_key_in_any_state_raises(app_factory):
             await press_all(pilot)  # idle, typing
             app.action_keys()
             await press_all(pilot)  # idle, single keys
-            await until(pilot, lambda: not app._busy)
+            await until(pilot, lambda: not app.busy)
             app.action_type()
             await type_line(pilot, "move left a lot")
             await until(pilot, lambda: app.assistant.moving)
             await press_all(pilot)  # moving (the first Esc stops it)
-            await until(pilot, lambda: not app._busy)
+            await until(pilot, lambda: not app.busy)
             app.action_type()
             await type_line(pilot, "make me a sandwich")  # not a command: rejected
-            await until(pilot, lambda: not app._busy)
+            await until(pilot, lambda: not app.busy)
             assert app.errors == []
             assert app.is_running
 
@@ -302,7 +302,7 @@ def test_grasping_the_spoon_through_the_app_and_every_key_after_it(app_factory):
             seen = []
             for line in README_GRASP:
                 await type_line(pilot, line)
-                await until(pilot, lambda: not app._busy)
+                await until(pilot, lambda: not app.busy)
                 seen.append(arm.hints[0].key if len(arm.hints) == 1 else arm.hints[-1].key)
             assert "around" in seen  # before the close: the fingers straddle the handle
             assert seen[-2] == "gripping" and seen[-1] == "holding"
@@ -354,7 +354,7 @@ def test_the_learners_own_move_is_announced_and_halted_by_esc_or_by_speech(app_f
             learner = app.query_one(LearnerPanel)
             command = app.query_one("#command", Input)
             for line in ("move down a little", "move left a little", "move left a little"):
-                await until(pilot, lambda: not app._busy, 30)
+                await until(pilot, lambda: not app.busy, 30)
                 command.value = line
                 app.simulate_key("enter")  # not Pilot.press: it would wait out the moves
                 await until(pilot, lambda: command.value == "", 30)  # taken
@@ -369,7 +369,7 @@ def test_the_learners_own_move_is_announced_and_halted_by_esc_or_by_speech(app_f
                 app.simulate_key("escape")
             else:
                 app.post_message(VoiceChanged(SpeechBegan(time.monotonic())))
-            await until(pilot, lambda: not app._busy, 30)
+            await until(pilot, lambda: not app.busy, 30)
             assert learner.autonomy == "stopped", app.query_one(Transcript).lines_written[-6:]
             moves = [e for e in log_events(app) if e["type"] == "autonomous_move"]
             assert moves and moves[-1]["announced"] and moves[-1]["stopped"], moves

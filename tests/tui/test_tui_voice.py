@@ -6,11 +6,14 @@ from __future__ import annotations
 import argparse
 import asyncio
 import time
+from functools import partial
 from pathlib import Path
 
 import pytest
 
 from assistant import paths
+from assistant.app import session_pipeline
+from assistant.config import SpeechConfig
 from assistant.dialogue.prompts import render_app
 from assistant.errors import AudioUnavailable
 from assistant.speech.microphone import InputDevice
@@ -23,7 +26,8 @@ MOVE_DOWN = paths.FIXTURES_DIR / "cmd-011-tune-clean.flac"
 
 
 def feed(path: Path):
-    return lambda assistant: VoiceFeed(str(path), assistant.parser, engine="pocketsphinx")
+    speech = SpeechConfig(engine="pocketsphinx")
+    return lambda assistant: VoiceFeed(str(path), partial(session_pipeline, assistant, speech))
 
 
 async def until(pilot, condition, timeout: float = 30.0) -> None:
@@ -38,7 +42,7 @@ def test_a_spoken_command_is_heard_shown_and_carried_out(app_factory):
         app = app_factory(voice=feed(MOVE_DOWN))
         async with app.run_test(size=(80, 24)) as pilot:
             panel = app.query_one(VoicePanel)
-            await until(pilot, lambda: panel.state == "off" and not app._busy)
+            await until(pilot, lambda: panel.state == "off" and not app.busy)
             lines = app.query_one(Transcript).lines_written
             heard = next(line for line in lines if line.startswith("heard "))
             assert heard.startswith('heard "move down a little"')

@@ -17,10 +17,11 @@ import json
 import logging
 import time
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from assistant import arguments
-from assistant.errors import ConfigError, SessionFormatError
+from assistant.errors import ConfigError
+from assistant.study.experiments import _study_cli
 from assistant.study.experiments.seeds import DEFAULT_SEEDS
 
 if TYPE_CHECKING:
@@ -287,133 +288,20 @@ def _seeds(seeds) -> str:
     return f"{seeds[0]}" if len(seeds) == 1 else f"{seeds[0]}..{seeds[-1]}"
 
 
-def _p(p: float | None) -> str:
-    return "–" if p is None else f"{p:.2g}"
-
-
 def _study(args: argparse.Namespace) -> int:
-    from dataclasses import replace
-
-    from assistant.paths import REPO_ROOT
-    from assistant.study.assumptions import CONSERVATIVE
-    from assistant.study.experiments import usability, usability_stats
+    from assistant.study.experiments import usability_stats
     from assistant.study.experiments.usability_report import write_report
 
-    out = REPO_ROOT / "reports" / "study" if args.out is None else args.out
+    out = _folders(args, "study")
     conservative = None
     if args.sessions is not None:
-        try:
-            runs = usability.runs_of(args.sessions, announce=args.announce)
-        except SessionFormatError as e:
-            raise ConfigError(str(e), key="--sessions") from e
-        if not runs:
-            from assistant.study.experiments.study import PRACTICE_OBJECTS
-
-            raise ConfigError(
-                f"{args.sessions.as_posix()!r} holds only sessions of the practice object "
-                f"({', '.join(PRACTICE_OBJECTS)}); the study counts the other objects",
-                key="--sessions",
-            )
-        seeds = sorted({r.seed for r in runs if r.seed is not None})
-        result = usability.StudyResult(runs=runs, seeds=seeds, folder=args.sessions.as_posix())
-        source = args.sessions.as_posix()
+        result, source = _study_cli.recorded_study(args)
     else:
-        if args.seeds < 1:
-            raise ConfigError(f"expected at least 1 seed, actually: {args.seeds!r}", key="--seeds")
-        seeds = list(range(args.seed, args.seed + args.seeds))
-        conditions = [c.strip() for c in args.conditions.split(",") if c.strip()]
-        unknown = [c for c in conditions if c not in usability.CONDITIONS]
-        if unknown:
-            raise ConfigError(
-                f"unknown conditions {unknown!r}; choose from {','.join(usability.CONDITIONS)}",
-                key="--conditions",
-            )
-        users = None if args.users is None else [u.strip() for u in args.users.split(",")]
-        settings = args.learner_settings or ("unfiltered" if args.unfiltered else "personal")
-        if args.unfiltered and settings != "unfiltered":
-            raise ConfigError(
-                f"--unfiltered contradicts --learner-settings {settings}", key="--unfiltered"
-            )
-        assumptions = _assumptions(args.assume)
-        options = {"users": users, "jobs": args.jobs, "settings": settings,
-                   "repetitions": args.repetitions}  # fmt: skip
-        if args.announce is not None:
-            assumptions = replace(assumptions, announce=args.announce)
-        plans = [usability.StudyPlan(assumptions, conditions, args.keep_sessions)]
-        if not args.no_conservative and "auto_orient" in conditions:
-            keep = None if args.keep_sessions is None else args.keep_sessions / "conservative"
-            plans.append(usability.StudyPlan(CONSERVATIVE, ("off", "auto_orient"), keep))
-        try:
-            result, *rest = usability.run_studies(seeds, plans, **options)
-            conservative = rest[0] if rest else None
-        except ValueError as e:
-            raise ConfigError(str(e), key="--users") from e
-        source = (
-            f"simulated (seeds {','.join(map(str, seeds))}; learner settings {settings}; "
-            f"{args.repetitions} repetition{'s' if args.repetitions != 1 else ''})"
-        )
+        result, conservative, source = _study_cli.simulated_study(args)
     summary = write_report(out, result, source, conservative)
     if args.json:
         print(json.dumps(usability_stats.json_figures(result, conservative)))
         return 0
-    figures = usability_stats.figures(result)
-    print(f"usability study: {len(result.runs)} runs, {source}, in {result.wall_s:.1f} s")
-    for c, v in figures["conditions"].items():
-        moved = ""
-        if c != "off":
-            ceiling = figures["command_reduction_ceiling"][c]
-            moved = (f", moved the arm in {v['triggered_runs']} runs (ceiling "
-                     f"{_pct(ceiling)} fewer commands)")  # fmt: skip
-        print(
-            f"  {c:<12} {v['runs']:>4} runs, {v['grasped']:>4} grasped, "
-            f"{_num(v['mean_commands'])} commands, {_num(v['mean_time_s'])} s, "
-            f"first trigger {_num(v['first_trigger_median'])}{moved}"
-        )
-    print(
-        f"  time reduction {_pct(figures['time_reduction'])} (paper 38 %), commands "
-        f"{_pct(figures['command_reduction'])} (paper: about the same); with orientation "
-        f"{_pct(figures['time_reduction_orient'])} / {_pct(figures['command_reduction_orient'])}"
-    )
-    print(f"  p time {_p(figures['p_time'])}, p commands {_p(figures['p_commands'])}")
-    users = figures["per_user"]["auto"]
-    if users["users"]:
-        print(f"  paired by user ({users['users']}): p time {_p(users['p_time'])}, "
-              f"p commands {_p(users['p_commands'])}")  # fmt: skip
-    reps = figures["repetitions"]
-    if len(reps) > 1:
-        curve = ", ".join(
-            f"{_num(r['conditions'].get('auto_orient', {}).get('mean_commands'))}" for r in reps
-        )
-        print(f"  with orientation, commands by repetition: {curve}")
-    if conservative is not None:
-        low = usability_stats.json_figures(conservative)
-        print(f"  conservative: time {_pct(low['time_reduction_orient'])}, commands "
-              f"{_pct(low['command_reduction_orient'])} (with orientation)")  # fmt: skip
+    _study_cli.print_study(result, source, conservative)
     print(f"report: {summary}")
     return 0
-
-
-def _assumptions(names: str | None) -> Any:
-    """``--assume``: the registered assumptions with these at their conservative values."""
-    from dataclasses import replace
-
-    from assistant.study.assumptions import ASSUMPTION_NAMES, CONSERVATIVE, DEFAULT
-
-    chosen = [] if names is None else [n.strip() for n in names.split(",") if n.strip()]
-    unknown = [n for n in chosen if n not in ASSUMPTION_NAMES]
-    if unknown:
-        raise ConfigError(
-            f"unknown assumptions {unknown!r}; choose from {','.join(ASSUMPTION_NAMES)}",
-            key="--assume",
-        )
-    if any(n.startswith("jitter") for n in chosen):
-        chosen += ["jitter_m", "jitter_deg"]
-    return replace(DEFAULT, **{n: getattr(CONSERVATIVE, n) for n in set(chosen)})
-
-
-def _num(value: float | None) -> str:
-    return "–" if value is None else f"{value:.1f}"
-
-
-def _pct(value: float | None) -> str:
-    return "–" if value is None else f"{100 * value:.1f} %"

@@ -174,65 +174,132 @@ def run_phase2(
         test = [sessions[i] for i in test_idx]
         test_steps = [steps[i] for i in test_idx]
         result.splits.append((len(train), len(test)))
-        table = PatternTable().fit([s.commands for s in train])
-        masks = [predicted_commands(table, s.commands, threshold, learn=True) for s in test]
-        frozen = [predicted_commands(table, s.commands, threshold)[0] for s in test]
-        # the test windows of each width, with their labels and filter flags
-        tests: dict[int, tuple[list, list, dict[str, np.ndarray]]] = {}
-        pose_windows: dict[int, list[list[CommandStep]]] = {}
-        for tw in test_windows:
-            windows, labels = [], []
-            pose_windows[tw] = []
-            flags: dict[str, list[bool]] = {name: [] for name in FILTERS}
-            for s, st, (ok, conf), still in zip(test, test_steps, masks, frozen, strict=True):
-                w, y, ends = labelled_windows(s.commands, s.stages, tw, label=label)
-                windows += w
-                labels += y
-                pose_windows[tw] += [st[: e + 1] for e in ends]  # each window's session so far
-                flags["filtered"] += [ok[e] for e in ends]
-                flags["filtered_confident"] += [conf[e] for e in ends]
-                flags["filtered_frozen"] += [still[e] for e in ends]
-            masks_tw = {name: np.asarray(v, bool) for name, v in flags.items()}
-            tests[tw] = (windows, labels, masks_tw)
-            for reading, mask in masks_tw.items():
-                share = float(mask.mean()) if mask.size else math.nan
-                result.coverage.setdefault((reading, tw), []).append(share)
+        tests = _test_sets(result, train, test, test_steps, test_windows, threshold, label)
         for w in train_windows:
-            fitted = {}
-            for features in ("counts", "recency"):
-                try:
-                    fitted[features] = StageClassifier(
-                        train_window=w, features=features, label=label
-                    ).fit(_labelled(train))
-                except ValueError:
-                    fitted[features] = None  # no training window that long
-            try:
-                pose: PoseStageClassifier | None = PoseStageClassifier(
-                    train_window=w, label=label
-                ).fit([(steps[i], sessions[i].stages) for i in train_idx])
-            except ValueError:
-                pose = None
+            counts = _fit_stage_classifiers(train, w, label)
+            pose = _fit_pose_classifier(train, [steps[i] for i in train_idx], w, label)
             for tw in test_windows:
-                windows, labels, masks_tw = tests[tw]
-                y = np.asarray(labels)
-                posed = (
-                    None
-                    if pose is None or not windows
-                    else np.asarray(pose.predict(pose_windows[tw], window=tw))
-                )
-                for variant in VARIANTS:
-                    if variant in POSE_VARIANTS:
-                        mask = masks_tw["filtered"] if variant == "filtered_pose" else None
-                        result.accuracy.setdefault((variant, w, tw), []).append(
-                            _hits(posed, y, mask)
-                        )
-                        continue
-                    clf = fitted["recency" if variant == "recency" else "counts"]
-                    mask = masks_tw.get(variant)
-                    result.accuracy.setdefault((variant, w, tw), []).append(
-                        _accuracy(clf, windows, y, mask)
-                    )
+                _score(result, w, tw, tests[tw], counts, pose)
     return result
+
+
+@dataclass(slots=True)
+class _TestSet:
+    """The test windows of one width in one batch, as every variant scores them."""
+
+    windows: list[tuple[str, ...]]
+    labels: list[str]
+    masks: dict[str, np.ndarray]
+    """Filter reading -> which windows it passes."""
+    steps: list[list[CommandStep]]
+    """Each window's session so far (what the arm-knowing classifier reads)."""
+
+
+def _test_sets(
+    result: Phase2Result,
+    train: Sequence[StudySession],
+    test: Sequence[StudySession],
+    test_steps: Sequence[list[CommandStep]],
+    test_windows: Sequence[int],
+    threshold: float,
+    label: str,
+) -> dict[int, _TestSet]:
+    """The test windows of each width with their labels and filter flags, recording each
+    filter's coverage in ``result``; the filters' pattern table is fitted on ``train`` alone, so
+    no test command is known before it is predicted."""
+    table = PatternTable().fit([s.commands for s in train])
+    masks = [predicted_commands(table, s.commands, threshold, learn=True) for s in test]
+    frozen = [predicted_commands(table, s.commands, threshold)[0] for s in test]
+    tests: dict[int, _TestSet] = {}
+    for tw in test_windows:
+        tests[tw] = _test_set(test, test_steps, masks, frozen, tw, label)
+        for reading, mask in tests[tw].masks.items():
+            share = float(mask.mean()) if mask.size else math.nan
+            result.coverage.setdefault((reading, tw), []).append(share)
+    return tests
+
+
+def _test_set(
+    test: Sequence[StudySession],
+    test_steps: Sequence[list[CommandStep]],
+    masks: Sequence[tuple[list[bool], list[bool]]],
+    frozen: Sequence[list[bool]],
+    width: int,
+    label: str,
+) -> _TestSet:
+    """The labelled windows of ``width`` of every test session, each flagged by whether each
+    filter reading passes it: a window passes when its last command passed."""
+    windows: list[tuple[str, ...]] = []
+    labels: list[str] = []
+    steps: list[list[CommandStep]] = []
+    flags: dict[str, list[bool]] = {name: [] for name in FILTERS}
+    for s, st, (ok, conf), still in zip(test, test_steps, masks, frozen, strict=True):
+        w, y, ends = labelled_windows(s.commands, s.stages, width, label=label)
+        windows += w
+        labels += y
+        steps += [st[: e + 1] for e in ends]  # each window's session so far
+        flags["filtered"] += [ok[e] for e in ends]
+        flags["filtered_confident"] += [conf[e] for e in ends]
+        flags["filtered_frozen"] += [still[e] for e in ends]
+    masks_tw = {name: np.asarray(v, bool) for name, v in flags.items()}
+    return _TestSet(windows=windows, labels=labels, masks=masks_tw, steps=steps)
+
+
+def _fit_stage_classifiers(
+    train: Sequence[StudySession], window: int, label: str
+) -> dict[str, StageClassifier | None]:
+    """The paper's classifier (``counts``) and the ``recency`` one, fitted on ``train``'s
+    windows of ``window``; None for one with no training window that long."""
+    fitted: dict[str, StageClassifier | None] = {}
+    for features in ("counts", "recency"):
+        try:
+            fitted[features] = StageClassifier(
+                train_window=window, features=features, label=label
+            ).fit(_labelled(train))
+        except ValueError:
+            fitted[features] = None  # no training window that long
+    return fitted
+
+
+def _fit_pose_classifier(
+    train: Sequence[StudySession],
+    train_steps: Sequence[list[CommandStep]],
+    window: int,
+    label: str,
+) -> PoseStageClassifier | None:
+    """The classifier that knows the arm, fitted on the same sessions and windows; None when
+    there is no training window that long."""
+    try:
+        return PoseStageClassifier(train_window=window, label=label).fit(
+            [(st, s.stages) for st, s in zip(train_steps, train, strict=True)]
+        )
+    except ValueError:
+        return None
+
+
+def _score(
+    result: Phase2Result,
+    w: int,
+    tw: int,
+    test: _TestSet,
+    fitted: dict[str, StageClassifier | None],
+    pose: PoseStageClassifier | None,
+) -> None:
+    """Add each variant's accuracy on ``test`` for the pair (``w``, ``tw``) to ``result``."""
+    y = np.asarray(test.labels)
+    posed = (
+        None
+        if pose is None or not test.windows
+        else np.asarray(pose.predict(test.steps, window=tw))
+    )
+    for variant in VARIANTS:
+        if variant in POSE_VARIANTS:
+            mask = test.masks["filtered"] if variant == "filtered_pose" else None
+            accuracy = _hits(posed, y, mask)
+        else:
+            clf = fitted["recency" if variant == "recency" else "counts"]
+            accuracy = _accuracy(clf, test.windows, y, test.masks.get(variant))
+        result.accuracy.setdefault((variant, w, tw), []).append(accuracy)
 
 
 def _accuracy(clf: StageClassifier | None, windows: list, y: np.ndarray, mask) -> float:

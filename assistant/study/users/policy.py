@@ -22,7 +22,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from assistant.language.types import MAGNITUDE_FACTORS, Magnitude
+from assistant.language.types import MAGNITUDE_FACTORS, Command, Magnitude
 from assistant.study.users.choice import (
     FLOOR_M,
     choose_rotation,
@@ -169,84 +169,103 @@ class SimulatedUser(GraspPhase):
         self._last_distance = percept.distance_m
 
     def _learn_from_last(self, percept: Percept) -> None:
+        """What the user takes from how the arm answered their last command (refused it, or
+        moved, and how far), before choosing the next one."""
         last = self._last
         if last is None:
             return
         view = percept.view
         if not view.last_ok:
-            self._refused.add((last.command.primitive, last.command.magnitude))
-            low = view.last_reason in {"table_collision", "blocked"}
-            if last.command.primitive in {"TD", "TU"} and view.last_reason == "joint_limit":
-                # Remembered from object to object: the wrist stops before this pitch.
-                # Memory is coarse: the tried pitch to the nearest tilt step.
-                step = (last.command.factor or 0.3) * 90.0
-                if last.command.primitive == "TD":
-                    tried = round((view.pitch_deg - step) / 9.0) * 9.0
-                    if abs(tried + 90.0) < 1e-6:
-                        # Refused right at vertical: as far down as this arm will go today.
-                        self._pitch_settled = True
-                    else:
-                        self._pitch_floor_deg = max(self._pitch_floor_deg, tried)
-                else:
-                    tried = round((view.pitch_deg + step) / 9.0) * 9.0
-                    self._pitch_ceiling_deg = min(self._pitch_ceiling_deg, tried)
-            if last.command.primitive == "D" and low:
-                if last.command.magnitude == Magnitude.VERY_SMALL:
-                    # Not even a little lower: the user remembers the height as the bottom ...
-                    self._lowest_z = view.tool_xyz[2]
-                    if self.rng.random() < self.params.p_remember_table:
-                        # ... and, taking note, expects the arm to stop there next time too.
-                        self._table_stop_z = view.tool_xyz[2]
-            elif last.command.primitive == "U":
-                # Lifting itself is what the arm refused (a pinned grip): the grasp phase sees
-                # the object did not come up and reopens; lifting "first" would only repeat it.
-                pass
-            elif (low and (last.command.is_rotation or view.last_reason == "blocked")) or (
-                last.command.is_translation
-                and view.last_reason in {"joint_limit", "out_of_reach", "singular"}
-                and view.tool_xyz[2] < LOW_M
-            ):
-                # Turning the gripper this low would hit the table, or it pushes on something:
-                # lift it first.
-                self._lift_first = True
+            self._learn_from_refusal(last.command, view)
             return
+        self._retry_refused(last.command)
+        if last.command.is_rotation:
+            self._lowest_z = None
+        if last.command.is_translation and not view.fingers_on_object:
+            self._recalibrate(last, view)
+        if view.own_tool_xyz is not None:
+            # The arm moved on by itself after the command: the gap now is the move's doing, not
+            # an overshoot of the command's (the same user, learner off, never meets this).
+            self._placed_height = percept.height_m
+            return
+        self._note_turn_overshoot(last.command, percept)
+        self._note_translation_overshoot(last.command, percept)
+
+    def _learn_from_refusal(self, command: Command, view: View) -> None:
+        """The arm refused ``command``: not again from here, and, by why it was refused, where
+        the wrist stops, where the bottom is, or that the gripper must be lifted first."""
+        self._refused.add((command.primitive, command.magnitude))
+        low = view.last_reason in {"table_collision", "blocked"}
+        if command.primitive in {"TD", "TU"} and view.last_reason == "joint_limit":
+            self._learn_pitch_limit(command, view.pitch_deg)
+        if command.primitive == "D" and low:
+            if command.magnitude == Magnitude.VERY_SMALL:
+                self._learn_bottom(view.tool_xyz[2])
+        elif command.primitive == "U":
+            # Lifting itself is what the arm refused (a pinned grip): the grasp phase sees
+            # the object did not come up and reopens; lifting "first" would only repeat it.
+            pass
+        elif _lift_would_help(command, view, low):
+            self._lift_first = True
+
+    def _learn_pitch_limit(self, command: Command, pitch_deg: float) -> None:
+        """A tilt refused at the wrist's limit: remembered from object to object, the wrist stops
+        before this pitch. Memory is coarse: the tried pitch to the nearest tilt step."""
+        step = (command.factor or 0.3) * 90.0
+        if command.primitive == "TD":
+            tried = round((pitch_deg - step) / 9.0) * 9.0
+            if abs(tried + 90.0) < 1e-6:
+                # Refused right at vertical: as far down as this arm will go today.
+                self._pitch_settled = True
+            else:
+                self._pitch_floor_deg = max(self._pitch_floor_deg, tried)
+        else:
+            tried = round((pitch_deg + step) / 9.0) * 9.0
+            self._pitch_ceiling_deg = min(self._pitch_ceiling_deg, tried)
+
+    def _learn_bottom(self, z: float) -> None:
+        """Not even a little lower: the user remembers the height ``z`` as the bottom, and some
+        (``GroupParams.p_remember_table``) expect the arm to stop there next time too."""
+        self._lowest_z = z
+        if self.rng.random() < self.params.p_remember_table:
+            self._table_stop_z = z
+
+    def _retry_refused(self, done: Command) -> None:
+        """Something moved, so what was refused may work now; but a smaller step of the same
+        move going through does not make the refused bigger one any likelier. Lifting clear is
+        not a fresh start: what was refused down there stays refused."""
         if not self._lifting_clear:
-            # Something moved, so what was refused may work now; but a smaller step of the same
-            # move going through does not make the refused bigger one any likelier.
-            done = last.command
             self._refused = {
                 (code, m)
                 for code, m in self._refused
                 if code == done.primitive and MAGNITUDES.index(m) > MAGNITUDES.index(done.magnitude)
             }
         self._lifting_clear = False
-        if last.command.is_rotation:
-            self._lowest_z = None
-        if last.command.is_translation and not view.fingers_on_object:
-            self._recalibrate(last, view)
-        axis = _axis_of(last.command.primitive)
-        if view.own_tool_xyz is not None:
-            # The arm moved on by itself after the command: the gap now is the move's doing, not
-            # an overshoot of the command's (the same user, learner off, never meets this).
-            self._placed_height = percept.height_m
-            return
+
+    def _note_turn_overshoot(self, command: Command, percept: Percept) -> None:
+        """Turned past the alignment: the way back takes a smaller word, as for a translation
+        (without it a user whose words seem shorter than they are turns 27 degrees left, right,
+        left... around a 13-degree error)."""
         before = self._last_roll_error
-        if before is not None:
-            now = percept.roll_error_deg
-            if now * before < 0 and abs(now) > self.params.tolerance_deg:
-                # Turned past the alignment: the way back takes a smaller word, as for a
-                # translation (without it a user whose words seem shorter than they are turns
-                # 27 degrees left, right, left... around a 13-degree error).
-                self.overshoots += 1
-                self._refused.add(("RL" if now > 0 else "RR", last.command.magnitude))
-        if axis is not None and self._last_gap is not None:
-            now = self._target_gap(percept)[axis]
-            if now * self._last_gap < 0 and abs(now) > APPROACH_TOLERANCE_M[axis] / 2:
-                self.overshoots += 1
-                # Went past it: the way back takes a smaller word than the one that overshot
-                # (and when even "a little" overshot, this axis is as good as it gets).
-                back = translation_code("xyz"[axis], now)
-                self._refused.add((back, last.command.magnitude))
+        if before is None:
+            return
+        now = percept.roll_error_deg
+        if now * before < 0 and abs(now) > self.params.tolerance_deg:
+            self.overshoots += 1
+            self._refused.add(("RL" if now > 0 else "RR", command.magnitude))
+
+    def _note_translation_overshoot(self, command: Command, percept: Percept) -> None:
+        """Went past the target on the command's axis: the way back takes a smaller word than
+        the one that overshot (and when even "a little" overshot, this axis is as good as it
+        gets)."""
+        axis = _axis_of(command.primitive)
+        if axis is None or self._last_gap is None:
+            return
+        now = self._target_gap(percept)[axis]
+        if now * self._last_gap < 0 and abs(now) > APPROACH_TOLERANCE_M[axis] / 2:
+            self.overshoots += 1
+            back = translation_code("xyz"[axis], now)
+            self._refused.add((back, command.magnitude))
 
     def _recalibrate(self, last: Utterance, view: View) -> None:
         """Seeing how far the gripper actually went, the user revises how far the words go.
@@ -402,6 +421,16 @@ class SimulatedUser(GraspPhase):
             return rotation
         self._label = "T"
         return translation
+
+
+def _lift_would_help(command: Command, view: View, low: bool) -> bool:
+    """Whether a refusal says to lift the gripper first: turning it this low would hit the table,
+    or it pushes on something, or a translation was refused with the gripper this low."""
+    return (low and (command.is_rotation or view.last_reason == "blocked")) or (
+        command.is_translation
+        and view.last_reason in {"joint_limit", "out_of_reach", "singular"}
+        and view.tool_xyz[2] < LOW_M
+    )
 
 
 def _axis_of(code: str) -> int | None:

@@ -249,21 +249,16 @@ class AssistantDriver:
         learner: dict[str, Any] | None = None,
     ) -> None:
         from assistant.app import build_assistant
+        from assistant.config import Config
 
+        options = {"learner": "off", **(learner or {})}
+        intent = options.pop("intent", None)
         self._arm = arm
-        self._assistant = build_assistant(
-            object_name=object_name,
-            user=user,
-            group=group,
-            robot=arm,
-            session_path=path,
-            record=path is not None,
-            simulated=True,
-            seed=seed,
-            extra_start=extra_start,
-            motion=CORPUS_MOTION,
-            **{"learner": "off", **(learner or {})},
-        )
+        config = Config.of(object_name=object_name, user=user, group=group, session_path=path,
+                           record=path is not None, simulated=True, seed=seed,
+                           extra_start=dict(extra_start or {}), motion=CORPUS_MOTION,
+                           **options)  # fmt: skip
+        self._assistant = build_assistant(config, robot=arm, intent=intent)
 
     def say(self, utterance: Utterance) -> StepOutcome:
         reply = self._assistant.handle_text(
