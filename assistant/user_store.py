@@ -17,7 +17,7 @@ from typing import Any
 
 from assistant import paths
 from assistant.config import LearnerMode, StorageConfig
-from assistant.dialogue import prompts
+from assistant.dialogue import messages as m
 from assistant.dialogue.assistant import Assistant, Message
 from assistant.errors import NotKept
 from assistant.sessions.store import new_session_id, user_sessions_dir
@@ -114,8 +114,7 @@ class UserStore:
     def _damaged(self, path: Path, error: Exception, what: str) -> Path:
         backup = keep_damaged(path)
         _LOGGER.warning("damaged %s %s (%s); kept as %s", what, path, error, backup)
-        params = {"path": str(path), "backup": str(backup), "what": what}
-        self.notices.append(Message("data_damaged", prompts.render("data_damaged", params), params))
+        self.notices.append(Message.of(m.DataDamaged(str(path), str(backup), what)))
         return backup
 
     def load_learner(
@@ -196,9 +195,9 @@ class UserStore:
             self.user, object_name, self.sessions_root, paths.CORPUS_DIR
         )
         if prediction is not None:
-            params = {"object": object_name, **prediction.to_dict(), "habit": habit}
-            text = prompts.render("orientation_predicted", params)
-            self.notices.append(Message("orientation_predicted", text, params))
+            fields = {**prediction.to_dict(), "offset_xy_m": tuple(prediction.offset_xy_m)}
+            said = m.OrientationPredicted(object=object_name, habit=habit, **fields)
+            self.notices.append(Message.of(said))
         return prediction
 
     # --- keeping ------------------------------------------------------------------------
@@ -232,9 +231,7 @@ class UserStore:
                 self.save_learned(assistant)
             except NotKept as e:
                 assistant.after_command = None
-                params = {"why": str(e)}
                 if assistant.on_message is not None:
-                    message = Message("not_kept", prompts.render("not_kept", params), params)
-                    assistant.on_message(message)
+                    assistant.on_message(Message.of(m.NotKept(str(e))))
 
         return keep

@@ -34,6 +34,7 @@ import sys
 import tempfile
 import termios
 import time
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -41,8 +42,8 @@ import soundfile as sf
 from textual.widgets import Input
 
 from assistant import paths
-from assistant.app import build_assistant
-from assistant.config import Config
+from assistant.app import build_assistant, session_pipeline
+from assistant.config import Config, SpeechConfig
 from assistant.robot.pybullet_arm import PyBulletArm
 from assistant.robot.scene import load_scene
 from assistant.tui.app import GraspApp
@@ -73,6 +74,20 @@ class _TimedArm(PyBulletArm):
         return result
 
 
+def _noting_frames(scene: ScenePanel) -> list[float]:
+    """When ``scene`` draws each frame from now on (``time.perf_counter``, as each is drawn)."""
+    drawn: list[float] = []
+    render = scene.render
+
+    def noted():
+        frame = render()
+        drawn.append(time.perf_counter())
+        return frame
+
+    scene.render = noted  # type: ignore[method-assign]
+    return drawn
+
+
 async def _until(pilot, condition, timeout: float = 20.0) -> None:
     deadline = time.monotonic() + timeout
     while not condition():
@@ -96,7 +111,7 @@ async def _in_app(repeats: int) -> dict[str, list[float]]:
     try:
         async with app.run_test(size=(80, 24)) as pilot:
             command = app.query_one("#command", Input)
-            scene = app.query_one(ScenePanel)
+            frames = _noting_frames(app.query_one(ScenePanel))
             for i in range(repeats):
                 # 15 cm at 0.15 m/s: long enough to draw frames and to stop midway
                 line = (
@@ -113,7 +128,7 @@ async def _in_app(repeats: int) -> dict[str, list[float]]:
                 await _until(pilot, lambda n=n: assistant.moving or len(arm.calls) > n)
                 started = time.perf_counter()
                 await pilot.pause(0.3)  # let it draw frames while moving
-                drawn = [t for t in scene.frame_times if t >= started]
+                drawn = [t for t in frames if t >= started]
                 frame_ms += [(b - a) * 1000 for a, b in itertools.pairwise(drawn)]
                 stop_pressed = time.perf_counter()
                 still_moving = assistant.moving
@@ -132,6 +147,10 @@ async def _in_app(repeats: int) -> dict[str, list[float]]:
 
 STOP_CLIP = paths.FIXTURES_DIR / "cmd-052-tune-clean.flac"
 """"stay still" (a stop), 0.6 s after the start of the file (recordings/fixtures/manifest.json)."""
+
+
+_POCKETSPHINX = SpeechConfig(engine="pocketsphinx")
+"""The spoken stop's recognizer."""
 
 
 class _NotedFeed(VoiceFeed):
@@ -159,7 +178,7 @@ async def _spoken_stop() -> tuple[float, float] | None:
         assistant,
         object_name="spoon",
         object_urdf=load_scene().object("spoon").urdf,
-        voice=lambda a: _NotedFeed(str(STOP_CLIP), a.parser, engine="pocketsphinx"),
+        voice=lambda a: _NotedFeed(str(STOP_CLIP), partial(session_pipeline, a, _POCKETSPHINX)),
     )
     heard: list = []
     submit = app.submit

@@ -3,17 +3,29 @@
 from __future__ import annotations
 
 import math
+import time
+from collections.abc import Iterable, Sequence
 from dataclasses import replace
 
-from assistant.dialogue.types import Intent
+import numpy as np
+
+from assistant.learning.types import Intent
+from assistant.robot import kinematics as kin
 from assistant.robot.types import ActionResult, RobotAction, RobotState, Vec3
+from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock, Hypothesis, Transcript, Utterance
+
+_SHOULDER_XYZ: Vec3 = (0.0, 0.0, kin.SHOULDER_HEIGHT_M)
+_REACH_M = kin.UPPER_ARM_M + kin.FOREARM_M + kin.TOOL_LENGTH_M
+"""The farthest the A255's tool gets from its shoulder, arm and wrist stretched out, metres."""
 
 
 class FakeRobot:
     """A kinematic point arm that records actions and can be told to refuse or to grasp.
 
-    ``refuse`` maps an action kind to a reason code returned instead of moving. Closing within
-    ``grasp_radius_m`` of the object, then moving up, counts as holding it.
+    ``refuse`` maps an action kind to a reason code returned instead of moving. Like the arm, a
+    move to a point farther from the shoulder than the stretched-out A255 reaches is refused as
+    ``out_of_reach`` and moves nothing. Closing within ``grasp_radius_m`` of the object, then
+    moving up, counts as holding it.
     """
 
     def __init__(self, *, object_xyz: Vec3 = (0.35, 0.0, 0.005), object_name: str = "spoon"):
@@ -49,17 +61,21 @@ class FakeRobot:
     def close(self) -> None:
         pass
 
-    def check(self, action: RobotAction) -> ActionResult:
-        reason = self.refuse.get(action.kind)
+    def check(self, action: RobotAction, *, after: Sequence[RobotAction] = ()) -> ActionResult:
+        refused = [
+            self.refuse.get(a.kind) or self._beyond_reach(a)
+            for a in (*after, action)
+            if a.kind in self.refuse or self._beyond_reach(a)
+        ]
+        reason = refused[0] if refused else None
         return ActionResult(ok=reason is None, before=self._state, after=self._state, reason=reason)
 
     def execute(self, action: RobotAction) -> ActionResult:
         self.actions.append(action)
         before = self._state
-        if action.kind in self.refuse:
-            return ActionResult(
-                ok=False, before=before, after=before, reason=self.refuse[action.kind]
-            )
+        reason = self.refuse.get(action.kind) or self._beyond_reach(action)
+        if reason is not None:
+            return ActionResult(ok=False, before=before, after=before, reason=reason)
         s = before
         if action.kind == "translate":
             s = replace(
@@ -91,6 +107,18 @@ class FakeRobot:
         self._state = s
         return ActionResult(ok=True, before=before, after=s, duration_s=0.5)
 
+    def _beyond_reach(self, action: RobotAction) -> str | None:
+        """``out_of_reach`` when the move ends (or passes) beyond the arm's reach, else None."""
+        tool = self._state.tool_xyz
+        if action.kind == "translate":
+            points = [tuple(a + d for a, d in zip(tool, action.delta_xyz, strict=True))]
+        elif action.kind == "move_to":
+            points = [p for p in (action.via_xyz, action.target_xyz) if p is not None]
+        else:
+            return None
+        far = any(math.dist(p, _SHOULDER_XYZ) > _REACH_M for p in points)
+        return "out_of_reach" if far else None
+
 
 class ScriptedIntent:
     """An intent source that returns the given intents in turn (then empty ones)."""
@@ -106,3 +134,96 @@ class ScriptedIntent:
     def observe(self, primitive: str, step: object = None) -> Intent:
         self.observed.append(primitive)
         return self.intents.pop(0) if self.intents else Intent()
+
+
+Scripted = str | Sequence[tuple[str, float]]
+"""What a ``ScriptedRecognizer`` hears in one utterance: the text (confidence 1.0; "" for
+nothing), or an n-best of ``(text, confidence)`` pairs, best first."""
+
+
+class ScriptedRecognizer:
+    """A ``Recognizer`` that hears its script, one transcript per utterance, in order.
+
+    ``ScriptedRecognizer(["move down a little"])`` hears "move down a little" in the first
+    utterance. As the real engines do, it hears nothing (``no_speech``, the script kept) when no
+    audio or only digital silence was fed; once it has phrases (``phrases=``, ``set_phrases``)
+    it is held to them: a hypothesis outside them is dropped, and an utterance left with none is
+    ``out_of_grammar``. A decode of an utterance that extends the one decoded last (a draft the
+    speaker went on from) is that utterance again, not the next one. Running out of script raises
+    ``LookupError``: the test decoded more utterances than it meant to.
+    """
+
+    name = "scripted"
+
+    def __init__(self, script: Iterable[Scripted], *, phrases: Iterable[str] | None = None):
+        self.script: list[tuple[Hypothesis, ...]] = [_hypotheses(s) for s in script]
+        self.phrases: list[str] | None = None if phrases is None else list(phrases)
+        self.transcripts: list[Transcript] = []
+        """What it heard, in order (a repeated decode of a draft not counted)."""
+        self._blocks: list[np.ndarray] = []
+        self._last: tuple[Utterance, Transcript] | None = None
+
+    def reset(self) -> None:
+        self._blocks = []
+
+    def accept(self, block: AudioBlock) -> None:
+        if block.sample_rate_hz != SAMPLE_RATE_HZ:
+            raise ValueError(f"expected {SAMPLE_RATE_HZ} Hz, actually: {block.sample_rate_hz}")
+        self._blocks.append(np.asarray(block.samples, np.int16))
+
+    def result(self, *, end_of_speech_at: float | None = None) -> Transcript:
+        samples = np.concatenate(self._blocks) if self._blocks else np.zeros(0, np.int16)
+        self.reset()
+        return self._heard(samples, end_of_speech_at)
+
+    def transcribe(self, utterance: Utterance) -> Transcript:
+        last, self._last = self._last, None
+        if last is not None and _extends(utterance, last[0]):
+            transcript = last[1]
+        else:
+            transcript = self._heard(utterance.samples, utterance.end_of_speech_at or None)
+        self._last = (utterance, transcript)
+        return transcript
+
+    def set_phrases(self, phrases: Iterable[str]) -> None:
+        self.phrases = list(phrases)
+
+    def _heard(self, samples: np.ndarray, end_of_speech_at: float | None) -> Transcript:
+        latency = 0.0 if end_of_speech_at is None else (time.monotonic() - end_of_speech_at) * 1e3
+        if not np.any(samples):
+            return Transcript("", 0.0, (), self.name, latency, 0.0, "no_speech")
+        if not self.script:
+            raise LookupError(
+                f"the script ran out after {len(self.transcripts)} utterances: "
+                f"{[t.text for t in self.transcripts]!r}"
+            )
+        nbest = self.script.pop(0)
+        known = None if self.phrases is None else set(self.phrases)
+        kept = tuple(h for h in nbest if known is None or h.text in known)
+        if not nbest:
+            transcript = Transcript("", 0.0, (), self.name, latency, 0.0, "no_speech")
+        elif not kept:
+            text = nbest[0].text
+            transcript = Transcript(
+                text, 0.0, (Hypothesis(text, 0.0),), self.name, latency, 0.0, "out_of_grammar"
+            )
+        else:
+            transcript = Transcript(kept[0].text, kept[0].confidence, kept, self.name, latency, 0.0)
+        self.transcripts.append(transcript)
+        return transcript
+
+
+def _hypotheses(scripted: Scripted) -> tuple[Hypothesis, ...]:
+    if isinstance(scripted, str):
+        return (Hypothesis(scripted, 1.0),) if scripted else ()
+    return tuple(Hypothesis(text, confidence) for text, confidence in scripted)
+
+
+def _extends(utterance: Utterance, earlier: Utterance) -> bool:
+    """``utterance`` is ``earlier`` gone on: the same start, its samples and more after them."""
+    n = len(earlier.samples)
+    return (
+        utterance.start_s == earlier.start_s
+        and len(utterance.samples) > n
+        and np.array_equal(utterance.samples[:n], earlier.samples)
+    )

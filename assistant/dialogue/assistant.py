@@ -14,11 +14,13 @@ import threading
 import time
 from collections import deque
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from typing import Any, Protocol
 
+from assistant.dialogue import messages as m
 from assistant.dialogue import prompts
-from assistant.dialogue.manager import approach_action, roll_turns, transition
+from assistant.dialogue.approach import approach_action, roll_turns
+from assistant.dialogue.manager import transition
 from assistant.dialogue.types import (
     ActionCompleted,
     DialogueConfig,
@@ -28,7 +30,6 @@ from assistant.dialogue.types import (
     Execute,
     Finish,
     Forget,
-    Intent,
     IntentInferred,
     ObserveIntent,
     Record,
@@ -38,6 +39,7 @@ from assistant.dialogue.types import (
     UtteranceHeard,
 )
 from assistant.language.types import PRIMITIVES, Command, ParseResult
+from assistant.learning.types import Intent
 from assistant.robot.motion import plan
 from assistant.robot.types import ActionResult, Robot, RobotAction, RobotState, Vec3
 from assistant.sessions.events import SessionEnded, SessionEvent, UtteranceLogged
@@ -60,11 +62,24 @@ class IntentSource(Protocol):
 
 @dataclass(frozen=True, slots=True)
 class Message:
-    """One thing to show the user: the key (for styling) and its sentence."""
+    """One thing to show the user: what is said (typed) and its sentence."""
 
-    key: str
+    said: m.Said
     text: str
-    params: dict[str, Any] = field(default_factory=dict)
+
+    @classmethod
+    def of(cls, said: m.Said) -> Message:
+        """``said`` with its words (``prompts.render``)."""
+        return cls(said, prompts.render(said))
+
+    @property
+    def key(self) -> str:
+        """The message's type, as a name (for styling and the spoken set)."""
+        return self.said.key
+
+    @property
+    def params(self) -> dict[str, Any]:
+        return self.said.params
 
 
 @dataclass(frozen=True, slots=True)
@@ -250,7 +265,7 @@ class Assistant:
         self, effect: Effect, results: list[ActionResult], messages: list[Message]
     ) -> Event | None:
         if isinstance(effect, Say):
-            self._say(effect.key, effect.params, messages)
+            self._say(effect.message, messages)
         elif isinstance(effect, Record):
             self._record(effect.event)
         elif isinstance(effect, StopMotion):
@@ -321,10 +336,7 @@ class Assistant:
     def _refusal_of(self, action: RobotAction, after: tuple[RobotAction, ...] = ()) -> str | None:
         """Why the arm would refuse ``action`` from where it is now, or after the actions
         ``after`` (checked whole), or None."""
-        check = getattr(self.robot, "check", None)
-        if check is None:
-            return None
-        result = check(action, after=after) if after else check(action)
+        result = self.robot.check(action, after=after)
         return None if result.ok else result.reason or "invalid"
 
     def _refusal_of_prediction(
@@ -335,8 +347,8 @@ class Assistant:
         action = plan(Command(intent.next_command), robot, object_xyz, motion=self.config.motion)
         return self._refusal_of(action)
 
-    def _say(self, key: str, params: dict[str, Any], messages: list[Message]) -> None:
-        message = Message(key=key, text=prompts.render(key, params), params=params)
+    def _say(self, said: m.Said, messages: list[Message]) -> None:
+        message = Message.of(said)
         messages.append(message)
         if self.on_message is not None:
             self.on_message(message)
@@ -346,26 +358,26 @@ class Assistant:
             self.writer.write(event.TYPE, **_json_safe(event.fields()))
 
     def _teach(self, effect: Teach, messages: list[Message]) -> None:
-        params = {"phrase": effect.phrase, "meaning": effect.meaning}
+        phrase, meaning = effect.phrase, effect.meaning
         if self.phrasebook is None:
-            self._say("teach_refused", params, messages)
+            self._say(m.TeachRefused(phrase, meaning), messages)
             return
-        outcome = self.phrasebook.teach(effect.phrase, effect.meaning, self.parser)
+        outcome = self.phrasebook.teach(phrase, meaning, self.parser)
         if outcome.accepted:
-            self._say("taught", params, messages)
-        else:
-            params = {**params, "reason": outcome.reason}
-            if outcome.reason == "teach_builtin":
-                params["words"] = self.parser.command_words(effect.phrase)  # type: ignore[attr-defined]
-            self._say("teach_refused", params, messages)
+            self._say(m.Taught(phrase, meaning), messages)
+            return
+        words = ()
+        if outcome.reason == "teach_builtin":
+            words = tuple(self.parser.command_words(phrase))  # type: ignore[attr-defined]
+        self._say(m.TeachRefused(phrase, meaning, outcome.reason, words), messages)
 
     def _forget(self, effect: Forget, messages: list[Message]) -> None:
         book = self.phrasebook
         if book is not None and book.forget(effect.phrase):
-            self._say("forgot", {"phrase": effect.phrase}, messages)
+            self._say(m.Forgot(effect.phrase), messages)
             return
-        taught = sorted(book.phrases()) if book is not None else []
-        self._say("forget_unknown", {"phrase": effect.phrase, "taught": taught}, messages)
+        taught = tuple(sorted(book.phrases())) if book is not None else ()
+        self._say(m.ForgetUnknown(effect.phrase, taught), messages)
 
 
 def _json_safe(value: Any) -> Any:

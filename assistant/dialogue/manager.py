@@ -3,14 +3,26 @@
 ``transition(config, state, event) -> (state, effects)`` has no I/O, clock or randomness, so
 every path (rejections, stop, undo, compound commands, autonomous moves) is testable with plain
 values. Two safety rules live here: a rejected utterance never yields a motion, and an autonomous
-move is always preceded by a ``Say("announce_autonomous")`` (or an offer awaiting "yes").
+move is always preceded by a ``Say(AnnounceAutonomous(...))`` (or an offer awaiting "yes"). Where
+that move goes and what it says of itself is ``approach.py``'s geometry.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import replace
 
+from assistant.dialogue import messages as m
+from assistant.dialogue.approach import (
+    announced,
+    approach_action,
+    ends_around,
+    inverse_of,
+    listed,
+    moves_around,
+    roll_turns,
+    target_params,
+    too_late,
+)
 from assistant.dialogue.types import (
     ActionCompleted,
     DialogueConfig,
@@ -20,7 +32,6 @@ from assistant.dialogue.types import (
     Execute,
     Finish,
     Forget,
-    Intent,
     IntentInferred,
     ObserveIntent,
     PendingMove,
@@ -31,10 +42,10 @@ from assistant.dialogue.types import (
     UndoStep,
     UtteranceHeard,
 )
-from assistant.language.types import Command, ParseResult
-from assistant.learning.orientation import roll_turn_deg, world_roll_deg
+from assistant.language.types import Command, MetaName, ParseKind, ParseResult
+from assistant.learning.types import Intent
 from assistant.robot.motion import plan
-from assistant.robot.types import ActionResult, RobotAction, RobotState, Vec3
+from assistant.robot.types import RobotState, Vec3
 from assistant.sessions.events import (
     AutonomousMoveLogged,
     CommandLogged,
@@ -67,29 +78,29 @@ def _on_heard(config: DialogueConfig, state: DialogueState, event: UtteranceHear
     if parse.is_stop:
         # Stop is honoured in every state, finished or not, before anything else.
         state = replace(state, queued=(), pending=None, autonomous_rest=())
-        said = () if halted else (Say("stopped"),)
+        said = () if halted else (Say(m.Stopped()),)
         return state, (StopMotion(), Record(MetaLogged("stop")), *said)
     if state.finished:
-        return state, (Say("finished"),)
-    answer = parse.meta.name if parse.kind == "meta" and parse.meta is not None else None
+        return state, (Say(m.Finished()),)
+    answer = parse.meta.name if parse.kind is ParseKind.META and parse.meta is not None else None
     if state.unconfirmed is not None and answer in ("yes", "no"):
         return _on_confirmation(config, state, event)
     if state.unconfirmed is not None:  # anything else said instead: that was a no
         state = replace(state, unconfirmed=None)
-    if parse.kind == "rejected":
+    if parse.kind is ParseKind.REJECTED:
         return state, (_say_rejected(parse),)
     if event.ask:
         state = replace(state, unconfirmed=parse)
         return state, (
             Record(ConfirmationLogged(parse.text, None)),
-            Say("did_you_say", {"phrase": parse.text}),
+            Say(m.DidYouSay(parse.text)),
         )
-    if parse.kind == "meta" and parse.meta is not None:
+    if parse.kind is ParseKind.META and parse.meta is not None:
         return _on_meta(config, state, event)
     if not parse.commands:  # a "command" parse always has commands; be safe anyway
-        return state, (Say("rejected", {"suggestions": [], "reason": "no_match"}),)
+        return state, (Say(m.Rejected("no_match")),)
     if state.in_flight:
-        return state, (Say("busy"),)
+        return state, (Say(m.Busy()),)
     # A new command supersedes an offered autonomous move (the user carried on: an implicit no).
     effects: list[Effect] = []
     if state.pending is not None:
@@ -114,19 +125,16 @@ def _on_confirmation(
     """Yes or no to "did you say ...?": act on what was asked about, or wait for it again."""
     assert state.unconfirmed is not None and event.parse.meta is not None
     asked, state = state.unconfirmed, replace(state, unconfirmed=None)
-    yes = event.parse.meta.name == "yes"
+    yes = event.parse.meta.name is MetaName.YES
     record = Record(ConfirmationLogged(asked.text, yes))
     if not yes:
-        return state, (record, Say("say_again"))
+        return state, (record, Say(m.SayAgain()))
     new_state, effects = _on_heard(config, state, replace(event, parse=asked, ask=False))
     return new_state, (record, *effects)
 
 
 def _say_rejected(parse: ParseResult) -> Say:
-    params = {"suggestions": list(parse.suggestions), "reason": parse.reason}
-    if parse.subject is not None:
-        params["subject"] = parse.subject
-    return Say("rejected", params)
+    return Say(m.Rejected(parse.reason, tuple(parse.suggestions), parse.subject))
 
 
 def _execute(
@@ -145,54 +153,54 @@ def _on_meta(config: DialogueConfig, state: DialogueState, event: UtteranceHeard
     meta = event.parse.meta
     assert meta is not None
     record = Record(MetaLogged(meta.name, meta.argument))
-    if meta.name == "quit":
-        return replace(state, finished=True), (record, Say("goodbye"), Finish("quit"))
-    if meta.name == "help":
-        return state, (Say("help"),)
-    if meta.name == "teach":
+    if meta.name is MetaName.QUIT:
+        return replace(state, finished=True), (record, Say(m.Goodbye()), Finish("quit"))
+    if meta.name is MetaName.HELP:
+        return state, (Say(m.Help()),)
+    if meta.name is MetaName.TEACH:
         arg = meta.argument or {}
         return state, (record, Teach(arg.get("phrase", ""), arg.get("meaning", "")))
-    if meta.name == "forget":
+    if meta.name is MetaName.FORGET:
         return state, (record, Forget((meta.argument or {}).get("phrase", "")))
     if state.in_flight:
-        return state, (Say("busy"),)
-    if meta.name == "undo":
+        return state, (Say(m.Busy()),)
+    if meta.name is MetaName.UNDO:
         if not state.undo_stack:
-            return state, (Say("nothing_to_undo"),)
+            return state, (Say(m.NothingToUndo()),)
         *rest, step = state.undo_stack
         state = replace(state, undo_stack=tuple(rest), in_flight=state.in_flight + 1)
-        said = Say("undoing", {"primitive": step.primitive, "autonomous": step.primitive is None})
+        said = Say(m.Undoing(step.primitive, autonomous=step.primitive is None))
         return state, (record, said, Execute(step.action))
-    if meta.name == "repeat":
+    if meta.name is MetaName.REPEAT:
         if not state.last_commands:
-            return state, (Say("nothing_to_repeat"),)
+            return state, (Say(m.NothingToRepeat()),)
         heard = replace(
             event,
             parse=ParseResult(
                 text=event.parse.text,
-                kind="command",
+                kind=ParseKind.COMMAND,
                 commands=state.last_commands,
                 confidence=1.0,
             ),
         )
         new_state, effects = _on_heard(config, state, heard)
-        return new_state, (record, Say("repeating"), *effects)
-    if meta.name in ("yes", "no"):
+        return new_state, (record, Say(m.Repeating()), *effects)
+    if meta.name in (MetaName.YES, MetaName.NO):
         if state.pending is None:
-            return state, (Say("nothing_to_confirm"),)
+            return state, (Say(m.NothingToConfirm()),)
         pending = state.pending
-        if meta.name == "no":
+        if meta.name is MetaName.NO:
             state = _declined(state)
-            return state, (_record_autonomous(pending, accepted=False), Say("declined"))
+            return state, (_record_autonomous(pending, accepted=False), Say(m.Declined()))
         state = replace(state, pending=None, in_flight=state.in_flight + 1,
                         autonomous_rest=pending.rest, autonomous_reason=pending.reason)  # fmt: skip
-        params = _announced(config, pending.action, pending.rest, around=pending.around,
-                            habit_grasps=pending.habit_grasps)  # fmt: skip
+        facts = announced(config, pending.action, pending.rest, around=pending.around,
+                          habit_grasps=pending.habit_grasps)  # fmt: skip
         return state, (
-            Say("announce_autonomous", params),
+            Say(m.AnnounceAutonomous(**facts)),  # type: ignore[arg-type]
             Execute(pending.action, autonomous=True),
         )
-    return state, (Say("help"),)
+    return state, (Say(m.Help()),)
 
 
 # --- completed actions ------------------------------------------------------------------------
@@ -213,7 +221,7 @@ def _on_completed(
             Record(
                 AutonomousMoveLogged(
                     "orientation" if turning else state.autonomous_reason,
-                    _list(event.action.target_xyz),
+                    listed(event.action.target_xyz),
                     accepted=True,
                     result=result,
                     action=event.action,
@@ -223,7 +231,7 @@ def _on_completed(
         if not turning:
             state = replace(state, autonomous_moves=state.autonomous_moves + 1)
     if result.ok and (event.command is not None or event.autonomous):
-        inverse = _inverse(event.action, result)
+        inverse = inverse_of(event.action, result)
         if inverse is not None:
             primitive = None if event.command is None else event.command.primitive
             stack = (*state.undo_stack, UndoStep(inverse, primitive))[-config.max_undo :]
@@ -235,7 +243,7 @@ def _on_completed(
         state = replace(state, finished=True, queued=())
         effects += [
             Record(GraspLogged(success=True, object=holding)),
-            Say("grasped", {"object": holding}),
+            Say(m.Grasped(holding)),
             Finish("grasped"),
         ]
         return state, tuple(effects)
@@ -266,7 +274,7 @@ def _on_completed(
             )
         else:
             state = replace(state, queued=())
-            effects.append(Say("rest_cancelled"))
+            effects.append(Say(m.RestCancelled()))
     return state, tuple(effects)
 
 
@@ -290,72 +298,23 @@ def _command_logged(state: DialogueState, event: ActionCompleted) -> CommandLogg
 
 def _say_result(config: DialogueConfig, event: ActionCompleted, *, habit: bool = False) -> Say:
     result = event.result
-    params = {
-        "habit": event.autonomous and habit,
-        "action": event.action.kind,
-        "primitive": None if event.command is None else event.command.primitive,
-        "reason": result.reason,
-        "detail": result.detail,
-        "autonomous": event.autonomous,
-        "cause": result.extra.get("cause"),
-        "possible": result.extra.get("possible"),
-        "grasp": result.extra.get("grasp"),
-        "object": config.object_name,
-        "around": event.autonomous and _ends_around(config, event),
-    }
-    if result.ok:
-        return Say("moved", params)
-    if result.reason == "stopped":
-        return Say("halted", params)
-    return Say("refused", params)
-
-
-AROUND_TOLERANCE_M = 0.0005
-"""An approach ending this much below the paper's endpoint went to a learned height."""
-
-
-def ends_around(target_xyz: Vec3, object_xyz: Vec3, endpoint_offset_m: float) -> bool:
-    """True when an approach to ``target_xyz`` ends below the paper's endpoint over the object
-    (``endpoint``): at a learned height, the open fingers either side of it. What the
-    announcement, the message after the move and the study's time model all say of a move.
-
-    >>> spoon = (0.4, 0.0, 0.004)
-    >>> ends_around((0.4, 0.0, 0.004), spoon, 0.023), ends_around((0.4, 0.0, 0.027), spoon, 0.023)
-    (True, False)
-    """
-    return target_xyz[2] - object_xyz[2] < endpoint_offset_m - AROUND_TOLERANCE_M
-
-
-def _ends_around(config: DialogueConfig, event: ActionCompleted) -> bool:
-    """True when the completed action was an approach that ended around the object."""
-    target = event.action.target_xyz
-    if event.action.kind != "move_to" or target is None:
-        return False
-    return ends_around(target, event.object_xyz, config.endpoint_offset_m)
-
-
-def _inverse(action: RobotAction, result: ActionResult) -> RobotAction | None:
-    """The action that undoes ``action`` as it was actually executed."""
-    before, after = result.before, result.after
-    if action.kind in ("translate", "move_to"):
-        pitch = None if action.pitch_deg is None else before.pitch_deg
-        # Back the way it came: up to the point it came down from, if any, then back.
-        return RobotAction(
-            kind="move_to", target_xyz=before.tool_xyz, pitch_deg=pitch, via_xyz=action.via_xyz
+    kind = m.Moved if result.ok else m.Halted if result.reason == "stopped" else m.Refused
+    return Say(
+        kind(
+            action=event.action.kind,
+            primitive=None if event.command is None else event.command.primitive,
+            reason=result.reason,
+            detail=result.detail,
+            autonomous=event.autonomous,
+            cause=result.extra.get("cause"),
+            possible=result.extra.get("possible"),
+            grasp=result.extra.get("grasp"),
+            object=config.object_name,
+            around=event.autonomous
+            and moves_around(event.action, event.object_xyz, config.endpoint_offset_m),
+            habit=event.autonomous and habit,
         )
-    if action.kind == "rotate":
-        if action.joint == "roll":
-            return RobotAction(
-                kind="rotate", joint="roll", delta_deg=before.roll_deg - after.roll_deg
-            )
-        return RobotAction(
-            kind="rotate", joint="pitch", delta_deg=before.pitch_deg - after.pitch_deg
-        )
-    if action.kind == "open":
-        return RobotAction(kind="close")
-    if action.kind == "close":
-        return RobotAction(kind="open")
-    return None
+    )
 
 
 # --- the learner's view -----------------------------------------------------------------------
@@ -388,7 +347,7 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
             **({"seen": intent.next_seen} if intent.next_total else {}),
         }
         state = replace(state, last_prediction=prediction)
-        effects.append(Say("prediction", dict(prediction)))
+        effects.append(Say(m.Prediction(**prediction)))  # type: ignore[arg-type]
     if (
         not intent.approach
         or state.finished
@@ -407,11 +366,7 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
     )
     target = action.target_xyz
     assert target is not None
-    to_object = _dist(event.robot.tool_xyz, event.object_xyz)
-    if (
-        _dist(event.robot.tool_xyz, target) <= config.trigger_margin_m
-        or to_object <= config.endpoint_offset_m + config.trigger_margin_m
-    ):
+    if too_late(config, event.robot.tool_xyz, event.object_xyz, target):
         # Activated too late: the gripper is already at or past the endpoint (paper, IV-C).
         return state, tuple(effects)
     if event.approach_refusal is not None:
@@ -420,7 +375,7 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
             Record(
                 AutonomousMoveLogged(
                     intent.reason,
-                    _list(target),
+                    listed(target),
                     accepted=False,
                     announced=False,
                     refusal=event.approach_refusal,
@@ -431,8 +386,8 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
     first, *rest = (*roll_turns(event.robot, intent), action)
     # Said so: the move ends with the open fingers around the object, not above it.
     around = ends_around(target, event.object_xyz, config.endpoint_offset_m)
-    params = {
-        **_announced(config, first, tuple(rest), around=around, habit_grasps=intent.habit_grasps),
+    facts = {
+        **announced(config, first, tuple(rest), around=around, habit_grasps=intent.habit_grasps),
         "stage_probability": round(intent.stage_probability or 0.0, 3),
     }
     if config.confirm_autonomous:
@@ -447,36 +402,12 @@ def _on_intent(config: DialogueConfig, state: DialogueState, event: IntentInferr
             habit_grasps=intent.habit_grasps,
         )
         state = replace(state, pending=pending)
-        effects.append(Say("offer_autonomous", params))
+        effects.append(Say(m.OfferAutonomous(**facts)))  # type: ignore[arg-type]
         return state, tuple(effects)
     state = replace(state, in_flight=state.in_flight + 1, autonomous_rest=tuple(rest),
                     autonomous_reason=intent.reason)  # fmt: skip
-    effects += [Say("announce_autonomous", params), Execute(first, autonomous=True)]
+    effects += [Say(m.AnnounceAutonomous(**facts)), Execute(first, autonomous=True)]  # type: ignore[arg-type]
     return state, tuple(effects)
-
-
-ORIENT_TOLERANCE_DEG = 1.0
-"""A predicted roll this close to the wrist's own is not worth a turn, degrees."""
-
-
-def roll_turns(robot: RobotState, intent: Intent) -> tuple[RobotAction, ...]:
-    """The wrist turn to a predicted roll, made before the approach (none without a prediction).
-
-    Turning first, while the gripper is still far from the object, keeps the fingers' sweep away
-    from it; the roll does not move the tool point, so the approach checked from here still holds.
-    The prediction is a world roll (J1 + J5): the approach turns the base and, ending pointing
-    down, rolls J5 back by as much, so J1 + J5 set now is J1 + J5 at the endpoint.
-
-    >>> r = RobotState((0, 0, 0, -45, 10), (0.3, 0, 0.16), -45.0, 10.0, 0.06)
-    >>> [(a.joint, a.delta_deg) for a in roll_turns(r, Intent(roll_deg=-150.0))]
-    [('roll', 20.0)]
-    """
-    if intent.roll_deg is None:
-        return ()
-    delta = roll_turn_deg(world_roll_deg(robot.joints_deg), intent.roll_deg)
-    if abs(delta) < ORIENT_TOLERANCE_DEG:
-        return ()
-    return (RobotAction(kind="rotate", joint="roll", delta_deg=round(delta, 4)),)
 
 
 def shown_probability(intent: Intent) -> float:
@@ -490,56 +421,6 @@ def shown_probability(intent: Intent) -> float:
     if intent.next_total <= 0:
         return intent.next_probability or 0.0
     return (intent.next_seen + 1) / (intent.next_total + 2)
-
-
-def approach_action(
-    config: DialogueConfig,
-    object_xyz: Vec3,
-    intent: Intent | None = None,
-    *,
-    learned_height: bool = True,
-) -> RobotAction:
-    """The autonomous approach: to the endpoint above the object, pointing down (by default).
-
-    The runner checks it whole on the arm before the manager may announce it. An orientation
-    prediction in ``intent`` sets the pitch it ends in (``pitch_deg``), where above the object
-    it ends (``offset_xy_m``: where earlier grasps of the object ended) and, unless
-    ``learned_height`` is False (the runner found that move refused), how high above its
-    centre (``height_m``: as high as they closed, the fingers around the object); else the
-    paper's 2.3 cm; a move to a learned height passes that point first (``via_xyz``) and comes
-    straight down. The arm's check refuses a move whose gripper would come within 1 mm of an
-    object on the way (``object_collision``), and the runner then falls back to 2.3 cm.
-
-    >>> approach_action(DialogueConfig("spoon"), (0.4, 0.0, 0.01)).pitch_deg
-    -90.0
-    >>> approach_action(DialogueConfig("spoon"), (0.4, 0.0, 0.01), Intent(pitch_deg=-80)).pitch_deg
-    -80
-    >>> by_handle = Intent(offset_xy_m=(-0.02, 0.01))
-    >>> held = approach_action(DialogueConfig("spoon"), (0.4, 0.0, 0.01), by_handle)
-    >>> [round(v, 6) for v in held.target_xyz]
-    [0.38, 0.01, 0.033]
-    >>> low = approach_action(DialogueConfig("spoon"), (0.4, 0.0, 0.004), Intent(height_m=0.0))
-    >>> low.target_xyz, low.via_xyz  # down onto it from the paper's height
-    ((0.4, 0.0, 0.004), (0.4, 0.0, 0.027))
-    """
-    if intent is not None and intent.offset_xy_m is not None:
-        dx, dy = intent.offset_xy_m
-        object_xyz = (object_xyz[0] + dx, object_xyz[1] + dy, object_xyz[2])
-    offset = config.endpoint_offset_m
-    if learned_height and intent is not None and intent.height_m is not None:
-        offset = intent.height_m
-    target = endpoint(object_xyz, offset)
-    # Below the paper's height, the open fingers come straight down onto the target from
-    # there, as a hand does: a slanting line from afar would sweep them through the object.
-    via = (
-        endpoint(object_xyz, config.endpoint_offset_m)
-        if offset < config.endpoint_offset_m
-        else None
-    )
-    pitch = config.approach_pitch_deg
-    if intent is not None and intent.pitch_deg is not None:
-        pitch = intent.pitch_deg
-    return RobotAction(kind="move_to", target_xyz=target, pitch_deg=pitch, via_xyz=via)
 
 
 def _declined(state: DialogueState) -> DialogueState:
@@ -557,45 +438,6 @@ def _backing_off(config: DialogueConfig, state: DialogueState, stage: str | None
     return recent and stage == declined_stage
 
 
-def endpoint(object_xyz: Vec3, offset_m: float = 0.023) -> Vec3:
-    """The paper's target endpoint: directly above the object's geometric centre.
-
-    >>> endpoint((0.4, 0.0, 0.01))
-    (0.4, 0.0, 0.033)
-    """
-    x, y, z = object_xyz
-    return (x, y, round(z + offset_m, 6))
-
-
 def _record_autonomous(pending: PendingMove, *, accepted: bool) -> Record:
-    target = _target_params(pending.action, pending.rest)["target_xyz"]
+    target = target_params(pending.action, pending.rest)["target_xyz"]
     return Record(AutonomousMoveLogged(pending.reason, target, accepted))  # type: ignore[arg-type]
-
-
-def _target_params(action: RobotAction, rest: tuple[RobotAction, ...] = ()) -> dict[str, object]:
-    """The announcement's facts: where the move ends, and whether it turns the wrist first."""
-    moves = [a for a in (action, *rest) if a.kind == "move_to"]
-    turns = any(a.kind == "rotate" for a in (action, *rest))
-    return {"target_xyz": _list(moves[-1].target_xyz if moves else None), "turns": turns}
-
-
-def _announced(
-    config: DialogueConfig,
-    action: RobotAction,
-    rest: tuple[RobotAction, ...],
-    *,
-    around: bool,
-    habit_grasps: int = 0,
-) -> dict[str, object]:
-    """What an autonomous move's offer and announcement say: its facts, the object, whether it
-    ends around the object, and whether it goes where the person grasped it before."""
-    params = {**_target_params(action, rest), "object": config.object_name, "around": around}
-    return {**params, "habit_grasps": habit_grasps} if habit_grasps else params
-
-
-def _list(xyz: Vec3 | None) -> list[float] | None:
-    return None if xyz is None else [round(v, 4) for v in xyz]
-
-
-def _dist(a: Vec3, b: Vec3) -> float:
-    return math.dist(a, b)

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from assistant.arguments import user_name
+from assistant.language.types import ParseKind
 
 _LOGGER = logging.getLogger(__name__)
 
@@ -72,10 +73,10 @@ def describe(result: Any, parser: Any) -> str:
     "'move down a little and left' → move down a little; move left  (confidence 1.00)"
     """
     shown = result.text if len(result.text) <= 60 else result.text[:57] + "..."
-    if result.kind == "command":
+    if result.kind is ParseKind.COMMAND:
         said = "; ".join(parser.grammar.describe(c) for c in result.commands)
         return f"{shown!r} → {said}  (confidence {result.confidence:.2f})"
-    if result.kind == "meta":
+    if result.kind is ParseKind.META:
         extra = ""
         if result.meta.argument:
             extra = " " + ", ".join(f"{k}={v!r}" for k, v in result.meta.argument.items())

@@ -3,13 +3,13 @@
 The parser never raises and never guesses a motion. Any input (typed, recognized, bytes, 10 kB,
 invalid UTF-8) becomes a ``ParseResult``; an utterance is accepted only when its words match the
 grammar with a confidence of at least ``threshold``, and every refusal carries a ``reason`` code
-(``REJECTION_REASONS``) and the three closest commands.
+(``types.Rejection``) and the three closest commands.
 
 How an utterance is read (``grammar/*.toml`` holds the words):
 
-1. Teaching frames ("when I say scoot I mean move left") become ``Meta("teach")`` once the meaning
-   parses, and "forget scoot" ``Meta("forget")``; a user's taught phrases are matched before the
-   grammar.
+1. Teaching frames ("when I say scoot I mean move left") become a ``teach`` meta command once
+   the meaning parses, and "forget scoot" a ``forget`` one; a user's taught phrases are matched
+   before the grammar.
 2. Words are corrected fuzzily and cut into lexicon entries (``lexer.Lexer``).
 3. A stop word anywhere halts: "stop" is never read as a motion, whatever else was said.
 4. Phrases with two readings ("drop it") are refused as ``ambiguous``; negated motions ("don't
@@ -24,7 +24,7 @@ How an utterance is read (``grammar/*.toml`` holds the words):
 >>> [c.primitive for c in p.parse("mvoe dwn a littel").commands]
 ['D']
 >>> p.parse("make me a sandwich").kind
-'rejected'
+<ParseKind.REJECTED: 'rejected'>
 """
 
 from __future__ import annotations
@@ -39,7 +39,6 @@ from rapidfuzz import fuzz, process
 
 from assistant.language._partial import partial_suggestions
 from assistant.language.clauses import (
-    MAX_COMMANDS,
     Clause,
     Rejected,
     build_commands,
@@ -54,6 +53,8 @@ from assistant.language.types import (
     Command,
     Magnitude,
     Meta,
+    MetaName,
+    ParseKind,
     ParseResult,
 )
 
@@ -70,27 +71,6 @@ MAX_TOKENS = 60
 TAUGHT_MIN_SIMILARITY = 0.85
 """A whole utterance this close to a taught phrase (fuzz.ratio) takes its meaning."""
 
-REJECTION_REASONS: dict[str, str] = {
-    "empty": "no words at all",
-    "too_long": f"longer than {MAX_TEXT_CHARS} characters or {MAX_TOKENS} words",
-    "no_match": "no command words",
-    "low_confidence": "the words match the grammar too loosely",
-    "no_direction": 'a verb or amount without a direction ("go", "rotate a bit")',
-    "negated": 'a negated motion ("don\'t move left")',
-    "mixed": "a motion together with undo, help or quit",
-    "ambiguous": 'the words have more than one reading ("drop it")',
-    "bad_combination": 'a verb and direction that make no primitive ("rotate forward")',
-    "no_unit": 'a number without a unit ("move down two")',
-    "unit_mismatch": "a distance on a rotation or an angle on a translation",
-    "out_of_range": "an explicit amount beyond the cap",
-    "zero_amount": "an explicit amount of zero (no move at all)",
-    "unknown_object": "a grasp of a thing that is not one of the objects (``subject``)",
-    "too_many": f"more than {MAX_COMMANDS} commands at once",
-    "teach_meaning_unknown": "a taught phrase whose meaning is not a command",
-    "bad_teach": "a teaching sentence the grammar's patterns do not fit",
-    "internal_error": "a bug in the parser (logged)",
-}
-"""Every ``ParseResult.reason`` this module returns, with a gloss for logs (not user words)."""
 
 _PASSIVE_METAS = frozenset({"yes", "no", "repeat"})
 _AMOUNT_REASONS = frozenset({"out_of_range", "zero_amount"})
@@ -151,11 +131,11 @@ class CommandParser:
             raw = decode(text)
             shown = raw if len(raw) <= MAX_TEXT_CHARS else raw[:MAX_TEXT_CHARS] + "…"
             if len(raw) > MAX_TEXT_CHARS:
-                return ParseResult(text=shown, kind="rejected", reason="too_long")
+                return ParseResult(text=shown, kind=ParseKind.REJECTED, reason="too_long")
             return self._parse(shown, use_phrasebook=use_phrasebook, allow_teach=True)
         except Exception:  # the contract is "never raises"; a bug is logged and refused
             _LOGGER.exception("parser failed on %r", shown[:80])
-            return ParseResult(text=shown, kind="rejected", reason="internal_error")
+            return ParseResult(text=shown, kind=ParseKind.REJECTED, reason="internal_error")
 
     def command_words(self, phrase: str) -> list[str]:
         """The words of ``phrase`` that already mean something in the built-in grammar.
@@ -176,9 +156,9 @@ class CommandParser:
         tokens = tokenize(shown)
         said = [t for t in tokens if t != BREAK]
         if not said:
-            return ParseResult(text=shown, kind="rejected", reason="empty")
+            return ParseResult(text=shown, kind=ParseKind.REJECTED, reason="empty")
         if len(tokens) > MAX_TOKENS:
-            return ParseResult(text=shown, kind="rejected", reason="too_long")
+            return ParseResult(text=shown, kind=ParseKind.REJECTED, reason="too_long")
         if allow_teach:
             learned = self._learned(shown, said)
             if learned is not None:
@@ -220,7 +200,9 @@ class CommandParser:
         utterance close to a taught phrase, a grasp of an unknown object; else None."""
         for item in items:
             if item.kind == "meta" and item.value == "stop" and item.similarity == 1.0:
-                return ParseResult(text=shown, kind="meta", meta=Meta("stop"), confidence=1.0)
+                return ParseResult(
+                    text=shown, kind=ParseKind.META, meta=Meta(MetaName.STOP), confidence=1.0
+                )
         if use_phrasebook and self._taught and any(i.kind == "unknown" for i in items):
             fuzzy = self._fuzzy_taught(shown, said)
             if fuzzy is not None:
@@ -245,12 +227,12 @@ class CommandParser:
         if isinstance(outcome, Meta):
             if score < self.threshold:
                 return self._reject(shown, said, "low_confidence", (self._meta_words(outcome),))
-            return ParseResult(text=shown, kind="meta", meta=outcome, confidence=score)
+            return ParseResult(text=shown, kind=ParseKind.META, meta=outcome, confidence=score)
         if score < self.threshold:
             guess = tuple(self.grammar.describe(c) for c in outcome)
             return self._reject(shown, said, "low_confidence", guess, confidence=score)
         _LOGGER.debug("parsed %r as %s (%.3f)", shown, outcome, score)
-        return ParseResult(text=shown, kind="command", commands=outcome, confidence=score)
+        return ParseResult(text=shown, kind=ParseKind.COMMAND, commands=outcome, confidence=score)
 
     def _refuse_structure(
         self,
@@ -321,7 +303,10 @@ class CommandParser:
                 return self._reject(shown, said, "teach_meaning_unknown", parsed.suggestions)
             argument = {"phrase": phrase, "meaning": meaning}
             return ParseResult(
-                text=shown, kind="meta", meta=Meta("teach", argument=argument), confidence=1.0
+                text=shown,
+                kind=ParseKind.META,
+                meta=Meta(MetaName.TEACH, argument=argument),
+                confidence=1.0,
             )
         if "say" in said and ("mean" in said or "means" in said):
             return self._reject(shown, said, "bad_teach", ())
@@ -334,7 +319,10 @@ class CommandParser:
             if match is not None and match["phrase"].strip() not in NOT_FORGOTTEN:
                 argument = {"phrase": match["phrase"].strip()}
                 return ParseResult(
-                    text=shown, kind="meta", meta=Meta("forget", argument=argument), confidence=1.0
+                    text=shown,
+                    kind=ParseKind.META,
+                    meta=Meta(MetaName.FORGET, argument=argument),
+                    confidence=1.0,
                 )
         return None
 
@@ -347,7 +335,7 @@ class CommandParser:
                 raise Rejected("ambiguous", item.value)  # type: ignore[arg-type]
         metas = [str(i.value) for i in content if i.kind == "meta"]
         if "stop" in metas:  # a stop word that was corrected, not exact: confidence decides
-            return Meta("stop"), []
+            return Meta(MetaName.STOP), []
         content = fold_amounts(content)
         negated = "neg" in kinds
         if kinds & {"dir", "implied", "grip"}:
@@ -362,7 +350,7 @@ class CommandParser:
         stray = {i.kind for i in content} - {"meta", "conj", "break", "neg"}
         if not metas:
             if negated and not stray:
-                return Meta("no")
+                return Meta(MetaName.NO)
             raise Rejected("no_direction" if stray & {"verb", "mag", "amount"} else "no_match")
         names = set(metas)
         strong = names - {"yes", "no"}
@@ -394,7 +382,7 @@ class CommandParser:
         suggestions = list(dict.fromkeys([*first, *(c for c, _, _ in found)]))[:3]
         return ParseResult(
             text=shown,
-            kind="rejected",
+            kind=ParseKind.REJECTED,
             confidence=confidence,
             suggestions=tuple(suggestions),
             reason=reason,

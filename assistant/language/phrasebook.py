@@ -21,7 +21,7 @@ from typing import Any, Protocol
 from assistant import paths
 from assistant.errors import ConfigError
 from assistant.language.normalize import spoken, words
-from assistant.language.types import Meta, ParseResult
+from assistant.language.types import Meta, MetaName, ParseKind, ParseResult
 from assistant.paths import user_slug
 
 _LOGGER = logging.getLogger(__name__)
@@ -113,19 +113,19 @@ class PhraseBook:
             parser: the ``CommandParser`` to check both against (its grammar alone is used).
 
         Returns:
-            ``Meta("teach")`` with the phrase and meaning on success; otherwise a rejection
+            ``Meta(MetaName.TEACH)`` with the phrase and meaning on success; otherwise a rejection
             whose ``reason`` is one of ``TEACH_REFUSALS``.
         """
         said = words(phrase)
         text = f"when I say {phrase} I mean {meaning}"
         refusal = self._refusal(said, parser)
         if refusal is not None:
-            return ParseResult(text=text, kind="rejected", reason=refusal)
+            return ParseResult(text=text, kind=ParseKind.REJECTED, reason=refusal)
         meant = parser.parse(meaning, use_phrasebook=False)
-        if not meant.accepted or (meant.meta is not None and meant.meta.name == "teach"):
+        if not meant.accepted or (meant.meta is not None and meant.meta.name is MetaName.TEACH):
             return ParseResult(
                 text=text,
-                kind="rejected",
+                kind=ParseKind.REJECTED,
                 reason="teach_meaning_unknown",
                 suggestions=meant.suggestions,
             )
@@ -136,7 +136,10 @@ class PhraseBook:
         _LOGGER.info("%r taught %r = %r", self.user, key, value)
         argument = {"phrase": key, "meaning": value}
         return ParseResult(
-            text=text, kind="meta", meta=Meta("teach", argument=argument), confidence=1.0
+            text=text,
+            kind=ParseKind.META,
+            meta=Meta(MetaName.TEACH, argument=argument),
+            confidence=1.0,
         )
 
     def forget(self, phrase: str) -> bool:
@@ -157,7 +160,7 @@ class PhraseBook:
         if not all(_WORD_RE.match(w) for w in said):
             return "teach_not_words"
         known = parser.parse(" ".join(said), use_phrasebook=False)
-        if known.meta is not None and known.meta.name == "stop":
+        if known.meta is not None and known.meta.name is MetaName.STOP:
             return "teach_reserved"
         if known.accepted:
             return "teach_known"

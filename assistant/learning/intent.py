@@ -7,8 +7,9 @@ After each primitive the user gives, :meth:`IntentEngine.observe` returns an :cl
 - the grasping stage Phase II classifies from the last ``test_window`` commands (naive Bayes),
   with its probability; None until ``test_window`` commands have been given;
 - ``approach``: True when that stage is T (approach/translate). The dialogue then moves the
-  gripper to :func:`target_endpoint` — 2.3 cm above the object's geometric centre (paper III-B.3)
-  — if the arm is farther than that and the pose is not singular; the engine never moves the arm.
+  gripper to the target endpoint — 2.3 cm above the object's geometric centre (paper III-B.3,
+  ``assistant.dialogue.approach.ENDPOINT_ABOVE_M``) — if the arm is farther than that and the
+  pose is not singular; the engine never moves the arm.
 - ``pitch_deg`` / ``roll_deg`` / ``offset_xy_m`` / ``height_m``: with an ``orientation`` given
   (an :class:`~assistant.learning.orientation.OrientationPrediction` for this user and object,
   beyond the paper), the orientation the autonomous move should turn the gripper to (the roll as
@@ -55,16 +56,17 @@ from __future__ import annotations
 import logging
 from pathlib import Path
 
-from assistant.dialogue.types import Intent
+from assistant.config import LearnerMode
 from assistant.learning.orientation import OrientationPrediction
 from assistant.learning.patterns import PatternTable
 from assistant.learning.pose_stages import POSE_STAGES_FILE, CommandStep, PoseStageClassifier
 from assistant.learning.predictors import PaperPredictor, Prediction
 from assistant.learning.stages import StageClassifier
+from assistant.learning.types import Intent
 
 _LOGGER = logging.getLogger(__name__)
 
-MODES: tuple[str, ...] = ("offline", "online")
+MODES: tuple[str, ...] = tuple(m.value for m in LearnerMode if m is not LearnerMode.OFF)
 SETTINGS: dict[str, dict[str, object]] = {
     "paper": {"threshold": 0.7, "strict": True, "test_window": 2, "filtered": True},
     "unfiltered": {"threshold": 0.7, "strict": False, "test_window": 3, "filtered": False},
@@ -104,8 +106,6 @@ the first says they have started, and where they begin is still far from the obj
 OWN_PATTERNS_FILE = "own_patterns.json"
 FILTER_ON: tuple[str, ...] = ("right", "confident")
 """Which commands the filter passes: those Phase I predicted right, or predicted at all."""
-ENDPOINT_ABOVE_M = 0.023
-"""The target endpoint's height above the object's geometric centre (paper III-B.3), metres."""
 PATTERNS_FILE = "patterns.json"
 STAGES_FILE = "stages.json"
 
@@ -121,16 +121,6 @@ def load_pose_stages(models_dir: Path) -> PoseStageClassifier:
 
     own = Path(models_dir) / POSE_STAGES_FILE
     return PoseStageClassifier.load(own if own.exists() else paths.MODELS_DIR / POSE_STAGES_FILE)
-
-
-def target_endpoint(object_xyz: tuple[float, float, float]) -> tuple[float, float, float]:
-    """The approach target: directly above the object's geometric centre by 2.3 cm.
-
-    >>> target_endpoint((0.4, 0.0, 0.01))
-    (0.4, 0.0, 0.033)
-    """
-    x, y, z = (float(v) for v in object_xyz)
-    return (x, y, round(z + ENDPOINT_ABOVE_M, 9))
 
 
 class IntentEngine:
@@ -344,8 +334,3 @@ class IntentEngine:
             return False
         self._table.partial_fit(primitives)
         return True
-
-    @staticmethod
-    def target_endpoint(object_xyz: tuple[float, float, float]) -> tuple[float, float, float]:
-        """See :func:`target_endpoint`."""
-        return target_endpoint(object_xyz)

@@ -22,7 +22,7 @@ real arm has no oracle. The height is above the table, which the arm knows, not 
 Saved as JSON (counts and log-probabilities, never pickle). For live use,
 :meth:`PoseStageClassifier.classify_recent` takes the session's :class:`CommandStep` list after
 each command (``CommandStep.from_result`` builds one from what the dialogue has, ``steps_of``
-from a session log); the intent engine calls it after each command (``SETTINGS["personal"]``).
+from a session log); the intent engine calls it after each command (``SETTINGS["arm-aware"]``).
 """
 
 from __future__ import annotations

@@ -17,9 +17,10 @@ from pathlib import Path
 
 import numpy as np
 
+from assistant.config import Group
 from assistant.language.types import PRIMITIVES
 
-GROUPS: tuple[str, ...] = ("beginner", "intermediate", "advanced")
+GROUPS: tuple[str, ...] = tuple(g.value for g in Group)
 OBJECTS: tuple[str, ...] = ("spoon", "tweezers", "key", "clip")
 
 

@@ -20,6 +20,7 @@ from __future__ import annotations
 import logging
 import math
 
+from assistant.config import Motion
 from assistant.language.types import Command
 from assistant.robot.types import RobotAction, RobotState, Vec3
 
@@ -31,7 +32,7 @@ CARRY_DISTANCE_M = 0.10
 """Eq. 1's d while the fingers hold the object: the distance to it is then about zero, so a
 "move up" would only ever lift the floor's 3 mm. The paper's wizard moved a held object by eye;
 we use a fixed 10 cm, so "move up" lifts 3 cm, "a little" 1 cm, "a lot" 9 cm."""
-MOTION_MODES = ("toward", "paper")
+MOTION_MODES = tuple(m.value for m in Motion)
 """How a translation's size is read (module docstring); the first is the default."""
 QUARTER_TURN_DEG = 90.0
 """A rotation turns f times this."""

@@ -11,6 +11,7 @@ z up. Metres and degrees throughout.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Literal, Protocol, runtime_checkable
 
@@ -185,8 +186,13 @@ class Robot(Protocol):
         """Make the move, or refuse it with a reason and move nothing."""
         ...
 
-    def check(self, action: RobotAction) -> ActionResult:
-        """Plan the move whole and say whether ``execute`` would make it; nothing moves."""
+    def check(self, action: RobotAction, *, after: Sequence[RobotAction] = ()) -> ActionResult:
+        """Plan the move whole and say whether ``execute`` would make it; nothing moves.
+
+        ``action`` is checked from where the arm is now or, given ``after``, from where those
+        actions (made first, in order: the wrist's turn before an approach) would leave it; the
+        refusal of any of them is the one returned. Neither ``action`` nor ``after`` is made.
+        """
         ...
 
     def stop(self) -> None:

@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from assistant import paths
+from assistant.language.types import ParseKind
 from assistant.speech.hear import meaning
 from assistant.speech.pipeline import SpeechPipeline
 from assistant.speech.types import Heard
@@ -53,7 +54,7 @@ class ClipResult:
     @property
     def accepted(self) -> tuple[Heard, ...]:
         """What would be acted on without asking first."""
-        return tuple(h for h in self.heard if h.parse.kind != "rejected" and not h.ask)
+        return tuple(h for h in self.heard if h.parse.kind is not ParseKind.REJECTED and not h.ask)
 
     @property
     def correct(self) -> bool:

@@ -21,7 +21,7 @@ import logging
 import time
 from typing import Protocol
 
-from assistant.language.types import ParseResult
+from assistant.language.types import MetaName, ParseKind, ParseResult
 from assistant.speech.types import Heard, Transcript, Utterance
 
 _LOGGER = logging.getLogger(__name__)
@@ -44,7 +44,7 @@ class Parser(Protocol):
 
 def meaning(parse: ParseResult) -> tuple | None:
     """What a parse asks for: kind, (primitive, magnitude) pairs, meta name; None if rejected."""
-    if parse.kind == "rejected":
+    if parse.kind is ParseKind.REJECTED:
         return None
     return (
         parse.kind,
@@ -61,12 +61,16 @@ def decide(transcript: Transcript, parser: Parser) -> tuple[ParseResult, int | N
     >>> t = Transcript("move left", 0.8, (Hypothesis("move left", 0.8), Hypothesis("stop", 0.2)),
     ...                "test", 0.0, 0.0)
     >>> parse, index, ask = decide(t, CommandParser())
-    >>> parse.meta.name, index, ask
-    ('stop', 1, False)
+    >>> parse.is_stop, index, ask
+    (True, 1, False)
     """
     if not transcript.nbest:
         reason = transcript.reason or "no_speech"
-        return ParseResult(text=transcript.text, kind="rejected", reason=reason), None, False
+        return (
+            ParseResult(text=transcript.text, kind=ParseKind.REJECTED, reason=reason),
+            None,
+            False,
+        )
     parses: list[tuple[int, ParseResult, float]] = []
     for i, hyp in enumerate(transcript.nbest):
         if i > 0 and hyp.confidence < MIN_HYPOTHESIS_CONFIDENCE:
@@ -91,7 +95,11 @@ def decide(transcript: Transcript, parser: Parser) -> tuple[ParseResult, int | N
         confidence = by_meaning[key]
         if confidence >= EXECUTE_CONFIDENCE:
             return parse, i, False
-        confirmable = not (parse.kind == "meta" and parse.meta and parse.meta.name in ("yes", "no"))
+        confirmable = not (
+            parse.kind is ParseKind.META
+            and parse.meta
+            and parse.meta.name in (MetaName.YES, MetaName.NO)
+        )
         if confidence >= ASK_CONFIDENCE and confirmable:
             return parse, i, True
         return _refused(transcript, parse, "low_confidence"), None, False
@@ -102,7 +110,7 @@ def decide(transcript: Transcript, parser: Parser) -> tuple[ParseResult, int | N
 def _refused(transcript: Transcript, parse: ParseResult, reason: str) -> ParseResult:
     return ParseResult(
         text=transcript.text,
-        kind="rejected",
+        kind=ParseKind.REJECTED,
         suggestions=parse.suggestions,
         confidence=parse.confidence,
         reason=reason,

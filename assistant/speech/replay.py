@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from assistant.errors import AudioFormatError
-from assistant.language.types import ParseResult
+from assistant.language.types import ParseKind, ParseResult
 from assistant.speech.pipeline import SpeechPipeline
 from assistant.speech.sources import file_blocks, file_utterances, pcm_blocks
 from assistant.speech.types import Heard
@@ -41,7 +41,7 @@ class ReplayResult:
         if self.heard is not None:
             return self.heard.parse
         return ParseResult(
-            text="", kind="rejected", reason="bad_audio" if self.error else "no_speech"
+            text="", kind=ParseKind.REJECTED, reason="bad_audio" if self.error else "no_speech"
         )
 
     def to_dict(self) -> dict[str, Any]:

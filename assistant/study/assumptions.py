@@ -17,7 +17,7 @@ from typing import Any
 
 @dataclass(frozen=True, slots=True)
 class Assumptions:
-    """The unmeasured parts of the study's model (``docs/study.md``, "Registered assumptions")."""
+    """The unmeasured parts of the study's model (``docs/study.md``, "Registered for issue 30")."""
 
     think_s: float = 1.35
     """Thinking before each utterance, seconds (KLM's mental operator M)."""

@@ -18,12 +18,13 @@ from typing import Any
 
 import numpy as np
 
+from assistant.config import Group, object_names
 from assistant.errors import SessionFormatError
 from assistant.sessions import STAGES, Session, load_sessions
 
 _LOGGER = logging.getLogger(__name__)
 
-GROUP_NAMES: tuple[str, ...] = ("beginner", "intermediate", "advanced")
+GROUP_NAMES: tuple[str, ...] = tuple(g.value for g in Group)
 
 PAPER_FIGURES: dict[str, Any] = {
     "sessions": 60,
@@ -192,11 +193,9 @@ def _primitive_share(sequences: Sequence[Sequence[str]], commands: int) -> dict[
     return {p: round(n / commands, 4) for p, n in ranked}
 
 
-_ORDER = ("comb", "spoon", "tweezers", "key", "clip")
-
-
 def _object_order(name: str) -> tuple[int, str]:
-    return (_ORDER.index(name) if name in _ORDER else len(_ORDER), name)
+    order = object_names()
+    return (order.index(name) if name in order else len(order), name)
 
 
 def corpus_stats(folder: Path | str) -> CorpusStats:

@@ -113,19 +113,17 @@ def announcement(
     ``habit_grasps``: the move went to where the person grasped the object before (``habit``).
     """
     from assistant.dialogue import prompts
+    from assistant.dialogue.messages import AnnounceAutonomous
 
-    params: dict[str, Any] = {"turns": turns, "around": around, "object": object_name}
-    if habit_grasps:
-        params["habit_grasps"] = habit_grasps
-    return prompts.render("announce_autonomous", params)
+    said = AnnounceAutonomous(None, turns, object_name, around, habit_grasps)
+    return prompts.render(said)
 
 
 def went_around(start: dict[str, Any], event: dict[str, Any]) -> bool:
     """Whether an approach went to the learned height (announced as "down around the object"):
     the session's orientation prediction had a height, and the move did not end at the paper's
     2.3 cm above the object (the fallback when the learned endpoint was refused)."""
-    from assistant.dialogue.manager import ends_around
-    from assistant.learning.intent import ENDPOINT_ABOVE_M
+    from assistant.dialogue.approach import ENDPOINT_ABOVE_M, ends_around
 
     orientation = start.get("orientation") or {}
     target, centre = event.get("target_xyz"), start.get("object_xyz")

@@ -14,10 +14,8 @@ still nothing is redrawn, so the idle app costs next to no CPU.
 
 from __future__ import annotations
 
-import functools
 import logging
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import Any, ClassVar
 
 from textual import events, on, work
@@ -30,31 +28,28 @@ from textual.widgets import Footer, Input
 from assistant.dialogue.assistant import Assistant
 from assistant.dialogue.assistant import Message as AssistantMessage
 from assistant.dialogue.driver import Halt, InputQueue, Start, speech_halts
-from assistant.dialogue.prompts import PRIMITIVE_NAMES, quoted, render, render_app
+from assistant.dialogue.messages import Finished
+from assistant.dialogue.prompts import quoted, render
+from assistant.dialogue.screen_words import render_app
 from assistant.dialogue.types import ActionCompleted, Event, IntentInferred, UtteranceHeard
-from assistant.robot.types import RobotState, Vec3
+from assistant.language.types import ParseKind
+from assistant.robot.guidance import grasp_guidance
+from assistant.robot.views import GripperView, TableView, urdf_boxes
 from assistant.tui import voice_feed as vf
-from assistant.tui.geometry import GripperView, ObjectView, others_on_table, urdf_boxes
-from assistant.tui.guidance import Hint, grasp_guidance
-from assistant.tui.messages import DialogueAdvanced, Logged, Replied, Said, VoiceChanged
+from assistant.tui.keys import KeyActions, Typed
+from assistant.tui.messages import (
+    DialogueAdvanced,
+    Logged,
+    Replied,
+    Said,
+    VoiceChanged,
+    while_shown,
+)
 from assistant.tui.voice_out import SPOKEN_KEYS
 from assistant.tui.widgets import ArmPanel, LearnerPanel, ScenePanel, Transcript, VoicePanel
+from assistant.tui.widgets.learner import AUTONOMY_SAID
 
 _LOGGER = logging.getLogger(__name__)
-
-
-def _while_shown(handler: Callable[..., None]) -> Callable[..., None]:
-    """A handler of what a worker reported that does nothing once the panels are gone (a
-    message may still arrive while the app is closing)."""
-
-    @functools.wraps(handler)
-    def handle(self: Any, message: Any) -> None:
-        try:
-            handler(self, message)
-        except NoMatches:  # the panels never go away while the app runs
-            _LOGGER.debug("%s after the panels were removed", type(message).__name__)
-
-    return handle
 
 
 FRAME_HZ = 15.0
@@ -65,14 +60,7 @@ STATUS_FROM_ROWS = 22
 """Shorter than this, the learner and voice panels are hidden so the transcript keeps lines."""
 
 
-@dataclass(frozen=True, slots=True)
-class _Typed:
-    """A line the user typed (or a key that stands for one, such as ``u`` for undo)."""
-
-    text: str
-
-
-class GraspApp(App[int]):
+class GraspApp(KeyActions, App[int]):
     """The full-screen front end.
 
     Args:
@@ -139,16 +127,10 @@ class GraspApp(App[int]):
         self.learner_mode = learner_mode
         self.object_name = object_name
         self._boxes = urdf_boxes(object_urdf)
-        self._object: ObjectView | None = None
-        self._others: tuple[ObjectView, ...] = ()
-        self._hints: tuple[Hint, ...] | None = None
-        self._object_tool: Vec3 = (0.0, 0.0, 0.0)
+        self._table: TableView | None = None
+        """The objects as last read from the simulator (once the session is built)."""
         self._inputs: InputQueue[Any] = InputQueue(self._is_stop, self._said)
         self._frames: Any = None
-        self.errors: list[BaseException] = []
-        """Failures of a handled input (shown in the transcript; kept for the tests)."""
-        self.ready_at: float | None = None
-        """``time.perf_counter()`` when the session was ready (for the benchmark)."""
         self._said_narrow = False
         self._stops_understood = 0
         """Stops shown as understood when they halted a move, whose echo is not repeated."""
@@ -161,8 +143,7 @@ class GraspApp(App[int]):
         self.assistant = assistant
         assistant.on_message = self._said_from_worker
         assistant.on_event = self._event_from_worker
-        self._object = self._read_table()
-        self._object_tool = assistant.robot.state().tool_xyz
+        self._table = TableView(assistant.robot, assistant.config.object_name, self._boxes)
 
     # --- layout ---------------------------------------------------------------------------
 
@@ -184,7 +165,7 @@ class GraspApp(App[int]):
 
     def on_mount(self) -> None:
         self.sub_title = f"grasp the {self.object_name}"
-        self._frames = self.set_interval(1.0 / FRAME_HZ, self._frame, pause=True)
+        self._frames = self.set_interval(1.0 / FRAME_HZ, self.refresh_scene, pause=True)
         self.query_one("#command", Input).focus()
         if self.assistant is None:
             self._inputs.busy = True  # what is typed before the session is ready waits for it
@@ -201,13 +182,9 @@ class GraspApp(App[int]):
             voice = self._make_voice(assistant) if self._make_voice is not None else None
         except Exception as e:  # shown, and the app leaves with a message
             _LOGGER.exception("building the session failed")
-            self.call_from_thread(self._build_failed, e)
+            self.call_from_thread(self.exit, 1, message=f"grasp-assistant: {e}")
             return
         self.call_from_thread(self._built, assistant, voice)
-
-    def _build_failed(self, error: BaseException) -> None:
-        self.errors.append(error)
-        self.exit(1, message=f"grasp-assistant: {error}")
 
     def _built(self, assistant: Assistant, voice: vf.VoiceFeed | None) -> None:
         self._attach(assistant)
@@ -220,9 +197,6 @@ class GraspApp(App[int]):
 
     def _session_ready(self) -> None:
         assert self.assistant is not None
-        import time
-
-        self.ready_at = time.perf_counter()
         transcript = self.query_one(Transcript)
         if self.assistant.intent is not None:
             self.query_one(LearnerPanel).explain(self.assistant.intent)
@@ -239,49 +213,26 @@ class GraspApp(App[int]):
             transcript.note(render_app("logging", path=writer.path))
         self.refresh_scene()
         if self.voice is not None:
-            panel = self.query_one(VoicePanel)
-            panel.push_to_talk = self.voice.push_to_talk
-            panel.listening("starting")
-            self._listen()
+            self.query_one(VoicePanel).push_to_talk = self.voice.push_to_talk
+            self._listen()  # the panel shows "starting" until the feed listens
 
     # --- what the panels show -------------------------------------------------------------
 
-    def _read_table(self) -> ObjectView:
-        """Read the object and the others on the table (``_others``) from the simulator."""
-        assert self.assistant is not None
-        robot, name = self.assistant.robot, self.assistant.config.object_name
-        self._others = others_on_table(robot, name)
-        return ObjectView.of(robot, name, self._boxes)
-
-    def _object_now(self, state: RobotState) -> ObjectView:
-        """The object's pose: read from the simulator when it is free, else the last one read,
-        carried along with the gripper if it holds it (the simulator is busy during a move)."""
-        assert self.assistant is not None and self._object is not None
-        if not self.assistant.moving:
-            self._object = self._read_table()
-            self._object_tool = state.tool_xyz
-            return self._object
-        if state.holding == self._object.name:
-            shift = [state.tool_xyz[i] - self._object_tool[i] for i in range(3)]
-            xyz = tuple(self._object.xyz[i] + shift[i] for i in range(3))
-            return ObjectView(self._object.name, xyz, self._object.yaw_deg, self._boxes)  # type: ignore[arg-type]
-        return self._object
-
     def refresh_scene(self) -> None:
         """Redraw the scene and the arm panel from the arm's latest snapshot."""
-        if self.assistant is None:
+        if self.assistant is None or self._table is None:
             return
         state = self.assistant.robot.state()
-        obj = self._object_now(state)
-        self.query_one(ScenePanel).show(GripperView.of(state), obj, self._others)
+        moving = self.assistant.moving
+        obj = self._table.target_at(state, moving=moving)
+        scene = self.query_one(ScenePanel)
+        scene.gripper, scene.target, scene.others = GripperView.of(state), obj, self._table.others
+        arm = self.query_one(ArmPanel)
         # What to do next is for the pose the arm stops in: worked out when it is still (during
         # a move it would change every frame, and take the frame's time).
-        if self._hints is None or not self.assistant.moving:
-            self._hints = grasp_guidance(state, obj, self._others)
-        self.query_one(ArmPanel).show(state, obj, self._hints)
-
-    def _frame(self) -> None:
-        self.refresh_scene()
+        if not arm.hints or not moving:
+            arm.hints = grasp_guidance(state, obj, self._table.others)
+        arm.state, arm.target = state, obj
 
     # --- inputs ---------------------------------------------------------------------------
 
@@ -290,12 +241,12 @@ class GraspApp(App[int]):
         line = event.value.strip()
         event.input.value = ""
         if line:
-            self.submit(_Typed(line))
+            self.submit(Typed(line))
 
     def submit(self, item: Any) -> None:
-        """Handle a typed line (``_Typed``) or a recognised utterance (``Heard``)."""
+        """Handle a typed line (``Typed``) or a recognised utterance (``Heard``)."""
         transcript = self.query_one(Transcript)
-        if isinstance(item, _Typed):
+        if isinstance(item, Typed):
             transcript.typed(item.text)
         if self.assistant is not None and self.assistant.done and self._is_meta(item, "quit"):
             self.exit(0)  # the session is over (grasped): the dialogue has nothing left to do
@@ -327,11 +278,11 @@ class GraspApp(App[int]):
         if self.assistant is None:
             return False
         parse = self._parse_of(item)
-        return parse.kind == "meta" and parse.meta is not None and parse.meta.name == name
+        return parse.meta_name == name
 
     def _parse_of(self, item: Any) -> Any:
         assert self.assistant is not None
-        return self.assistant.parser.parse(item.text) if isinstance(item, _Typed) else item.parse
+        return self.assistant.parser.parse(item.text) if isinstance(item, Typed) else item.parse
 
     def _start(self, item: Any) -> None:
         self._frames.resume()
@@ -342,7 +293,7 @@ class GraspApp(App[int]):
     def _handle(self, item: Any) -> None:
         assert self.assistant is not None
         try:
-            if isinstance(item, _Typed):
+            if isinstance(item, Typed):
                 reply = self.assistant.handle_text(item.text, source="typed")
             else:
                 reply = self.assistant.handle_heard(item)
@@ -368,21 +319,18 @@ class GraspApp(App[int]):
 
     # --- what comes back ------------------------------------------------------------------
 
-    @_while_shown
+    @while_shown
     def on_said(self, message: Said) -> None:
         said = message.said
         self.query_one(Transcript).said(said.key, said.text)
         learner = self.query_one(LearnerPanel)
         if said.key == "prediction":
-            learner.predicted(said.params.get("command"), said.params.get("probability"))
-        elif said.key == "announce_autonomous":
-            learner.autonomy_is("moving")
-        elif said.key == "offer_autonomous":
-            learner.autonomy_is("offered")
-        elif said.key == "declined":
-            learner.autonomy_is("declined")
+            learner.prediction = said.params.get("command")
+            learner.probability = said.params.get("probability") or 0.0
+        elif said.key in AUTONOMY_SAID:
+            learner.autonomy = AUTONOMY_SAID[said.key]
 
-    @_while_shown
+    @while_shown
     def on_dialogue_advanced(self, message: DialogueAdvanced) -> None:
         event = message.event
         learner = self.query_one(LearnerPanel)
@@ -391,23 +339,23 @@ class GraspApp(App[int]):
                 self._stops_understood -= 1  # shown when it halted the move
             else:
                 self.query_one(Transcript).understood(event.parse)
-            if event.parse.kind == "command":
-                learner.predicted(None, None)
+            if event.parse.kind is ParseKind.COMMAND:
+                learner.prediction, learner.probability = None, 0.0
         elif isinstance(event, ActionCompleted):
             self.refresh_scene()
             if event.autonomous:
                 result = event.result
                 if result.reason == "stopped":
-                    learner.autonomy_is("stopped")
+                    learner.autonomy = "stopped"
                 elif event.action.kind != "rotate":  # a turn is followed by the approach itself
-                    learner.autonomy_is("done" if result.ok else "refused")
-        elif isinstance(event, IntentInferred):
-            learner.staged(event.intent.stage, event.intent.stage_probability)
+                    learner.autonomy = "done" if result.ok else "refused"
+        elif isinstance(event, IntentInferred) and event.intent.stage is not None:
+            learner.stage = event.intent.stage  # a window judged no stage: the last one stands
+            learner.stage_probability = event.intent.stage_probability or 0.0
 
-    @_while_shown
+    @while_shown
     def on_replied(self, message: Replied) -> None:
         if message.error is not None:
-            self.errors.append(message.error)
             self.query_one(Transcript).note(
                 render_app("failed", error=message.error), style="bold red"
             )
@@ -421,7 +369,7 @@ class GraspApp(App[int]):
             if self.assistant.end_reason == "quit":
                 self.exit(0)
                 return
-            self.query_one(Transcript).note(render("finished"), "bold")
+            self.query_one(Transcript).note(render(Finished()), "bold")
             self.refresh_bindings()
             return
         following = self._inputs.finished()
@@ -442,18 +390,20 @@ class GraspApp(App[int]):
             self.post_message(VoiceChanged(vf.ListeningChanged("off", "no speech input")))
             self.post_message(Logged(render_app("no_speech", error=e)))
 
-    @_while_shown
+    @while_shown
     def on_voice_changed(self, message: VoiceChanged) -> None:
         event = message.event
         panel = self.query_one(VoicePanel)
         if isinstance(event, vf.ListeningChanged):
-            panel.listening(event.state, event.detail)
+            panel.state = event.state
+            if event.detail:  # a state without one keeps the last (why it went off)
+                panel.detail = event.detail
             if event.detail == vf.NO_SPEECH:  # the panel is narrow: say it where it is read
                 self.query_one(Transcript).note(render_app("nothing_heard"), style="yellow")
         elif isinstance(event, vf.LevelMeasured):
-            panel.level(event.db)
+            panel.level_db = event.db
         elif isinstance(event, vf.NoiseWarned):
-            panel.warn(event.text)
+            panel.warning = event.text
         elif isinstance(event, vf.SpeechBegan):
             # Anything said during a move may be a stop: halt now, decide when it is heard.
             # Speech begun before the move is the next command, not a reaction to it.
@@ -463,80 +413,15 @@ class GraspApp(App[int]):
         elif isinstance(event, vf.UtteranceRecognized):
             self.query_one(Transcript).heard(event.heard, ignored=event.ignored)
             if not event.ignored:
-                panel.warn("")
+                panel.warning = ""
                 self.submit(event.heard)
 
-    @_while_shown
+    @while_shown
     def on_logged(self, message: Logged) -> None:
         self.query_one(Transcript).note(message.text, style="yellow")
 
-    # --- keys -----------------------------------------------------------------------------
-
-    def check_action(self, action: str, parameters: tuple[object, ...]) -> bool | None:
-        typing = isinstance(self.focused, Input)
-        if action == "stop":  # on every screen: a stop is never held back
-            return self.busy and self.assistant is not None
-        if self.screen is not self.screen_stack[0]:
-            return action in ("quit", "interrupt") and None  # the palette's own keys act
-        if action == "keys":
-            return not self.busy and typing
-        if action == "type":
-            return not typing
-        if action == "accept":
-            return self.query_one(LearnerPanel).prediction is not None or None
-        if action in ("say", "mute", "quit"):
-            return not typing
-        if action == "talk":
-            return self.voice is not None and self.voice.push_to_talk
-        return True
-
-    def action_stop(self) -> None:
-        self.submit(_Typed("stop"))
-
-    def action_interrupt(self) -> None:
-        if self.busy:
-            self.action_stop()
-        else:
-            self.exit(0)
-
-    def action_keys(self) -> None:
-        """Leave the command line, so that single keys (y, n, u, ?, m, q) act."""
-        self.query_one(Transcript).focus()
-        self.refresh_bindings()
-
-    def action_type(self) -> None:
-        self.query_one("#command", Input).focus()
-        self.refresh_bindings()
-
-    def action_accept(self) -> None:
-        prediction = self.query_one(LearnerPanel).prediction
-        if prediction is not None:
-            self.submit(_Typed(PRIMITIVE_NAMES.get(prediction, prediction)))
-
-    def action_say(self, text: str) -> None:
-        self.submit(_Typed(text))
-
-    def action_mute(self) -> None:
-        if self.speaker is None or not self.speaker.available:
-            self.notify(render_app("no_voice_out"))
-            return
-        self.speaker.muted = not self.speaker.muted
-        if self.speaker.muted:
-            self.speaker.hush()
-        self.notify(render_app("muted" if self.speaker.muted else "unmuted"))
-
-    def action_talk(self) -> None:
-        if self.voice is not None:
-            talking = self.voice.talk()
-            self.query_one(VoicePanel).listening("hearing" if talking else "deciding")
-
     def on_descendant_focus(self) -> None:
         self.refresh_bindings()
-
-    async def action_quit(self) -> None:
-        if self.busy:
-            self._stop_now()
-        self.exit(0)
 
     def on_resize(self, event: events.Resize) -> None:
         """Say once why the scene went (the breakpoint hides it in a narrow window)."""
@@ -554,43 +439,3 @@ class GraspApp(App[int]):
             self.voice.close()
         if self.speaker is not None:
             self.speaker.close()
-
-
-class TranscriptLog(logging.Handler):
-    """The log's warnings as transcript lines while the app owns the terminal (STYLE 19).
-
-    ``run`` swaps it in for the handlers that write to the terminal, and back afterwards.
-    """
-
-    def __init__(self, app: GraspApp) -> None:
-        super().__init__(logging.WARNING)
-        self._app = app
-
-    def emit(self, record: logging.LogRecord) -> None:
-        try:
-            self._app.post_message(Logged(f"{record.levelname.lower()}: {record.getMessage()}"))
-        except Exception:  # a log line must never take the app down
-            self.handleError(record)
-
-
-def run_with_log(app: GraspApp) -> None:
-    """Run the app with the terminal's log handlers replaced by ``TranscriptLog``."""
-    root = logging.getLogger()
-    terminal = [
-        h for h in root.handlers if isinstance(h, logging.StreamHandler) and _is_terminal(h.stream)
-    ]
-    panel = TranscriptLog(app)
-    for handler in terminal:
-        root.removeHandler(handler)
-    root.addHandler(panel)
-    try:
-        app.run()
-    finally:
-        root.removeHandler(panel)
-        for handler in terminal:
-            root.addHandler(handler)
-
-
-def _is_terminal(stream: Any) -> bool:
-    isatty = getattr(stream, "isatty", None)
-    return bool(isatty and isatty())

@@ -202,8 +202,9 @@ def _run_app(args: argparse.Namespace) -> Assistant | None:
 
     from assistant.app import build_assistant, session_pipeline
     from assistant.robot.scene import load_scene
-    from assistant.tui.app import GraspApp, run_with_log
+    from assistant.tui.app import GraspApp
     from assistant.tui.speech import MIC
+    from assistant.tui.transcript_log import run_with_log
     from assistant.tui.voice_feed import VoiceFeed
     from assistant.tui.voice_out import Speaker
 
@@ -249,7 +250,7 @@ def voice_source(args: argparse.Namespace) -> tuple[str | None, str | None]:
         The source (None: typed only), and why the app is not listening when it would by
         default (no microphone, or no PortAudio), for the transcript.
     """
-    from assistant.dialogue.prompts import render_app
+    from assistant.dialogue.screen_words import render_app
     from assistant.errors import AudioUnavailable
     from assistant.speech.microphone import list_input_devices
     from assistant.tui.speech import MIC
@@ -291,7 +292,7 @@ def _speech_options(args: argparse.Namespace) -> dict[str, object]:
         "engine": args.engine,
         "vosk_model": args.vosk_model,
         "whisper_model": args.whisper_model,
-        "push_to_talk": args.push_to_talk,
+        "push_to_talk": getattr(args, "push_to_talk", False),
         "denoise": not args.no_denoise,
     }
 
@@ -307,7 +308,7 @@ def _run(args: argparse.Namespace) -> int:
     from rich.console import Console
 
     from assistant.app import build_assistant
-    from assistant.dialogue.prompts import render_app
+    from assistant.dialogue.screen_words import render_app
     from assistant.speech.sources import read_audio
     from assistant.tui.prompt import typed_prompt
     from assistant.tui.speech import MIC, STDIN

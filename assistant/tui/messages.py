@@ -2,18 +2,25 @@
 
 Each is a Textual ``Message`` wrapping a typed value defined once elsewhere (the dialogue's
 ``Message`` and events, the ``Reply``, the voice feed's events), posted with the thread-safe
-``post_message`` from the worker that produced it.
+``post_message`` from the worker that produced it; ``while_shown`` guards the app's handlers
+of them while it closes.
 """
 
 from __future__ import annotations
 
+import functools
+import logging
+from collections.abc import Callable
 from typing import Any
 
+from textual.css.query import NoMatches
 from textual.message import Message
 
 from assistant.dialogue.assistant import Message as AssistantMessage
 from assistant.dialogue.assistant import Reply
 from assistant.dialogue.types import Event
+
+_LOGGER = logging.getLogger(__name__)
 
 
 class Said(Message):
@@ -56,3 +63,17 @@ class Logged(Message):
     def __init__(self, text: str) -> None:
         super().__init__()
         self.text = text
+
+
+def while_shown(handler: Callable[..., None]) -> Callable[..., None]:
+    """A handler of what a worker reported that does nothing once the panels are gone (a
+    message may still arrive while the app is closing)."""
+
+    @functools.wraps(handler)
+    def handle(self: Any, message: Any) -> None:
+        try:
+            handler(self, message)
+        except NoMatches:  # the panels never go away while the app runs
+            _LOGGER.debug("%s after the panels were removed", type(message).__name__)
+
+    return handle

@@ -19,9 +19,9 @@ from rich.text import Text
 
 from assistant.robot import kinematics as kin
 from assistant.robot.types import Vec3
+from assistant.robot.views import BASE_RADIUS_M, GripperView, ObjectView
 from assistant.tui.canvas import Canvas, Point
 from assistant.tui.canvas import convex_hull as _hull
-from assistant.tui.geometry import BASE_RADIUS_M, GripperView, ObjectView
 
 DOT_SIZES_M: tuple[float, ...] = (0.001, 0.0015, 0.002, 0.003, 0.0045, 0.0065, 0.01, 0.015, 0.02)
 """The sizes of one braille dot a view zooms between (snapped, so it does not rescale at every

@@ -21,8 +21,9 @@ from rich.console import Console
 
 from assistant.dialogue.assistant import Assistant, Message, Reply
 from assistant.dialogue.driver import Halt, InputQueue, Start
-from assistant.dialogue.prompts import quoted, render_app
-from assistant.tui.geometry import ObjectView, others_on_table, scene_boxes
+from assistant.dialogue.prompts import quoted
+from assistant.dialogue.screen_words import render_app
+from assistant.robot.views import ObjectView, others_on_table, scene_boxes
 from assistant.tui.status import MESSAGE_STYLES, describe_next, describe_state
 
 T = TypeVar("T")

@@ -56,24 +56,21 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def _replay(args: argparse.Namespace) -> int:
     from assistant.app import build_assistant, build_speech_pipeline
-    from assistant.config import Config, SpeechConfig
+    from assistant.config import Config
     from assistant.dialogue.prompts import noise_hint
     from assistant.language.parser import CommandParser
     from assistant.speech.phrases import user_phrases
     from assistant.speech.replay import describe, replay_file
+    from assistant.tui.cli import speech_config
 
     parser = CommandParser()
     if args.user:
         from assistant.language.phrasebook import PhraseBook
 
         parser = CommandParser(phrasebook=PhraseBook.load(args.user))
-    speech = SpeechConfig(
-        engine=args.engine,
-        vosk_model=args.vosk_model,
-        whisper_model=args.whisper_model,
-        denoise=not args.no_denoise,
+    pipeline = build_speech_pipeline(
+        speech_config(args), parser=parser, extra_phrases=user_phrases(args.user)
     )
-    pipeline = build_speech_pipeline(speech, parser=parser, extra_phrases=user_phrases(args.user))
     assistant = None
     if args.execute:
         assistant = build_assistant(

@@ -119,7 +119,8 @@ def speech_conversation(
         console: where to print what was heard.
         audio_dir: when set, each utterance is saved there as a WAV and logged with its path.
     """
-    from assistant.dialogue.prompts import noise_hint, render_app
+    from assistant.dialogue.prompts import noise_hint
+    from assistant.dialogue.screen_words import render_app
 
     def events() -> Iterator[Any]:
         number = 0
@@ -137,7 +138,7 @@ def speech_conversation(
                 f"{heard.latency_ms:.0f} ms)",
                 style="dim",
             )
-            hint = noise_hint(heard.utterance.snr_db) if heard.parse.kind == "rejected" else None
+            hint = noise_hint(heard.utterance.snr_db) if not heard.parse.accepted else None
             if hint:
                 console.print(hint, style="yellow")
             yield heard

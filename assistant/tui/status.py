@@ -5,10 +5,10 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-from assistant.dialogue.prompts import render_guidance
+from assistant.dialogue.hints import render_guidance
+from assistant.robot.guidance import grasp_guidance
 from assistant.robot.types import RobotState, Vec3
-from assistant.tui.geometry import ObjectView
-from assistant.tui.guidance import grasp_guidance
+from assistant.robot.views import ObjectView
 
 MESSAGE_STYLES: dict[str, str] = {
     "rejected": "yellow",

@@ -135,7 +135,7 @@ class VoiceFeed:
                 )
                 emit(ListeningChanged("deciding"))
                 emit(UtteranceRecognized(heard, ignored=ignored))
-                if heard.parse.kind == "rejected" and not ignored:
+                if not heard.parse.accepted and not ignored:
                     hint = noise_hint(heard.utterance.snr_db)
                     if hint:
                         emit(NoiseWarned(hint))

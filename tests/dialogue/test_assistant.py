@@ -10,8 +10,9 @@ import pytest
 from assistant.app import build_assistant
 from assistant.config import Config
 from assistant.dialogue.assistant import Assistant
-from assistant.dialogue.types import DialogueConfig, Intent
+from assistant.dialogue.types import DialogueConfig
 from assistant.language.parser import CommandParser
+from assistant.learning.types import Intent
 from assistant.robot.pybullet_arm import PyBulletArm
 from assistant.sessions import load_session
 from tests.fakes import FakeRobot, ScriptedIntent

@@ -5,11 +5,12 @@ from __future__ import annotations
 
 import pytest
 
+from assistant.dialogue.approach import approach_action
 from assistant.dialogue.assistant import Assistant
-from assistant.dialogue.manager import approach_action
-from assistant.dialogue.types import DialogueConfig, Intent
+from assistant.dialogue.types import DialogueConfig
 from assistant.language.parser import CommandParser
 from assistant.learning.orientation import GraspPose, OrientationPredictor
+from assistant.learning.types import Intent
 from assistant.robot.pybullet_arm import PyBulletArm
 from assistant.robot.types import ActionResult, RobotAction
 from tests.fakes import FakeRobot, ScriptedIntent
@@ -64,10 +65,10 @@ def test_the_real_arm_lets_open_fingers_end_around_the_object_but_not_on_it():
 class _RefusesLow(FakeRobot):
     """Refuses any approach ending lower than 2 cm (as the arm would one touching the object)."""
 
-    def check(self, action: RobotAction) -> ActionResult:
+    def check(self, action: RobotAction, *, after: tuple[RobotAction, ...] = ()) -> ActionResult:
         if action.kind == "move_to" and action.target_xyz and action.target_xyz[2] < 0.02:
             return ActionResult(False, self._state, self._state, reason="object_collision")
-        return super().check(action)
+        return super().check(action, after=after)
 
 
 def test_a_refused_learned_endpoint_falls_back_to_the_papers_height():

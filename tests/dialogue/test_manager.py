@@ -6,7 +6,8 @@ from dataclasses import replace
 
 import pytest
 
-from assistant.dialogue.manager import endpoint, transition
+from assistant.dialogue.approach import endpoint
+from assistant.dialogue.manager import transition
 from assistant.dialogue.types import (
     ActionCompleted,
     DialogueConfig,
@@ -14,7 +15,6 @@ from assistant.dialogue.types import (
     Execute,
     Finish,
     Forget,
-    Intent,
     IntentInferred,
     Record,
     Say,
@@ -23,6 +23,7 @@ from assistant.dialogue.types import (
     UtteranceHeard,
 )
 from assistant.language.types import Command, Magnitude, Meta, ParseResult
+from assistant.learning.types import Intent
 from assistant.robot.types import ActionResult, RobotAction, RobotState
 
 CONFIG = DialogueConfig(object_name="spoon")

@@ -12,7 +12,7 @@ import pytest
 from assistant import paths
 from assistant.app import build_assistant
 from assistant.config import Config, StorageConfig
-from assistant.dialogue.types import Intent
+from assistant.learning.types import Intent
 from assistant.robot.pybullet_arm import PyBulletArm
 from assistant.sessions import load_session
 from assistant.user_store import UserStore

@@ -4,19 +4,20 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from assistant.dialogue.manager import endpoint, transition
+from assistant.dialogue.approach import endpoint
+from assistant.dialogue.manager import transition
 from assistant.dialogue.types import (
     ActionCompleted,
     DialogueConfig,
     DialogueState,
     Execute,
-    Intent,
     IntentInferred,
     Record,
     Say,
     UtteranceHeard,
 )
 from assistant.language.types import Meta, ParseResult
+from assistant.learning.types import Intent
 from assistant.robot.types import ActionResult, RobotAction, RobotState
 
 CONFIG = DialogueConfig(object_name="spoon")

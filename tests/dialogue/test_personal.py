@@ -14,11 +14,11 @@ import pytest
 
 from assistant.app import build_assistant
 from assistant.config import Config
-from assistant.dialogue.prompts import render_guidance
+from assistant.dialogue.hints import render_guidance
+from assistant.robot.guidance import grasp_guidance
 from assistant.robot.pybullet_arm import PyBulletArm
 from assistant.robot.types import ActionResult
-from assistant.tui.geometry import ObjectView, others_on_table, scene_boxes
-from assistant.tui.guidance import grasp_guidance
+from assistant.robot.views import ObjectView, others_on_table, scene_boxes
 
 FOLLOW_UP = {"around": "close the gripper", "table_close": "close the gripper",
              "gripping": "move up"}  # fmt: skip

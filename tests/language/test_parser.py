@@ -14,10 +14,9 @@ from assistant.language.lexer import TOKEN_MIN_SIMILARITY, similarity
 from assistant.language.parser import (
     ACCEPT_THRESHOLD,
     MAX_TEXT_CHARS,
-    REJECTION_REASONS,
     CommandParser,
 )
-from assistant.language.types import ParseResult
+from assistant.language.types import ParseResult, Rejection
 
 _SETTINGS = settings(
     max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
@@ -92,7 +91,7 @@ def _check(result: ParseResult, threshold: float) -> None:
         assert result.meta is not None and not result.commands
     else:
         assert not result.commands and result.meta is None
-        assert result.reason in REJECTION_REASONS
+        assert isinstance(result.reason, Rejection)
     result.to_dict()  # always serializable
 
 

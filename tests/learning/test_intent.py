@@ -1,11 +1,11 @@
-"""The intent engine as the dialogue drives it: observe, reset, learn, load; the endpoint."""
+"""The intent engine as the dialogue drives it: observe, reset, learn, load."""
 
 from __future__ import annotations
 
 import pytest
 
 from assistant.errors import ModelMissing
-from assistant.learning.intent import SETTINGS, IntentEngine, target_endpoint
+from assistant.learning.intent import SETTINGS, IntentEngine
 from assistant.learning.patterns import PatternTable
 from assistant.learning.stages import StageClassifier
 
@@ -90,11 +90,6 @@ def test_save_load_and_missing_models(tmp_path):
         IntentEngine.load(tmp_path / "nothing")
     with pytest.raises(ValueError, match="mode"):
         _engine(mode="sometimes")
-
-
-def test_target_endpoint_is_23_mm_above_the_centre():
-    assert target_endpoint((0.4, -0.1, 0.012)) == pytest.approx((0.4, -0.1, 0.035))
-    assert IntentEngine.target_endpoint((0, 0, 0)) == pytest.approx((0.0, 0.0, 0.023))
 
 
 def test_the_default_is_the_papers_configuration():

@@ -1,8 +1,14 @@
-"""The one speech pipeline, end to end on real recordings: what is heard, when, and what is not."""
+"""The one speech pipeline, end to end on real recordings: what is heard, when, and what is not.
+
+What people's recordings are heard as is tested with the real Whisper; the pipeline's mechanics
+(the order of events, drafts, push-to-talk, a bad file) with a recognizer that hears its script
+(``scripted``), the endpointer and the gate still real, on the same recordings.
+"""
 
 from __future__ import annotations
 
 import subprocess
+from collections.abc import Callable, Iterator
 
 import numpy as np
 import pytest
@@ -14,6 +20,22 @@ from assistant.speech.endpoint import EndpointerConfig, SpeechStarted
 from assistant.speech.pipeline import PRESS, RELEASE, SpeechPipeline
 from assistant.speech.sources import blocks_of, read_audio
 from assistant.speech.types import Heard
+from tests.fakes import Scripted, ScriptedRecognizer
+
+
+@pytest.fixture
+def scripted(parser) -> Iterator[Callable[..., SpeechPipeline]]:
+    """``scripted(["right"], config=...)``: a pipeline whose recognizer hears its script, one
+    transcript per utterance, in order (``tests.fakes.ScriptedRecognizer``), not Whisper."""
+    made: list[SpeechPipeline] = []
+
+    def make(script: list[Scripted], **options) -> SpeechPipeline:
+        made.append(SpeechPipeline(ScriptedRecognizer(script), parser, **options))
+        return made[-1]
+
+    yield make
+    for pipeline in made:
+        pipeline.close()
 
 
 def _padded(path, lead_s: float = 0.3, tail_s: float = 1.0) -> np.ndarray:
@@ -21,11 +43,19 @@ def _padded(path, lead_s: float = 0.3, tail_s: float = 1.0) -> np.ndarray:
                            np.zeros(int(tail_s * 16_000), np.int16)])  # fmt: skip
 
 
-@pytest.mark.parametrize(("word", "primitive"), [("left", "L"), ("down", "D")])
-def test_a_person_saying_a_command_word_is_heard_and_would_execute(pipeline, word, primitive):
-    (heard,) = pipeline.hear_file(person(word))
+@pytest.mark.parametrize(
+    ("word", "n", "primitive"),
+    [("left", 0, "L"), ("down", 0, "D"), ("right", 0, "R"), ("up", 1, "U")],
+)
+def test_a_person_saying_a_command_word_is_heard_and_would_execute(pipeline, word, n, primitive):
+    (heard,) = pipeline.hear_file(person(word, n))
     assert heard.parse.kind == "command" and not heard.ask
     assert [c.primitive for c in heard.parse.commands] == [primitive]
+
+
+def test_a_person_saying_yes_is_heard_as_yes(pipeline):
+    (heard,) = pipeline.hear_file(person("yes"))
+    assert heard.parse.meta_name == "yes" and not heard.ask
 
 
 @pytest.mark.parametrize("word", ["go", "on"])
@@ -43,14 +73,15 @@ def test_a_person_reading_a_sentence_never_moves_the_arm(pipeline):
     assert heard and all(h.parse.kind == "rejected" or h.parse.is_stop for h in heard)
 
 
-def test_speech_started_comes_before_what_was_heard(pipeline):
+def test_speech_started_comes_before_what_was_heard(scripted):
+    pipeline = scripted(["yes"])
     events = list(pipeline.events(blocks_of(_padded(person("yes"))), source="microphone"))
     assert [type(e) for e in events] == [SpeechStarted, Heard]
     assert events[1].parse.meta.name == "yes"
 
 
-def test_the_recognizer_starts_on_the_draft(whisper, parser):
-    with SpeechPipeline(whisper, parser) as p:
+def test_the_recognizer_starts_on_the_draft(scripted):
+    with scripted(["right"]) as p:
         (heard,) = p.heard(blocks_of(_padded(person("right"))), source="microphone")
         assert p.drafts == 1
     assert heard.parse.commands[0].primitive == "R"
@@ -76,9 +107,9 @@ def test_a_synthetic_stop_after_no_silence_is_never_a_motion(pipeline, tmp_path,
         assert not any(h.parse.kind == "command" for h in heard)
 
 
-def test_push_to_talk_hears_the_press_and_a_silent_press_is_no_speech(whisper, parser):
+def test_push_to_talk_hears_the_press_and_a_silent_press_is_no_speech(scripted):
     config = EndpointerConfig(mode="push")
-    with SpeechPipeline(whisper, parser, config=config) as p:
+    with scripted(["up"], config=config) as p:
         speech = list(blocks_of(_padded(person("up", 1))))
         silence = list(blocks_of(np.zeros(16_000, np.int16)))
         stream = [PRESS, *speech, RELEASE, PRESS, *silence, RELEASE]
@@ -94,9 +125,10 @@ def test_pocketsphinx_hears_through_the_same_pipeline_denoised(sphinx, parser):
     assert heard.parse.kind in ("command", "meta")
 
 
-def test_a_bad_file_is_refused_before_anything_is_heard(pipeline, tmp_path):
+def test_a_bad_file_is_refused_before_anything_is_heard(scripted, tmp_path):
     bad = tmp_path / "bad.wav"
     bad.write_bytes(b"RIFF0000WAVEjunk")
+    pipeline = scripted([])  # hears nothing: a decode would raise
     with pytest.raises(AudioFormatError, match=r"bad\.wav"):
         pipeline.hear_file(bad)
 

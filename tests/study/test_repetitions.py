@@ -13,7 +13,7 @@ from assistant.robot.scene import load_scene
 from assistant.sessions.store import load_session_folder
 from assistant.study import assumptions, timing
 from assistant.study.experiments import usability, usability_stats
-from assistant.study.experiments.usability import Run
+from assistant.study.experiments.runs import Run
 
 USERS = ["u01", "u02", "u03"]
 

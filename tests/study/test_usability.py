@@ -12,7 +12,7 @@ from scipy import stats
 from assistant.errors import ConfigError
 from assistant.sessions.store import load_session_folder
 from assistant.study.experiments import cli, usability, usability_stats
-from assistant.study.experiments.usability import Run
+from assistant.study.experiments.runs import Run, StudyResult, runs_of
 
 USERS = ["u01", "u02", "u03"]
 """One user of each group of the 2010 roster."""
@@ -113,7 +113,7 @@ def test_the_statistics_are_computed_from_the_runs():
     on = [(19, 60.0), (18, 52.0), (22, 70.0), (16, 41.0)]
     runs = [_run(1, f"u{i}", "off", c, t) for i, (c, t) in enumerate(off)]
     runs += [_run(1, f"u{i}", "auto", c, t) for i, (c, t) in enumerate(on)]
-    head = usability_stats.json_figures(usability.StudyResult(runs=runs, seeds=[1]))
+    head = usability_stats.json_figures(StudyResult(runs=runs, seeds=[1]))
     assert head["p_time"] == pytest.approx(
         stats.ttest_rel([t for _, t in off], [t for _, t in on]).pvalue, abs=1e-6
     )
@@ -126,7 +126,7 @@ def test_the_statistics_are_computed_from_the_runs():
     # Other runs, other figures: nothing is a constant.
     slower = [r if r.condition == "off" else _run(1, r.user, "auto", r.commands, r.time_s + 30)
               for r in runs]  # fmt: skip
-    again = usability_stats.json_figures(usability.StudyResult(runs=slower, seeds=[1]))
+    again = usability_stats.json_figures(StudyResult(runs=slower, seeds=[1]))
     assert again["time_reduction"] < 0 < head["time_reduction"]
 
 
@@ -138,7 +138,7 @@ def test_the_ceiling_is_the_commands_until_the_learner_moved_and_the_close():
                                  approaches=0) for i in (1, 2, 3)]  # fmt: skip
     assert usability_stats.ceiling_commands(fired) == 6
     assert usability_stats.ceiling_commands(never[0]) == 20
-    figures = usability_stats.figures(usability.StudyResult(runs=[*off, fired, *never], seeds=[1]))
+    figures = usability_stats.figures(StudyResult(runs=[*off, fired, *never], seeds=[1]))
     assert figures["conditions"]["auto"]["ceiling_commands"] == (6 + 3 * 20) / 4
     assert figures["command_reduction"] == pytest.approx(0.1)  # 1 - 68 / 80
     assert figures["command_reduction_ceiling"] == {"auto": pytest.approx(0.175)}  # 1 - 66 / 80
@@ -162,7 +162,7 @@ def test_recorded_sessions_pair_every_session_by_its_mean_per_user_object_and_co
     (ann_off, ann_on), _ = pp
     assert (ann_off.commands, ann_off.time_s) == (18.0, 70.0)
     assert (ann_on.commands, ann_on.time_s) == (15.0, 41.0)
-    head = usability_stats.json_figures(usability.StudyResult(runs=runs, seeds=[None]))
+    head = usability_stats.json_figures(StudyResult(runs=runs, seeds=[None]))
     expected = stats.ttest_rel([70.0, 90.0], [41.0, 81.0]).pvalue
     assert head["p_time"] == pytest.approx(expected)
     table = usability_stats.tests(runs, "off", "auto")["all"]
@@ -175,7 +175,7 @@ def test_a_persons_session_with_a_predicted_orientation_is_auto_orient(tmp_path)
     for name, extra in (("a", {}), ("b", {"orientation": {"roll_deg": 10.0}})):
         events = [{**start, **extra}, {"type": "session_end", "v": 1, "t": 9.0, "reason": "quit"}]
         (tmp_path / f"{name}.jsonl").write_text("".join(json.dumps(e) + "\n" for e in events))
-    assert [r.condition for r in usability.runs_of(tmp_path)] == ["auto", "auto_orient"]
+    assert [r.condition for r in runs_of(tmp_path)] == ["auto", "auto_orient"]
 
 
 def test_json_has_exactly_the_issues_keys_and_sessions_reads_recorded_logs(small, tmp_path, capsys):
@@ -213,7 +213,7 @@ def test_a_persons_session_takes_its_condition_from_its_learner_mode(tmp_path):
     path = tmp_path / "ann" / "s.jsonl"
     path.parent.mkdir()
     path.write_text("".join(json.dumps(e) + "\n" for e in events))
-    (run,) = usability.runs_of(tmp_path)
+    (run,) = runs_of(tmp_path)
     assert (run.condition, run.measured, run.time_s, run.commands) == ("auto", True, 40.5, 1)
 
 
@@ -275,4 +275,4 @@ def test_a_lift_after_closing_where_the_move_ended_does_not_undo_it(tmp_path):
     end = {"type": "session_end", "v": 1, "t": 9.0, "reason": "quit"}  # fmt: skip
     for name, events in (("a", [start, move, close, lift, end]), ("b", [start, move, lift, end])):
         (tmp_path / f"{name}.jsonl").write_text("".join(json.dumps(e) + "\n" for e in events))
-    assert [(r.approaches, r.undone) for r in usability.runs_of(tmp_path)] == [(1, 0), (1, 1)]
+    assert [(r.approaches, r.undone) for r in runs_of(tmp_path)] == [(1, 0), (1, 1)]

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import pytest
 
-from assistant.dialogue.prompts import render_guidance
+from assistant.dialogue.hints import render_guidance
 from assistant.language.parser import CommandParser
+from assistant.robot.guidance import grasp_guidance, roll_error_deg
 from assistant.robot.motion import plan
 from assistant.robot.pybullet_arm import PyBulletArm
 from assistant.robot.scene import load_scene
-from assistant.tui.geometry import GripperView, ObjectView, others_on_table, urdf_boxes
-from assistant.tui.guidance import grasp_guidance, roll_error_deg
+from assistant.robot.views import GripperView, ObjectView, others_on_table, urdf_boxes
 from assistant.tui.picture import FINGER, JAW, LAYER_STYLES, OBJECT, top_and_front
 
 OBJECTS = ("comb", "spoon", "tweezers", "key", "clip")

@@ -7,8 +7,10 @@ import json
 import time
 
 import pytest
+from rich.text import Text
 from textual.widgets import Input
 
+from assistant.dialogue.screen_words import render_app
 from assistant.tui.widgets import ArmPanel, LearnerPanel, ScenePanel, Transcript
 
 
@@ -25,6 +27,36 @@ async def until(pilot, condition, timeout: float = 10.0) -> None:
         await pilot.pause(0.02)
 
 
+async def until_now(condition, timeout: float = 30.0) -> None:
+    """``until``, for a state that lasts only while the arm moves: it polls without waiting for
+    the app to be idle (``pilot.pause`` does, and a busy machine redrawing a moving scene may be
+    idle only once the move has ended)."""
+    deadline = time.monotonic() + timeout
+    while not condition():
+        assert time.monotonic() < deadline, "timed out"
+        await asyncio.sleep(0.01)
+
+
+def failures(app) -> list[str]:
+    """The transcript's lines that say the handling of an input failed."""
+    failed = render_app("failed", error="").rstrip()
+    return [line for line in app.query_one(Transcript).lines_written if line.startswith(failed)]
+
+
+def noting_frames(scene: ScenePanel) -> list[float]:
+    """When ``scene`` draws each frame from now on (``time.perf_counter``)."""
+    drawn: list[float] = []
+    render = scene.render
+
+    def noted() -> Text:
+        frame = render()
+        drawn.append(time.perf_counter())
+        return frame
+
+    scene.render = noted  # type: ignore[method-assign]
+    return drawn
+
+
 def log_events(app) -> list[dict]:
     path = app.assistant.writer.path
     return [json.loads(line) for line in path.read_text().splitlines()]
@@ -37,7 +69,7 @@ def test_a_typed_command_moves_the_arm_and_updates_the_panels(app_factory):
             arm = app.query_one(ArmPanel)
             before = app.assistant.robot.state()
             assert arm.hints[0].key == "tilt_down"
-            frames = len(app.query_one(ScenePanel).frame_times)
+            frames = noting_frames(app.query_one(ScenePanel))
             await type_line(pilot, "tilt down")
             await until(
                 pilot, lambda: "Done: tilt down." in app.query_one(Transcript).lines_written
@@ -49,8 +81,8 @@ def test_a_typed_command_moves_the_arm_and_updates_the_panels(app_factory):
             assert "> tilt down" in lines and "  = tilt down" in lines
             pitch = arm.hints[0].params["pitch_deg"]
             assert pitch == after.pitch_deg  # the panel shows the new pose
-            assert len(app.query_one(ScenePanel).frame_times) > frames
-            assert app.errors == []
+            assert frames  # the scene was redrawn
+            assert failures(app) == []
 
     asyncio.run(run())
 
@@ -85,7 +117,7 @@ def test_a_small_window_keeps_the_words_and_says_where_the_scene_went(app_factor
             assert app.query_one(ScenePanel).region.width >= 30
             assert transcript.max_scroll_y > 0  # the lines wrapped anew: the latest in sight
             assert transcript.scroll_y == transcript.max_scroll_y
-            assert app.errors == []
+            assert failures(app) == []
 
     asyncio.run(run())
 
@@ -116,7 +148,7 @@ def test_escape_during_a_move_halts_it_and_the_stop_is_logged(app_factory):
             # after each key, which with the physics running is when the move has ended.
             app.query_one("#command", Input).value = "move left a lot"  # 15 cm at 5 cm/s
             app.simulate_key("enter")
-            await until(pilot, lambda: app.assistant.moving)
+            await until_now(lambda: app.assistant.moving)
             pressed = time.perf_counter()
             app.simulate_key("escape")
             await until(pilot, lambda: not app.assistant.moving)
@@ -157,7 +189,7 @@ def test_a_stop_says_which_waiting_lines_it_dropped(app_factory):
             command = app.query_one("#command", Input)
             command.value = "move left a lot"
             app.simulate_key("enter")
-            await until(pilot, lambda: app.assistant.moving)
+            await until_now(lambda: app.assistant.moving)
             command.value = "move forward"
             app.simulate_key("enter")
             lines = app.query_one(Transcript).lines_written
@@ -257,13 +289,13 @@ def test_no_key_in_any_state_raises(app_factory):
             await until(pilot, lambda: not app.busy)
             app.action_type()
             await type_line(pilot, "move left a lot")
-            await until(pilot, lambda: app.assistant.moving)
+            await until_now(lambda: app.assistant.moving)
             await press_all(pilot)  # moving (the first Esc stops it)
             await until(pilot, lambda: not app.busy)
             app.action_type()
             await type_line(pilot, "make me a sandwich")  # not a command: rejected
             await until(pilot, lambda: not app.busy)
-            assert app.errors == []
+            assert failures(app) == []
             assert app.is_running
 
     asyncio.run(run())
@@ -311,7 +343,7 @@ def test_grasping_the_spoon_through_the_app_and_every_key_after_it(app_factory):
             assert "Grasped the spoon! Well done." in lines
             for key in KEYS:  # the session is over: keys still do no harm
                 await pilot.press(key)
-            assert app.errors == [] and app.is_running
+            assert failures(app) == [] and app.is_running
             app.action_type()
             await type_line(pilot, "quit")  # what the last line says to do
             await until(pilot, lambda: not app.is_running)
@@ -364,7 +396,7 @@ def test_the_learners_own_move_is_announced_and_halted_by_esc_or_by_speech(app_f
                 return any(line.startswith("Heads up: I'm moving on my own") for line in lines)
 
             await until(pilot, announced, 30)  # said before the arm moves on its own
-            await until(pilot, lambda: app.assistant.moving, 30)
+            await until_now(lambda: app.assistant.moving)
             if halt == "escape":
                 app.simulate_key("escape")
             else:

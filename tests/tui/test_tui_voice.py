@@ -14,7 +14,7 @@ import pytest
 from assistant import paths
 from assistant.app import session_pipeline
 from assistant.config import SpeechConfig
-from assistant.dialogue.prompts import render_app
+from assistant.dialogue.screen_words import render_app
 from assistant.errors import AudioUnavailable
 from assistant.speech.microphone import InputDevice
 from assistant.tui import cli as run_cli
@@ -23,6 +23,28 @@ from assistant.tui.widgets import Transcript, VoicePanel
 
 MOVE_DOWN = paths.FIXTURES_DIR / "cmd-011-tune-clean.flac"
 """A person saying "move down a little" (recordings/fixtures/manifest.json)."""
+
+
+class NotedVoicePanel(VoicePanel):
+    """The voice panel, noting every state it showed and the loudest level it was given."""
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__(**kwargs)
+        self.states: list[str] = [self.state]
+        self.loudest_db = -100.0
+
+    def watch_state(self, state: str) -> None:
+        self.states.append(state)
+
+    def watch_level_db(self, db: float) -> None:
+        super().watch_level_db(db)
+        self.loudest_db = max(self.loudest_db, db)
+
+
+@pytest.fixture
+def noted_voice(monkeypatch) -> None:
+    """The app's voice panel is a ``NotedVoicePanel``."""
+    monkeypatch.setattr("assistant.tui.app.VoicePanel", NotedVoicePanel)
 
 
 def feed(path: Path):
@@ -37,7 +59,7 @@ async def until(pilot, condition, timeout: float = 30.0) -> None:
         await pilot.pause(0.05)
 
 
-def test_a_spoken_command_is_heard_shown_and_carried_out(app_factory):
+def test_a_spoken_command_is_heard_shown_and_carried_out(app_factory, noted_voice):
     async def run() -> None:
         app = app_factory(voice=feed(MOVE_DOWN))
         async with app.run_test(size=(80, 24)) as pilot:
@@ -73,7 +95,7 @@ def test_what_is_heard_while_the_assistant_speaks_is_shown_but_not_acted_on(app_
     asyncio.run(run())
 
 
-def test_leaving_while_the_voice_still_reports_raises_nothing(app_factory):
+def test_leaving_while_the_voice_still_reports_raises_nothing(app_factory, noted_voice):
     """Found by benchmarks tui: a level reported after the panels were gone raised NoMatches."""
 
     async def run() -> None:
@@ -150,19 +172,30 @@ def test_no_microphone_is_said_in_the_transcript_and_the_voice_panel(app_factory
     asyncio.run(run())
 
 
-def test_the_level_meter_fills_with_the_voice_and_a_quiet_room_repaints_nothing(app_factory):
+def test_the_level_meter_fills_with_the_voice_and_a_quiet_room_repaints_nothing(
+    app_factory, noted_voice
+):
     async def run() -> None:
         app = app_factory()
         async with app.run_test(size=(80, 24)) as pilot:
             panel = app.query_one(VoicePanel)
-            panel.listening("listening")
+            panel.state = "listening"
+            await pilot.pause()
             painted = []
-            panel.update = lambda text: painted.append(str(text))  # what reaches the screen
+            render = panel.render
+
+            def noted():  # what is drawn
+                text = render()
+                painted.append(str(text))
+                return text
+
+            panel.render = noted
             for db in (-100.0, -90.0, -70.0):  # a quiet room: below the meter's floor
-                panel.level(db)
+                panel.level_db = db
+            await pilot.pause()
             assert painted == []
-            panel.level(-30.0)  # a voice: half the meter
-            await pilot.pause(0)
+            panel.level_db = -30.0  # a voice: half the meter
+            await pilot.pause()
             assert painted[-1].startswith("listening " + "█" * 5 + "░" * 5)
             assert panel.loudest_db == -30.0
 

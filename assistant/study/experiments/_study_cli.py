@@ -10,9 +10,10 @@ import argparse
 from typing import TYPE_CHECKING, Any
 
 from assistant.errors import ConfigError, SessionFormatError
+from assistant.study.experiments.runs import StudyResult, runs_of
 
 if TYPE_CHECKING:
-    from assistant.study.experiments.usability import StudyPlan, StudyResult
+    from assistant.study.experiments.usability import StudyPlan
 
 
 def recorded_study(args: argparse.Namespace) -> tuple[StudyResult, str]:
@@ -21,10 +22,8 @@ def recorded_study(args: argparse.Namespace) -> tuple[StudyResult, str]:
     Raises:
         ConfigError: a log is broken, or the folder holds only practice sessions.
     """
-    from assistant.study.experiments import usability
-
     try:
-        runs = usability.runs_of(args.sessions, announce=args.announce)
+        runs = runs_of(args.sessions, announce=args.announce)
     except SessionFormatError as e:
         raise ConfigError(str(e), key="--sessions") from e
     if not runs:
@@ -36,7 +35,7 @@ def recorded_study(args: argparse.Namespace) -> tuple[StudyResult, str]:
             key="--sessions",
         )
     seeds = sorted({r.seed for r in runs if r.seed is not None})
-    result = usability.StudyResult(runs=runs, seeds=seeds, folder=args.sessions.as_posix())
+    result = StudyResult(runs=runs, seeds=seeds, folder=args.sessions.as_posix())
     return result, args.sessions.as_posix()
 
 

@@ -16,6 +16,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from assistant.config import Group
 from assistant.errors import ConfigError, SessionFormatError
 from assistant.learning import session_labelled
 from assistant.sessions.store import load_session_folder
@@ -25,7 +26,7 @@ _LOGGER = logging.getLogger(__name__)
 OBJECT_ORDER: tuple[str, ...] = ("spoon", "tweezers", "key", "clip")
 """The paper's objects 2, 3, 4, 5."""
 PRACTICE_OBJECTS: frozenset[str] = frozenset({"comb"})
-GROUP_ORDER: tuple[str, ...] = ("beginner", "intermediate", "advanced")
+GROUP_ORDER: tuple[str, ...] = tuple(g.value for g in Group)
 
 
 @dataclass(frozen=True, slots=True)

@@ -12,6 +12,7 @@ from typing import Any
 
 from assistant.study.experiments import usability, usability_stats
 from assistant.study.experiments.report import _pyplot, fmt, md_table, write_csv
+from assistant.study.experiments.runs import StudyResult
 
 _LOGGER = logging.getLogger(__name__)
 
@@ -25,7 +26,7 @@ MEAN_MARK = {"marker": "D", "markerfacecolor": "none"}
 """The mean as a hollow diamond; whiskers reach the minimum and maximum (as Figs. 18–19)."""
 
 
-def box_plots(out: Path, result: usability.StudyResult) -> list[Path]:
+def box_plots(out: Path, result: StudyResult) -> list[Path]:
     """Fig. 18 (time per condition, all users) and Fig. 19 (per group), in minutes."""
     plt = _pyplot()
     runs = result.runs
@@ -63,9 +64,9 @@ def box_plots(out: Path, result: usability.StudyResult) -> list[Path]:
 
 def write_report(
     out: Path,
-    result: usability.StudyResult,
+    result: StudyResult,
     source: str,
-    conservative: usability.StudyResult | None = None,
+    conservative: StudyResult | None = None,
 ) -> Path:
     """Write runs.csv, the box plots and summary.md into ``out``; returns summary.md's path."""
     out.mkdir(parents=True, exist_ok=True)
@@ -212,7 +213,7 @@ def _per_user(figures: dict[str, Any]) -> list[str]:
     ]
 
 
-def _assumptions(figures: dict[str, Any], conservative: usability.StudyResult | None) -> list[str]:
+def _assumptions(figures: dict[str, Any], conservative: StudyResult | None) -> list[str]:
     """Each unmeasured assumption on and off, and the conservative run with all of them."""
     lines = ["## Unmeasured assumptions, registered and least favourable (docs/study.md)", ""]
     body = [

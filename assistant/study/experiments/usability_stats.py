@@ -1,6 +1,6 @@
 """The usability study's figures from its runs: Table IV, Tables V–VI, the headline, the seeds.
 
-Everything here is computed from ``usability.Run`` values (never copied from the paper, whose
+Everything here is computed from ``runs.Run`` values (never copied from the paper, whose
 figures sit in ``PAPER`` only to be shown beside ours). Tests are paired two-tailed t-tests
 (``phase1.paired_p``, ``scipy.stats.ttest_rel``), pairing a learner-off run with the learner-on
 run of the same seed, user and object; reductions are fractions of the ``off`` condition
@@ -17,7 +17,8 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 from assistant.study.assumptions import ASSUMPTION_NAMES, DEFAULT, Assumptions, one_conservative
-from assistant.study.experiments.usability import CONDITIONS, Run, StudyResult
+from assistant.study.experiments.runs import Run, StudyResult
+from assistant.study.experiments.usability import CONDITIONS
 
 REDUCTIONS: tuple[str, ...] = (
     "time_reduction",
@@ -288,7 +289,7 @@ def per_user_p(runs: Sequence[Run], a: str = "off", b: str = "auto") -> dict[str
 def retimed(result: StudyResult, assumptions: Assumptions) -> list[Run]:
     """The study's runs with the time model's ``assumptions`` (its logs read again): the same
     sessions, so only an assumption of the time model can be changed so."""
-    from assistant.study.experiments.usability import run_of
+    from assistant.study.experiments.runs import run_of
 
     return [run_of(s, assumptions=assumptions) for s in result.sessions]
 

@@ -16,9 +16,10 @@ from typing import Any
 
 import numpy as np
 
+from assistant.config import Group
 from assistant.language.types import Magnitude
 
-GROUPS: tuple[str, ...] = ("beginner", "intermediate", "advanced")
+GROUPS: tuple[str, ...] = tuple(g.value for g in Group)
 
 AXES: tuple[str, ...] = ("x", "y", "z")
 

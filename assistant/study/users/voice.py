@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from assistant.errors import GrammarError
-from assistant.language.types import GRIPPER, PRIMITIVES, Command, Magnitude
+from assistant.language.types import GRIPPER, PRIMITIVES, Command, Magnitude, ParseKind
 from assistant.study.users.habits import MAGNITUDES, Habits
 
 _LOGGER = logging.getLogger(__name__)
@@ -116,7 +116,7 @@ class Voice:
             if not require_known or self._known is None or phrase in self._known:
                 result = self._parser.parse(phrase)
                 if (
-                    result.kind == "command"
+                    result.kind is ParseKind.COMMAND
                     and len(result.commands) == 1
                     and result.commands[0].primitive == code
                     and result.commands[0].magnitude == magnitude

@@ -5,7 +5,8 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from rich.text import Text
-from textual.widgets import Static
+from textual.reactive import reactive
+from textual.widget import Widget
 
 from assistant.dialogue.prompts import PRIMITIVE_NAMES
 
@@ -19,9 +20,21 @@ STAGE_NAMES: dict[str, str] = {
     "M": "mixed",
 }
 """The paper's grasp stages (III-B) in words."""
+AUTONOMY_SAID: dict[str, str] = {
+    "announce_autonomous": "moving",
+    "offer_autonomous": "offered",
+    "declined": "declined",
+}
+"""What the panel says of the learner's own move (``autonomy``) after each of these messages."""
 
 
-class LearnerPanel(Static):
+class LearnerPanel(Widget):
+    """The learner's guess of the next command, the grasp stage it judged, and its own moves.
+
+    Args:
+        mode: ``off``, ``offline`` or ``online`` (``off``: the panel says how to turn it on).
+    """
+
     DEFAULT_CSS = """
     LearnerPanel {
         border: round $primary; height: 4; padding: 0 1;
@@ -29,19 +42,25 @@ class LearnerPanel(Static):
     }
     """
 
+    mode: reactive[str] = reactive("off")
+    """``off``, ``offline`` or ``online``."""
+    prediction: reactive[str | None] = reactive(None)
+    """The predicted next primitive, while it stands (Tab says it)."""
+    probability: reactive[float] = reactive(0.0)
+    """The prediction's probability, 0 to 1."""
+    stage: reactive[str | None] = reactive(None)
+    """The grasp stage last judged (``STAGE_NAMES``'s keys): it stands until the next one."""
+    stage_probability: reactive[float] = reactive(0.0)
+    """The stage's probability, 0 to 1."""
+    autonomy: reactive[str] = reactive("idle")
+    """idle, announced, offered, moving, stopped, declined, done or refused."""
+    no_stage: reactive[str] = reactive("stage not known yet")
+    """What the stage line says before a stage is judged (``explain``)."""
+
     def __init__(self, mode: str, *, id: str | None = None) -> None:
         super().__init__(id=id)
         self.border_title = "Learner"
-        self.mode = mode
-        self.prediction: str | None = None
-        """The predicted next primitive, while it stands (Tab says it)."""
-        self.probability = 0.0
-        self.stage: str | None = None
-        self.stage_probability = 0.0
-        self.autonomy = "idle"
-        """idle, announced, offered, moving, stopped, declined, done or refused."""
-        self.no_stage = "stage not known yet"
-        self._paint()
+        self.set_reactive(LearnerPanel.mode, mode)
 
     def explain(self, engine: IntentEngine) -> None:
         """Say what the stage waits for, from the engine's settings."""
@@ -51,28 +70,12 @@ class LearnerPanel(Static):
             self.no_stage = "stage: needs right guess"
         else:
             self.no_stage = "stage: needs sure guess"
-        self._paint()
 
-    def predicted(self, command: str | None, probability: float | None) -> None:
-        self.prediction = command
-        self.probability = probability or 0.0
-        self._paint()
-
-    def staged(self, stage: str | None, probability: float | None) -> None:
-        if stage is not None:
-            self.stage, self.stage_probability = stage, probability or 0.0
-            self._paint()
-
-    def autonomy_is(self, state: str) -> None:
-        self.autonomy = state
-        self._paint()
-
-    def _paint(self) -> None:
+    def render(self) -> Text:
         text = Text(no_wrap=True, overflow="ellipsis")
         if self.mode == "off":
             text.append("off (--learner offline)", style="dim")
-            self.update(text)
-            return
+            return text
         if self.prediction is not None:
             name = PRIMITIVE_NAMES.get(self.prediction, self.prediction)
             text.append(f"{name} {self.probability * 100:.0f}%", style="bold cyan")
@@ -88,4 +91,4 @@ class LearnerPanel(Static):
         if self.autonomy != "idle":
             style = "bold magenta" if self.autonomy in ("offered", "moving") else "dim"
             text.append(f" · auto {self.autonomy}", style=style)
-        self.update(text)
+        return text

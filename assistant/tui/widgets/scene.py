@@ -2,44 +2,35 @@
 
 from __future__ import annotations
 
-import time
-from collections import deque
-
 from rich.text import Text
+from textual.reactive import reactive
 from textual.widget import Widget
 
-from assistant.tui.geometry import GripperView, ObjectView
+from assistant.robot.views import GripperView, ObjectView
 from assistant.tui.picture import top_and_front
 
 
 class ScenePanel(Widget):
-    """Draws ``show``'s gripper and objects at whatever size the panel has (it resizes live)."""
+    """Draws the gripper and the objects at whatever size the panel has (it resizes live)."""
 
     DEFAULT_CSS = """
     ScenePanel { border: round $primary; border-title-color: $text; }
     """
 
+    gripper: reactive[GripperView | None] = reactive(None)
+    """The hand from the arm's latest snapshot (None: nothing is drawn yet)."""
+    target: reactive[ObjectView | None] = reactive(None)
+    """The object to grasp, where it is now."""
+    others: reactive[tuple[ObjectView, ...]] = reactive(())
+    """The other objects on the table."""
+
     def __init__(self, *, id: str | None = None) -> None:
         super().__init__(id=id)
         self.border_title = "Scene"
-        self._gripper: GripperView | None = None
-        self._object: ObjectView | None = None
-        self._others: tuple[ObjectView, ...] = ()
-        self.frame_times: deque[float] = deque(maxlen=512)
-        """When each frame was drawn (``time.perf_counter``), for the benchmark."""
-
-    def show(
-        self, gripper: GripperView, obj: ObjectView, others: tuple[ObjectView, ...] = ()
-    ) -> None:
-        self._gripper = gripper
-        self._object = obj
-        self._others = others
-        self.refresh()
 
     def render(self) -> Text:
-        if self._gripper is None or self._object is None:
+        if self.gripper is None or self.target is None:
             return Text("")
         width, height = self.content_size
-        top, front = top_and_front(self._gripper, self._object, width, height, self._others)
-        self.frame_times.append(time.perf_counter())
+        top, front = top_and_front(self.gripper, self.target, width, height, self.others)
         return Text("\n").join([top, front])

@@ -9,7 +9,9 @@ from rich.text import Text
 from textual import events
 from textual.widgets import RichLog
 
-from assistant.dialogue.prompts import PRIMITIVE_NAMES, render_app
+from assistant.dialogue.prompts import PRIMITIVE_NAMES
+from assistant.dialogue.screen_words import render_app
+from assistant.language.types import ParseKind
 from assistant.tui.status import MESSAGE_STYLES
 
 NBEST_SHOWN = 3
@@ -58,7 +60,7 @@ class Transcript(RichLog):
         self._add(text)
 
     def understood(self, parse: Any) -> None:
-        if parse.kind == "command":
+        if parse.kind is ParseKind.COMMAND:
             parts = []
             for command in parse.commands:
                 name = PRIMITIVE_NAMES.get(command.primitive, command.primitive)
@@ -69,7 +71,7 @@ class Transcript(RichLog):
                     how = f"{command.angle_deg:.0f}°"
                 parts.append(f"{name} ({how})" if how else name)
             self._add(Text("  = " + ", then ".join(parts), style="dim"))
-        elif parse.kind == "meta" and parse.meta is not None:
+        elif parse.kind is ParseKind.META and parse.meta is not None:
             self._add(Text(f"  = {parse.meta.name}", style="dim"))
 
     def said(self, key: str, text: str) -> None:

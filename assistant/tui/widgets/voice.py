@@ -3,20 +3,46 @@
 from __future__ import annotations
 
 from rich.text import Text
-from textual.widgets import Static
+from textual.reactive import reactive, var
+from textual.widget import Widget
 
 METER_CELLS = 10
 METER_FLOOR_DB = -60.0
 """The meter's empty end; full scale (0 dBFS) is its full end."""
 
 
-class VoicePanel(Static):
+class VoicePanel(Widget):
+    """What the voice feed is doing, and how loud the room is.
+
+    Args:
+        enabled: the app listens (else the panel shows ``hint``).
+        hint: how to listen, or why the app cannot.
+        push_to_talk: Ctrl+T starts and ends an utterance.
+    """
+
     DEFAULT_CSS = """
     VoicePanel {
         border: round $primary; height: 4; padding: 0 1;
         text-wrap: nowrap; text-overflow: ellipsis;
     }
     """
+
+    state: reactive[str] = reactive("off")
+    """starting, listening, hearing, deciding or off (``voice_feed.ListeningChanged``)."""
+    detail: reactive[str] = reactive("")
+    """What the feed last said about its state (such as ``voice_feed.NO_SPEECH``)."""
+    enabled: reactive[bool] = reactive(False)
+    """The app listens."""
+    hint: reactive[str] = reactive("--speech mic")
+    """Shown when not listening: how to listen, or why the app cannot."""
+    warning: reactive[str] = reactive("")
+    """The noise warning, or empty."""
+    push_to_talk: reactive[bool] = reactive(False)
+    """Ctrl+T starts and ends an utterance (the panel says so)."""
+    level_db: var[float] = var(-100.0)
+    """The latest level, dBFS: it repaints nothing itself, ``cells`` does when it changes."""
+    cells: reactive[int] = reactive(0)
+    """How many of the meter's cells the level fills (a quiet room changes none: no repaint)."""
 
     def __init__(
         self,
@@ -28,53 +54,23 @@ class VoicePanel(Static):
     ):
         super().__init__(id=id)
         self.border_title = "Voice"
-        self.state = "starting" if enabled else "off"
-        self.detail = ""
-        self.enabled = enabled
-        self.hint = hint
-        """Shown when not listening: how to listen, or why the app cannot."""
-        self.level_db = -100.0
-        self.loudest_db = -100.0
-        """The loudest level shown so far (what the tests read)."""
-        self.warning = ""
-        self.push_to_talk = push_to_talk
-        self.states: list[str] = [self.state]
-        """Every state shown, in order (what the tests read)."""
-        self._filled = 0
-        """Meter cells last painted."""
-        self._paint()
+        self.set_reactive(VoicePanel.state, "starting" if enabled else "off")
+        self.set_reactive(VoicePanel.enabled, enabled)
+        self.set_reactive(VoicePanel.hint, hint)
+        self.set_reactive(VoicePanel.push_to_talk, push_to_talk)
 
-    def listening(self, state: str, detail: str = "") -> None:
-        if state != self.state:
-            self.states.append(state)
-        self.state = state
-        if detail:
-            self.detail = detail
-        self._paint()
+    def watch_level_db(self, db: float) -> None:
+        span = (db - METER_FLOOR_DB) / -METER_FLOOR_DB
+        self.cells = round(max(0.0, min(1.0, span)) * METER_CELLS)
 
-    def level(self, db: float) -> None:
-        self.level_db = db
-        self.loudest_db = max(self.loudest_db, db)
-        if self._cells() != self._filled:  # a quiet room changes nothing on the screen
-            self._paint()
-
-    def _cells(self) -> int:
-        """How many of the meter's cells the level fills."""
-        span = (self.level_db - METER_FLOOR_DB) / -METER_FLOOR_DB
-        return round(max(0.0, min(1.0, span)) * METER_CELLS)
-
-    def warn(self, text: str) -> None:
-        self.warning = text
-        self._paint()
-
-    def _paint(self) -> None:
+    def render(self) -> Text:
         text = Text(no_wrap=True, overflow="ellipsis")
         style = {"hearing": "bold green", "deciding": "bold yellow", "listening": "green"}.get(
             self.state, "dim"
         )
         text.append(self.state, style=style)
-        self._filled = filled = self._cells()
         if self.state != "off":
+            filled = self.cells
             text.append(" ")
             text.append("█" * filled, style="green")
             text.append("░" * (METER_CELLS - filled), style="grey30")
@@ -87,4 +83,4 @@ class VoicePanel(Static):
             text.append(self.warning, style="yellow")
         elif not self.enabled:
             text.append(self.hint, style="dim")
-        self.update(text)
+        return text

@@ -1,5 +1,5 @@
 """Grasp guidance from the real geometry: which roll the jaws need, where the fingers are, why a
-close missed. Codes and numbers only; ``prompts.render_guidance`` turns them into words.
+close missed. Codes and numbers only; ``dialogue.hints.render_guidance`` turns them into words.
 
 Why: the person at the terminal never sees the arm. What they need to grasp a 12 mm handle is the
 three facts a person would see at a glance — do the jaws cross the object, are the fingers
@@ -20,7 +20,7 @@ from assistant.robot import kinematics as kin
 from assistant.robot import trajectory
 from assistant.robot.motion import QUARTER_TURN_DEG, translation_distance
 from assistant.robot.types import RobotState, Vec3
-from assistant.tui.geometry import GripperView, ObjectView
+from assistant.robot.views import GripperView, ObjectView
 
 ROLL_OK_DEG = 12.0
 """The jaws cross the object's long axis well enough within this (a pad's grip survives it)."""
@@ -163,7 +163,7 @@ def step_for(primitive: str, gap_m: float, tool_xyz: Vec3, object_xyz: Vec3) -> 
 
 @dataclass(frozen=True, slots=True)
 class Hint:
-    """One piece of guidance: a code for ``prompts.render_guidance`` and its numbers."""
+    """One piece of guidance: a code for ``dialogue.hints.render_guidance`` and its numbers."""
 
     key: str
     params: dict[str, Any] = field(default_factory=dict)

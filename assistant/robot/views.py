@@ -1,9 +1,10 @@
-"""The scene as shapes for the terminal: the object's boxes, the gripper's fingers, the arm's links.
+"""The object's and the gripper's views from the simulator: the object URDF's boxes, its pose,
+the fingers' and the palm's corners, and the table as last read (``TableView``).
 
 Why its own module: the scene panel and the grasp guidance both need the real geometry (the
 object URDF's boxes, the finger sizes of ``kinematics``), not a picture of it, and both must
 work from a ``RobotState`` snapshot alone while the arm moves (the simulator is busy then).
-Everything here is pure arithmetic on frozen values.
+The views are frozen values, and what is computed from them pure arithmetic.
 """
 
 from __future__ import annotations
@@ -145,6 +146,42 @@ def others_on_table(robot: Any, target: str) -> tuple[ObjectView, ...]:
     if names is None:
         return ()
     return tuple(ObjectView.of(robot, n, scene_boxes(n)) for n in names() if n != target)
+
+
+class TableView:
+    """The target object and the others on the table, as last read from the simulator.
+
+    Args:
+        robot: the arm, which reports where the objects are.
+        target: the object to grasp.
+        boxes: the target's collision boxes (``urdf_boxes``).
+    """
+
+    def __init__(self, robot: Any, target: str, boxes: tuple[Box, ...]) -> None:
+        self._robot = robot
+        self._boxes = boxes
+        self.target = ObjectView.of(robot, target, boxes)
+        """The target as last read."""
+        self.others = others_on_table(robot, target)
+        """The other objects as last read."""
+        self._tool_xyz = robot.state().tool_xyz
+        """Where the tool was when the target was last read."""
+
+    def target_at(self, state: RobotState, *, moving: bool) -> ObjectView:
+        """The target for the arm's snapshot ``state``: read anew (with the others) when the arm
+        is still, else the last one read, carried along with the gripper if it holds it (the
+        simulator is busy during a move)."""
+        name = self.target.name
+        if not moving:
+            self.others = others_on_table(self._robot, name)
+            self.target = ObjectView.of(self._robot, name, self._boxes)
+            self._tool_xyz = state.tool_xyz
+            return self.target
+        if state.holding == name:
+            shift = [state.tool_xyz[i] - self._tool_xyz[i] for i in range(3)]
+            xyz = tuple(self.target.xyz[i] + shift[i] for i in range(3))
+            return ObjectView(name, xyz, self.target.yaw_deg, self._boxes)  # type: ignore[arg-type]
+        return self.target
 
 
 @dataclass(frozen=True, slots=True)

@@ -1,0 +1,82 @@
+"""Write ``docs/benchmarks.md`` from ``benchmarks/results/``: each area's figures of its last run.
+
+    .venv/bin/python -m benchmarks.report [--out docs/benchmarks.md]
+
+The page is written, not edited: each area's figures as its last run printed them, with when,
+on what machine and whether it was a ``--quick`` run, so a figure quoted anywhere can be traced
+to one run. Nothing here measures; ``python -m benchmarks [AREA]`` does.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+RESULTS = HERE / "results"
+DOC = HERE.parent / "docs" / "benchmarks.md"
+
+AREAS: dict[str, str] = {
+    "parse": "the command parser, per utterance",
+    "robot": "the simulated arm against the wall clock",
+    "startup": "launch to the first prompt",
+    "tui": "the full-screen app: command to motion, stop to halt, frames, idle CPU",
+    "speech": "speech on real people first, then synthetic voices; the CPU code paths",
+    "denoise": "RNNoise before PocketSphinx",
+    "realnoise": "recorded noise under people's commands",
+    "corpus": "the simulated seed corpus",
+    "learning": "the next-command predictors and the experiments' cost",
+    "study": "the usability study with its conservative run",
+}
+"""What each area measures, in the order the page gives them."""
+
+
+def _shown(value: object) -> str:
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    return str(value).replace("|", "\\|")
+
+
+def render(results: Path = RESULTS) -> str:
+    """The page's Markdown from the results folder (an area without results is said so)."""
+    lines = [
+        "# Benchmarks",
+        "",
+        "Written by `python -m benchmarks.report` from `benchmarks/results/` (the last run of each",
+        "area); regenerate it after `python -m benchmarks [AREA]`. Targets are in each area's",
+        "module docstring (`benchmarks/bench_<area>.py`) and in the issues.",
+        "",
+    ]
+    for area, what in AREAS.items():
+        lines += [f"## {area}: {what}", ""]
+        path = results / f"{area}.json"
+        if not path.exists():
+            lines += [f"No results yet: `python -m benchmarks {area}`.", ""]
+            continue
+        record = json.loads(path.read_text())
+        quick = " (`--quick`)" if record.get("quick") else ""
+        lines += [
+            f"Run {record.get('when')}{quick}, Python {record.get('python')}, "
+            f"{record.get('cpus')} CPUs, {record.get('machine')}.",
+            "",
+            "| figure | value |",
+            "|---|---|",
+        ]
+        lines += [f"| `{k}` | {_shown(v)} |" for k, v in record.get("figures", {}).items()]
+        lines.append("")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m benchmarks.report", description=__doc__)
+    parser.add_argument("--out", type=Path, default=DOC)
+    args = parser.parse_args(argv)
+    args.out.write_text(render(), encoding="utf-8")
+    print(f"wrote {args.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
