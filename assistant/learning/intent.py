@@ -67,6 +67,14 @@ from assistant.learning.types import Intent
 _LOGGER = logging.getLogger(__name__)
 
 MODES: tuple[str, ...] = tuple(m.value for m in LearnerMode if m is not LearnerMode.OFF)
+_PERSONAL: dict[str, object] = {
+    "threshold": 0.7,
+    "strict": True,
+    "test_window": 3,
+    "filtered": False,
+    "personal": True,
+    "habit": True,
+}
 SETTINGS: dict[str, dict[str, object]] = {
     "paper": {"threshold": 0.7, "strict": True, "test_window": 2, "filtered": True},
     "unfiltered": {"threshold": 0.7, "strict": False, "test_window": 3, "filtered": False},
@@ -77,23 +85,8 @@ SETTINGS: dict[str, dict[str, object]] = {
         "filtered": True,
         "filter_on": "confident",
     },
-    "personal": {
-        "threshold": 0.7,
-        "strict": True,
-        "test_window": 3,
-        "filtered": False,
-        "personal": True,
-        "habit": True,
-    },
-    "arm-aware": {
-        "threshold": 0.7,
-        "strict": True,
-        "test_window": 3,
-        "filtered": False,
-        "personal": True,
-        "habit": True,
-        "pose": True,
-    },
+    "personal": _PERSONAL,
+    "arm-aware": {**_PERSONAL, "pose": True},
 }
 """Named engine configurations: the paper's, the earlier unfiltered one, the paper's with the
 other reading of its filter (``confident``), ``personal``: Phase II after every command, the
