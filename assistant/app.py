@@ -17,10 +17,13 @@ from assistant.dialogue.assistant import Assistant
 from assistant.dialogue.types import DialogueConfig
 from assistant.robot.types import Robot
 from assistant.sessions.store import SessionWriter
-from assistant.user_store import UserStore
+from assistant.user_store import UserStore, keep_damaged
 
 if TYPE_CHECKING:
+    from pathlib import Path
+
     from assistant.speech.pipeline import SpeechPipeline
+    from assistant.speech.voice import VoiceMemory
 
 _LOGGER = logging.getLogger(__name__)
 
@@ -194,11 +197,31 @@ def build_speech_pipeline(
 
 
 def session_pipeline(assistant: Assistant, speech: SpeechConfig) -> SpeechPipeline:
-    """The speech pipeline of a session: it decides with the session's parser and hears the
-    phrases this person taught."""
+    """The speech pipeline of a session: it decides with the session's parser, hears the
+    phrases this person taught and, unless ``voice_learning`` is off, by their own takes too,
+    which the session keeps adding to."""
     book = assistant.phrasebook
     taught = list(book.phrases()) if book is not None else []
-    return build_speech_pipeline(speech, parser=assistant.parser, extra_phrases=taught)
+    pipeline = build_speech_pipeline(speech, parser=assistant.parser, extra_phrases=taught)
+    if speech.voice_learning and book is not None:
+        from assistant.dialogue.voice_takes import VoiceTakes
+
+        pipeline.voice = load_voice(book.path.parent)
+        assistant.after_reply = VoiceTakes(pipeline.voice)
+    return pipeline
+
+
+def load_voice(folder: Path) -> VoiceMemory:
+    """A person's takes from their folder; a damaged file is kept aside and they start afresh."""
+    from assistant.errors import ModelMissing
+    from assistant.speech.voice import FILE_NAME, VoiceMemory
+
+    path = folder / FILE_NAME
+    try:
+        return VoiceMemory.load(path)
+    except ModelMissing as e:
+        _LOGGER.warning("%s; kept as %s, starting afresh", e, keep_damaged(path))
+        return VoiceMemory(path)
 
 
 def _stop_check(engine_name: str) -> Any:

@@ -123,6 +123,9 @@ class SpeechConfig:
     push_to_talk: bool = False
     denoise: bool = True
     """Let RNNoise clean what PocketSphinx hears (Whisper hears the audio as it is)."""
+    voice_learning: bool = True
+    """Keep the person's takes of what they vouched for and hear them by those too
+    (``speech.voice``)."""
 
 
 @dataclass(frozen=True, slots=True)

@@ -24,6 +24,7 @@ AREAS: dict[str, str] = {
     "startup": "launch to the first prompt",
     "tui": "the full-screen app: command to motion, stop to halt, frames, idle CPU",
     "speech": "speech on real people first, then synthetic voices; the CPU code paths",
+    "voice": "one person's voice learnt from their own takes, and other people beside it",
     "denoise": "RNNoise before PocketSphinx",
     "realnoise": "recorded noise under people's commands",
     "corpus": "the simulated seed corpus",

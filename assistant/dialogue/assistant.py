@@ -145,6 +145,9 @@ class Assistant:
         self.after_command: Callable[[], object] | None = None
         """Called after each utterance that executed a command, once its reply is complete
         (``app`` saves what the learner learned)."""
+        self.after_reply: Callable[[Any | None, Reply], object] | None = None
+        """Called with what was heard (None: typed) and the reply of each input (``app`` keeps
+        the person's takes of what they said, ``voice_takes.VoiceTakes``)."""
         if intent is not None:
             intent.reset()
         if writer is not None:
@@ -185,7 +188,7 @@ class Assistant:
         source = fields.pop("source", "microphone")
         ask = bool(getattr(heard, "ask", False))
         return self.handle_parse(heard.parse, source=source, stage=stage, utterance=fields,
-                                 ask=ask)  # fmt: skip
+                                 ask=ask, heard=heard)  # fmt: skip
 
     def handle_parse(
         self,
@@ -195,10 +198,12 @@ class Assistant:
         stage: str | None = None,
         utterance: dict[str, Any] | None = None,
         ask: bool = False,
+        heard: Any | None = None,
     ) -> Reply:
         """Act on an already parsed utterance; records it, executes it, returns the reply.
 
-        ``ask``: the recognizer is not sure of it; the user is asked to confirm first."""
+        ``ask``: the recognizer is not sure of it; the user is asked to confirm first.
+        ``heard``: the recognised utterance it came from (None: typed), for ``after_reply``."""
         with self._lock:
             self._record(
                 UtteranceLogged(source, parse.text, parse.to_dict(), speech=utterance or {})
@@ -217,13 +222,16 @@ class Assistant:
             self._run(event, results, messages)
             if self.after_command is not None and self.state.commands_executed != executed:
                 self.after_command()  # once everything has been said: a save takes ~0.1 s
-            return Reply(
+            reply = Reply(
                 parse=parse,
                 results=tuple(results),
                 messages=tuple(messages),
                 grasped=self.grasped,
                 done=self.done,
             )
+            if self.after_reply is not None:
+                self.after_reply(heard, reply)
+            return reply
 
     def stop_now(self) -> None:
         """Halt the arm at once; safe from any thread, also while ``handle_*`` is running."""

@@ -1,4 +1,5 @@
-"""Sub-commands ``devices`` and ``models``: sound cards and speech model setup.
+"""Sub-commands ``devices``, ``models`` and ``voice``: sound cards, speech models, and the takes
+of a person's voice the assistant keeps.
 
 Heavy imports (PocketSphinx, Vosk, sounddevice) happen inside each ``func`` so ``--help`` stays
 fast. Environment failures raise ``AssistantError`` subclasses, which ``assistant.cli`` prints
@@ -13,11 +14,13 @@ import logging
 import sys
 from pathlib import Path
 
+from assistant.arguments import user_name
+
 _LOGGER = logging.getLogger(__name__)
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
-    """Add ``devices`` and ``models`` to the ``grasp-assistant`` parser."""
+    """Add ``devices``, ``models`` and ``voice`` to the ``grasp-assistant`` parser."""
     d = subparsers.add_parser("devices", help="list the audio input devices")
     d.add_argument(
         "--json", action="store_true", help="the devices as one JSON list ([] when none)"
@@ -36,6 +39,25 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     ls.add_argument("--dest", type=Path, default=None)
     ls.set_defaults(func=_models_list)
     m.set_defaults(func=lambda args: (m.print_help(), 2)[1])
+
+    v = subparsers.add_parser(
+        "voice",
+        help="the takes of your voice the assistant keeps: list them, or forget them",
+        description="Each spoken command you confirmed (yes to 'Did you say ...?') or did not "
+        "take back is kept as a take of your voice, so that you are heard as you say it. "
+        "Turn it off for a session with run --no-voice-learning.",
+    )
+    v.add_argument("--user", type=user_name, default="guest", help="whose takes (default guest)")
+    v.add_argument(
+        "--forget",
+        nargs="?",
+        const="",
+        default=None,
+        metavar="PHRASE",
+        help="forget the takes of PHRASE, or all of them without one",
+    )
+    v.add_argument("--users-dir", type=Path, default=None, help="where users' data is kept")
+    v.set_defaults(func=_voice)
 
 
 def _devices(args: argparse.Namespace) -> int:
@@ -86,6 +108,31 @@ def _models_list(args: argparse.Namespace) -> int:
     for name, status in list_models(args.dest or VOSK_DIR):
         print(f"{name:<28} {status}")
     print("pocketsphinx-en-us           built in (ships with the pocketsphinx wheel)")
+    return 0
+
+
+def _voice(args: argparse.Namespace) -> int:
+    from assistant.app import load_voice
+    from assistant.config import StorageConfig
+    from assistant.paths import user_slug
+    from assistant.user_store import UserStore
+
+    store = UserStore(args.user, StorageConfig(users_dir=args.users_dir))
+    memory = load_voice(store.users_root / user_slug(args.user))
+    if args.forget is not None:
+        phrase = args.forget.strip().lower() or None
+        gone = memory.forget(phrase)
+        memory.save()
+        what = f"of {phrase!r}" if phrase else "of every phrase"
+        print(f"forgot {gone} take{'s' if gone != 1 else ''} {what} ({memory.path})")
+        return 0
+    takes = memory.summary()
+    if not takes:
+        print(f"no takes of {args.user}'s voice yet ({memory.path})")
+        return 0
+    print(f"takes of {args.user}'s voice ({memory.path}):")
+    for phrase, count in takes.items():
+        print(f"  {phrase:<30} {count}")
     return 0
 
 

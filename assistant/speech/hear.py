@@ -23,6 +23,7 @@ from typing import Protocol
 
 from assistant.language.types import MetaName, ParseKind, ParseResult
 from assistant.speech.types import Heard, Transcript, Utterance
+from assistant.speech.voice import VoiceMatch, VoiceMemory
 
 _LOGGER = logging.getLogger(__name__)
 
@@ -53,14 +54,55 @@ def meaning(parse: ParseResult) -> tuple | None:
     )
 
 
-def decide(transcript: Transcript, parser: Parser) -> tuple[ParseResult, int | None, bool]:
+Decision = tuple[ParseResult, int | None, bool]
+"""The parse to act on, the index of its hypothesis (None: refused or not among them), and
+whether to ask first."""
+
+
+def decide(transcript: Transcript, parser: Parser, voice: VoiceMemory | None = None) -> Decision:
+    """What to act on: Whisper's confidences by the rules above, then the person's own takes
+    (``voice``), if any, weighed by ``with_voice``."""
+    decision = by_confidence(transcript, parser)
+    if voice is None or transcript.features is None or decision[0].is_stop:
+        return decision
+    return with_voice(decision, voice.match(transcript.features), transcript, parser)
+
+
+def with_voice(
+    decision: Decision, match: VoiceMatch | None, transcript: Transcript, parser: Parser
+) -> Decision:
+    """The decision, one step up or down the ladder where the person's takes say so.
+
+    Never from or to a stop, never to a motion on the takes alone:
+
+    - Whisper asks about X and the takes agree it is X: two ears agree, X is done at once;
+    - the takes are close to X and Whisper heard something else, command or nothing: the
+      assistant asks "Did you say X?" (a question is safe; a yes is a new take);
+    - otherwise Whisper's decision stands (a meta command it is sure of too: a "yes" to a
+      question is not overruled by a take of a command).
+    """
+    parse, index, ask = decision
+    if match is None or parse.is_stop or (parse.kind is ParseKind.META and not ask):
+        return decision
+    said = parser.parse(match.phrase)
+    if said.kind is not ParseKind.COMMAND or said.is_stop:
+        return decision
+    if meaning(said) == meaning(parse):
+        return (parse, index, False) if ask and match.agrees else decision
+    if not match.close:
+        return decision
+    found = [i for i, h in enumerate(transcript.nbest) if h.text == match.phrase]
+    return said, (found[0] if found else None), True
+
+
+def by_confidence(transcript: Transcript, parser: Parser) -> Decision:
     """The parse to act on, the index of its hypothesis (None: refused), and whether to ask.
 
     >>> from assistant.language.parser import CommandParser
     >>> from assistant.speech.types import Hypothesis
     >>> t = Transcript("move left", 0.8, (Hypothesis("move left", 0.8), Hypothesis("stop", 0.2)),
     ...                "test", 0.0, 0.0)
-    >>> parse, index, ask = decide(t, CommandParser())
+    >>> parse, index, ask = by_confidence(t, CommandParser())
     >>> parse.is_stop, index, ask
     (True, 1, False)
     """
@@ -117,9 +159,14 @@ def _refused(transcript: Transcript, parse: ParseResult, reason: str) -> ParseRe
     )
 
 
-def heard_from(utterance: Utterance, transcript: Transcript, parser: Parser) -> Heard:
-    """What the dialogue acts on, from an utterance and its transcript."""
-    parse, index, ask = decide(transcript, parser)
+def heard_from(
+    utterance: Utterance,
+    transcript: Transcript,
+    parser: Parser,
+    voice: VoiceMemory | None = None,
+) -> Heard:
+    """What the dialogue acts on, from an utterance and its transcript (and the person's takes)."""
+    parse, index, ask = decide(transcript, parser, voice)
     latency = (
         (time.monotonic() - utterance.end_of_speech_at) * 1e3 if utterance.end_of_speech_at else 0.0
     )

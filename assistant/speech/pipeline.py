@@ -42,6 +42,7 @@ from assistant.speech.endpoint import (
 from assistant.speech.hear import Parser, heard_from
 from assistant.speech.stopcheck import StopCheck
 from assistant.speech.types import AudioBlock, Heard, Recognizer, Source, Transcript, Utterance
+from assistant.speech.voice import VoiceMemory
 
 _LOGGER = logging.getLogger(__name__)
 
@@ -66,6 +67,7 @@ class SpeechPipeline:
         phrases_for: the recognizer's phrases given the user's taught ones
             (``phrases.grammar_phrases``); given, the recognizer follows the parser's phrase book,
             so a phrase taught during the session is heard from the next utterance on.
+        voice: the person's own takes (``voice.VoiceMemory``), weighed in each decision.
     """
 
     def __init__(
@@ -77,6 +79,7 @@ class SpeechPipeline:
         denoise: bool = False,
         stop_check: StopCheck | None = None,
         phrases_for: Callable[[Iterable[str]], list[str]] | None = None,
+        voice: VoiceMemory | None = None,
     ):
         self.recognizer = recognizer
         self.stop_check = stop_check
@@ -98,6 +101,7 @@ class SpeechPipeline:
         """Utterances decoded from their draft, before they closed."""
         self._phrases_for = phrases_for
         self._taught_version = self._phrasebook_version()
+        self.voice = voice
 
     @property
     def name(self) -> str:
@@ -144,7 +148,7 @@ class SpeechPipeline:
     def hear(self, utterance: Utterance) -> Heard:
         """One utterance already cut (a whole recording, a push-to-talk press), heard."""
         return heard_from(utterance, self._worker.submit(self._transcribe, utterance).result(),
-                          self.parser)  # fmt: skip
+                          self.parser, self.voice)  # fmt: skip
 
     def close(self) -> None:
         """Stop the worker thread (after the decode in progress, if any)."""
@@ -181,7 +185,7 @@ class SpeechPipeline:
         if utterance.end_of_speech_at:
             latency = (time.monotonic() - utterance.end_of_speech_at) * 1e3
             transcript = dataclasses.replace(transcript, latency_ms=latency)
-        return heard_from(utterance, transcript, self.parser)
+        return heard_from(utterance, transcript, self.parser, self.voice)
 
     def _phrasebook_version(self) -> object:
         book = getattr(self.parser, "phrasebook", None)

@@ -9,7 +9,7 @@ dialogue consumes and the session log records.
 from __future__ import annotations
 
 from collections.abc import Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Literal, Protocol, runtime_checkable
 
 import numpy as np
@@ -104,6 +104,9 @@ class Transcript:
     ``no_speech``), or None when it vouches for ``text``."""
     words: tuple[tuple[str, float], ...] = ()
     """Per-word (word, 0..1 posterior) of ``text`` when the engine gives them, else empty."""
+    features: np.ndarray | None = field(default=None, compare=False, repr=False)
+    """The utterance as the recognizer's acoustic model saw it (Whisper: its encoder frames,
+    ``voice.frames_of``), for comparing with the person's own takes; None from other engines."""
 
 
 @dataclass(frozen=True, slots=True)

@@ -49,6 +49,7 @@ from assistant.language.lexer import TOKEN_MIN_SIMILARITY
 from assistant.speech.cpu import pin_ctranslate2
 from assistant.speech.phrases import normalize, unique_phrases
 from assistant.speech.types import SAMPLE_RATE_HZ, AudioBlock, Hypothesis, Transcript, Utterance
+from assistant.speech.voice import frames_of
 
 _LOGGER = logging.getLogger(__name__)
 
@@ -371,10 +372,12 @@ class WhisperRecognizer:
         total = sum(math.exp(lp - top) for lp, _ in ranked)
         nbest = tuple(Hypothesis(p, math.exp(lp - top) / total) for lp, p in ranked)
         _LOGGER.debug("whisper free %r (%.2f), nbest %s", free_text, free_lp, nbest[:3])
+        frames = frames_of(np.asarray(encoded)[0], len(audio))
         if others and nbest[0].text == heard:
             return Transcript(heard, nbest[0].confidence, nbest, self.name, 0.0, 0.0,
-                              "out_of_grammar")  # fmt: skip
-        return Transcript(nbest[0].text, nbest[0].confidence, nbest, self.name, 0.0, 0.0)
+                              "out_of_grammar", features=frames)  # fmt: skip
+        return Transcript(nbest[0].text, nbest[0].confidence, nbest, self.name, 0.0, 0.0,
+                          features=frames)  # fmt: skip
 
     def _log_probs(self, encoded, texts: list[str], n_frames: int) -> list[float]:
         """log P(text | audio) of each text, the decoder forced through them in one batch."""

@@ -80,6 +80,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--record-audio", action="store_true", help="save each utterance's audio beside the log"
     )
     p.add_argument(
+        "--no-voice-learning",
+        action="store_true",
+        help="do not keep takes of your voice, nor hear you by them (see: grasp-assistant voice)",
+    )
+    p.add_argument(
         "--no-denoise",
         action="store_true",
         help="PocketSphinx: do not clean the audio with RNNoise before recognition",
@@ -294,6 +299,7 @@ def _speech_options(args: argparse.Namespace) -> dict[str, object]:
         "whisper_model": args.whisper_model,
         "push_to_talk": getattr(args, "push_to_talk", False),
         "denoise": not args.no_denoise,
+        "voice_learning": not getattr(args, "no_voice_learning", False),
     }
 
 
