@@ -413,6 +413,17 @@ def test_after_no_the_offer_waits_for_a_new_stage_or_a_few_commands(arm, tmp_pat
     assert [m["accepted"] for m in moves] == [False]
 
 
+@pytest.fixture
+def ctrl_c_heard():
+    """Python's own Ctrl-C handler for the test: a shell that starts the suite in the background
+    (``cmd &``, no job control) has it ignore SIGINT, and then a simulated Ctrl-C does nothing."""
+    import signal
+
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, before)
+
+
 def _interrupt_after(*delays_s: float) -> None:
     """Press Ctrl-C (a KeyboardInterrupt in the main thread) after each delay, from a timer."""
     import _thread
@@ -431,7 +442,9 @@ def _held_open_input(lines: list[str], hold: threading.Event):
 
 
 @pytest.mark.parametrize(("presses", "code"), [((0.3, 0.3), 130), ((0.3,), 0)])
-def test_ctrl_c_halts_first_and_quits_only_when_pressed_twice(arm, tmp_path, presses, code):
+def test_ctrl_c_halts_first_and_quits_only_when_pressed_twice(
+    arm, tmp_path, presses, code, ctrl_c_heard
+):
     from rich.console import Console
 
     from assistant.tui.prompt import typed_prompt
