@@ -37,6 +37,8 @@ Every clip goes through the whole ``SpeechPipeline`` (endpointer, recognizer, de
   how far decisions move with the arithmetic where the machine's best is the pinned one): how
   many clips get another decision (``decisions_differ_<path>``), and the CPU time each takes
   against the pinned one (``cpu_ratio_<path>``).
+- **One person's voice, learnt** (``voice_*``): ``bench_voice`` (also ``benchmarks voice`` alone),
+  without and with the takes the person vouched for.
 - Vosk: only the adapter's mechanics on the Korean model from PyPI (``vosk_ko_*``); resident
   memory of each recognizer (``*_rss_mb``).
 """
@@ -423,6 +425,9 @@ def run(quick: bool = False) -> dict[str, object]:
             measured.update(_synthetic(pipeline, synthetic))
         figures.update({f"{engine}_{k}": v for k, v in measured.items()})
     figures.update(_paths(quick))
+    from benchmarks import bench_voice
+
+    figures.update({f"voice_{k}": v for k, v in bench_voice.run(quick).items()})
     figures.update(_vosk_ko())
     for engine in (*ENGINES, "vosk"):
         figures[f"{engine}_rss_mb"] = _rss_delta_mb(engine)
