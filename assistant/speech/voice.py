@@ -123,6 +123,8 @@ class VoiceMemory:
         """
         if not path.exists():
             return cls(path)
+        if not zipfile.is_zipfile(path):
+            raise ModelMissing(f"the voice examples in {str(path)!r} are damaged: not an .npz file")
         try:
             with np.load(path, allow_pickle=False) as data:
                 if int(data["format"]) != _FORMAT:
