@@ -113,6 +113,9 @@ class VoiceMemory:
         self.path = path
         self.takes: dict[str, list[np.ndarray]] = {p: list(t) for p, t in (takes or {}).items()}
         self._lock = threading.Lock()  # the dialogue adds takes while the pipeline matches
+        self._version = 0
+        self._margins: dict[tuple[str, int], float] = {}
+        """Each take's margin, which only a change to the takes changes (``_version``)."""
 
     @classmethod
     def load(cls, path: Path) -> VoiceMemory:
@@ -168,6 +171,7 @@ class VoiceMemory:
             takes = self.takes.setdefault(phrase, [])
             takes.append(np.asarray(frames, np.float16).astype(np.float32))
             del takes[:-TAKES_PER_PHRASE]
+            self._changed()
 
     def forget(self, phrase: str | None = None) -> int:
         """Forget the takes of ``phrase`` (None: all of them); returns how many went."""
@@ -177,7 +181,13 @@ class VoiceMemory:
                 self.takes.clear()
             else:
                 gone = len(self.takes.pop(phrase, []))
+            self._changed()
         return gone
+
+    def _changed(self) -> None:
+        """The takes changed (under the lock): the margins are measured anew."""
+        self._version += 1
+        self._margins.clear()
 
     def summary(self) -> dict[str, int]:
         """Phrase → number of takes kept."""
@@ -188,13 +198,17 @@ class VoiceMemory:
         with takes of fewer than two phrases (no margin to measure)."""
         with self._lock:
             takes = {p: list(t) for p, t in self.takes.items()}
+            version = self._version
         if len(takes) < 2:
             return None
-        nearest: list[tuple[float, str, np.ndarray]] = []
-        for phrase, own in takes.items():
-            d, take = min(((distance(frames, t), t) for t in own), key=lambda x: x[0])
-            nearest.append((d, phrase, take))
-        nearest.sort(key=lambda x: x[0])
-        d, phrase, take = nearest[0]
-        margin = min(distance(take, t) for p, ts in takes.items() if p != phrase for t in ts)
+        d, phrase, i = min((distance(frames, t), p, i) for p, own in takes.items()
+                           for i, t in enumerate(own))  # fmt: skip
+        with self._lock:
+            margin = self._margins.get((phrase, i)) if version == self._version else None
+        if margin is None:
+            take = takes[phrase][i]
+            margin = min(distance(take, t) for p, ts in takes.items() if p != phrase for t in ts)
+            with self._lock:
+                if version == self._version:
+                    self._margins[(phrase, i)] = margin
         return VoiceMatch(phrase, d, margin)

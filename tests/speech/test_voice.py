@@ -77,6 +77,15 @@ def test_a_match_needs_takes_of_two_phrases_and_names_the_nearest():
     assert match is not None and match.phrase == "three" and match.close and match.agrees
 
 
+def test_a_margin_is_measured_anew_when_the_takes_change():
+    memory = _memory()
+    said = _said(UP, 21)
+    wide = memory.match(said).margin
+    assert memory.match(said).margin == wide  # kept between utterances
+    memory.add("one", _said(UP, 22, noise=0.2))  # another phrase said much like "three"
+    assert memory.match(said).margin < wide
+
+
 def test_takes_are_kept_newest_saved_without_pickle_and_forgotten(tmp_path):
     path = tmp_path / "ann" / FILE_NAME
     memory = _memory(path)
