@@ -12,18 +12,15 @@ from collections.abc import Callable, Iterable
 from dataclasses import replace
 from typing import TYPE_CHECKING, Any
 
-from assistant.config import Config, LearnerMode, SpeechConfig
+from assistant.config import Config, LearnerMode, SpeechConfig, StorageConfig
 from assistant.dialogue.assistant import Assistant
 from assistant.dialogue.types import DialogueConfig
 from assistant.robot.types import Robot
 from assistant.sessions.store import SessionWriter
-from assistant.user_store import UserStore, keep_damaged
+from assistant.user_store import UserStore
 
 if TYPE_CHECKING:
-    from pathlib import Path
-
     from assistant.speech.pipeline import SpeechPipeline
-    from assistant.speech.voice import VoiceMemory
 
 _LOGGER = logging.getLogger(__name__)
 
@@ -206,22 +203,11 @@ def session_pipeline(assistant: Assistant, speech: SpeechConfig) -> SpeechPipeli
     if speech.voice_learning and book is not None:
         from assistant.dialogue.voice_takes import VoiceTakes
 
-        pipeline.voice = load_voice(book.path.parent)
+        # The store the phrase book was read from: <users root>/<slug>/phrases.json.
+        store = UserStore(book.user, StorageConfig(users_dir=book.path.parent.parent))
+        pipeline.voice = store.load_voice()
         assistant.after_reply = VoiceTakes(pipeline.voice)
     return pipeline
-
-
-def load_voice(folder: Path) -> VoiceMemory:
-    """A person's takes from their folder; a damaged file is kept aside and they start afresh."""
-    from assistant.errors import ModelMissing
-    from assistant.speech.voice import FILE_NAME, VoiceMemory
-
-    path = folder / FILE_NAME
-    try:
-        return VoiceMemory.load(path)
-    except ModelMissing as e:
-        _LOGGER.warning("%s; kept as %s, starting afresh", e, keep_damaged(path))
-        return VoiceMemory(path)
 
 
 def _stop_check(engine_name: str) -> Any:

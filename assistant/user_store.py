@@ -13,7 +13,7 @@ from __future__ import annotations
 import logging
 from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from assistant import paths
 from assistant.config import LearnerMode, StorageConfig
@@ -21,6 +21,9 @@ from assistant.dialogue import messages as m
 from assistant.dialogue.assistant import Assistant, Message
 from assistant.errors import NotKept
 from assistant.sessions.store import new_session_id, user_sessions_dir
+
+if TYPE_CHECKING:
+    from assistant.speech.voice import VoiceMemory
 
 _LOGGER = logging.getLogger(__name__)
 
@@ -171,6 +174,19 @@ class UserStore:
         except ConfigError as e:
             self._damaged(Path(e.key) if getattr(e, "key", None) else default, e, "taught phrases")
             return PhraseBook(self.user, default)
+
+    def load_voice(self) -> VoiceMemory:
+        """The takes of the person's voice (``speech.voice``); a damaged file is kept aside and
+        they start afresh."""
+        from assistant.errors import ModelMissing
+        from assistant.speech.voice import FILE_NAME, VoiceMemory
+
+        path = self.users_root / paths.user_slug(self.user) / FILE_NAME
+        try:
+            return VoiceMemory.load(path)
+        except ModelMissing as e:
+            self._damaged(path, e, "voice examples")
+            return VoiceMemory(path)
 
     def past_grasp_pitch(self, object_name: str) -> float | None:
         """The pitch at which this user last grasped this object (their latest grasped

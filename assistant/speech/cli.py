@@ -112,13 +112,10 @@ def _models_list(args: argparse.Namespace) -> int:
 
 
 def _voice(args: argparse.Namespace) -> int:
-    from assistant.app import load_voice
     from assistant.config import StorageConfig
-    from assistant.paths import user_slug
     from assistant.user_store import UserStore
 
-    store = UserStore(args.user, StorageConfig(users_dir=args.users_dir))
-    memory = load_voice(store.users_root / user_slug(args.user))
+    memory = UserStore(args.user, StorageConfig(users_dir=args.users_dir)).load_voice()
     if args.forget is not None:
         phrase = args.forget.strip().lower() or None
         gone = memory.forget(phrase)

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from assistant.app import load_voice
+from assistant.config import StorageConfig
 from assistant.errors import ModelMissing
 from assistant.speech.hear import decide, with_voice
 from assistant.speech.types import Hypothesis, Transcript
@@ -102,12 +102,16 @@ def test_takes_are_kept_newest_saved_without_pickle_and_forgotten(tmp_path):
 
 
 def test_a_damaged_file_is_kept_aside_and_the_person_starts_afresh(tmp_path):
-    (tmp_path / FILE_NAME).write_bytes(b"PK\x03\x04 not a zip at all")
+    from assistant.user_store import UserStore
+
+    folder = tmp_path / "ann"
+    folder.mkdir()
+    (folder / FILE_NAME).write_bytes(b"PK\x03\x04 not a zip at all")
     with pytest.raises(ModelMissing, match="damaged"):
-        VoiceMemory.load(tmp_path / FILE_NAME)
-    memory = load_voice(tmp_path)
-    assert memory.summary() == {} and memory.path == tmp_path / FILE_NAME
-    assert [p.name for p in tmp_path.iterdir() if p.name != FILE_NAME]  # the old one, aside
+        VoiceMemory.load(folder / FILE_NAME)
+    memory = UserStore("ann", StorageConfig(users_dir=tmp_path)).load_voice()
+    assert memory.summary() == {} and memory.path == folder / FILE_NAME
+    assert [p.name for p in folder.iterdir() if p.name != FILE_NAME]  # the old one, aside
 
 
 @pytest.fixture
