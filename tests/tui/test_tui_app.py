@@ -395,7 +395,7 @@ def test_the_learners_own_move_is_announced_and_halted_by_esc_or_by_speech(app_f
                 lines = app.query_one(Transcript).lines_written
                 return any(line.startswith("Heads up: I'm moving on my own") for line in lines)
 
-            await until(pilot, announced, 30)  # said before the arm moves on its own
+            await until_now(announced)  # said before the arm moves on its own
             await until_now(lambda: app.assistant.moving)
             if halt == "escape":
                 app.simulate_key("escape")
