@@ -5,8 +5,9 @@ CTranslate2 picks its kernels when a model first runs: its own by the instructio
 Intel MKL on Intel CPUs but oneDNN on others (``CT2_USE_MKL``), which dispatches by instruction
 set in turn (``ONEDNN_MAX_CPU_ISA``). Each choice moves Whisper's scores in their last digits,
 and a clip near a threshold of ``hear.decide`` then gets another decision on another machine.
-``pin_ctranslate2`` fixes all three before the model loads: AVX2 and oneDNN, which every x86-64
-CPU since 2013 runs. What that costs and how far decisions moved without it is measured by
+``pin_ctranslate2`` fixes all three before the library is imported (it reads ``CT2_USE_MKL``
+then, the other two when a model loads): AVX2 and oneDNN, which every x86-64 CPU since 2013
+runs. What that costs and how far decisions moved without it is measured by
 ``benchmarks speech`` (``docs/speech.md``).
 
 A variable already set in the environment is left as it is (set to the empty string, it leaves
@@ -57,8 +58,8 @@ def best_isa(flags: frozenset[str]) -> str:
 
 
 def pin_ctranslate2(environ: MutableMapping[str, str] = os.environ) -> dict[str, str]:
-    """Fix CTranslate2's code path (module docstring), before a model loads; returns the
-    settings in force (those the environment had, and those set here).
+    """Fix CTranslate2's code path (module docstring), before ``import ctranslate2``; returns
+    the settings in force (those the environment had, and those set here).
 
     On a CPU without AVX2, or not x86-64, nothing is pinned: the library's choice is the only
     one it can run.
@@ -84,6 +85,7 @@ def main() -> int:
     """``python -m assistant.speech.cpu``: print ``isa_report``, then load Whisper with
     CTranslate2's log on, so that the library says itself which path it took (``.ci/run``)."""
     print(isa_report(), flush=True)
+    pin_ctranslate2()
     import ctranslate2
 
     from assistant.speech.whisper import WhisperRecognizer
