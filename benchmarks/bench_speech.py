@@ -22,8 +22,9 @@ Every clip goes through the whole ``SpeechPipeline`` (endpointer, recognizer, de
   "stop", "stop it", "stop now", "halt", "freeze", "wait", each after 0, 0.2, 0.4 and 0.8 s of
   silence: recall, and how many were executed as a motion (must be 0).
 - **Live latency** (``live_*``): the real clips played in real time through the microphone path;
-  end of speech (the endpointer's close) → decided, median and p95; from the last speech window
-  too (``_from_speech_end``).
+  from the last window heard as speech (the person's last word) to decided, median and p95, of
+  all utterances and of those carried out at once (``_at_once``: the arm answers); how many
+  closed early (``live_settled``: a sure command does not wait out the whole closing silence).
 - **Spoken stop → arm halted** (``halt_*``): the real "stop" clips played in real time while the
   arm moves; the arm halts on the pipeline's ``SpeechStarted``: milliseconds from the end of the
   speech to the halted arm (negative: halted before the word ended).
@@ -249,9 +250,11 @@ def _stop_sweep(pipeline, stop_files: list[Path], quick: bool) -> dict[str, obje
 
 
 def _live(pipeline, files: list[Path]) -> dict[str, object]:
-    """Real clips in real time through the microphone path: end of speech -> decided. Each clip
-    is played with 0.5 s of silence before it and 1.5 s after, as a microphone goes on hearing
-    the room after a word (the clips are cut to one second around it)."""
+    """Real clips in real time through the microphone path: the person's last word -> decided
+    (the closing silence included). Each clip is played with 0.5 s of silence before it and
+    1.5 s after, as a microphone goes on hearing the room after a word (the clips are cut to one
+    second around it). ``_at_once``: the utterances carried out without a question (a command or
+    a stop), the ones where the arm answers."""
     import soundfile as sf
 
     from assistant.speech.filestream import file_stream_factory
@@ -259,8 +262,8 @@ def _live(pipeline, files: list[Path]) -> dict[str, object]:
     from assistant.speech.sources import read_audio
     from assistant.speech.types import Heard
 
-    silence_s = pipeline.config.end_silence_ms / 1000
-    lat: list[float] = []
+    heard: list[Heard] = []
+    settled = pipeline.settled
     with tempfile.TemporaryDirectory() as tmp:
         for f in files:
             played = Path(tmp) / "played.wav"
@@ -268,12 +271,17 @@ def _live(pipeline, files: list[Path]) -> dict[str, object]:
                                     np.zeros(24_000, np.int16)])  # fmt: skip
             sf.write(played, audio, 16_000, subtype="PCM_16")
             with open_microphone(stream_factory=file_stream_factory(played, realtime=True)) as mic:
-                lat += [e.latency_ms for e in pipeline.events(mic, source="microphone")
-                        if isinstance(e, Heard)]  # fmt: skip
+                heard += [e for e in pipeline.events(mic, source="microphone")
+                          if isinstance(e, Heard)]  # fmt: skip
+    lat = [h.latency_ms for h in heard]
+    at_once = [h.latency_ms for h in heard if h.parse.kind != "rejected" and not h.ask]
     return {
-        "live_latency_median_ms": statistics.median(lat),
-        "live_latency_p95_ms": _p95(lat),
-        "live_latency_from_speech_end_median_ms": statistics.median(lat) + 1e3 * silence_s,
+        "live_latency_from_speech_end_median_ms": statistics.median(lat),
+        "live_latency_from_speech_end_p95_ms": _p95(lat),
+        "live_at_once_latency_median_ms": statistics.median(at_once) if at_once else None,
+        "live_at_once_latency_p95_ms": _p95(at_once) if at_once else None,
+        "live_at_once": len(at_once),
+        "live_settled": pipeline.settled - settled,
         "live_utterances": len(lat),
     }
 

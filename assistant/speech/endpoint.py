@@ -11,6 +11,10 @@ thresholds, Kaldi's shortest endpoint rule, and no threshold fitted to our recor
   at ``max_utterance_s``; it keeps ``trailing_silence_ms`` of the closing silence. From that
   point on, what it will hold is known, and a ``Drafted`` event says so: the recognizer can
   start on it while the endpointer waits out the rest;
+- a draft that is already a whole command, heard with confidence (``complete``, asked once
+  ``settle_silence_ms`` of silence have passed), closes the utterance there: the arm answers a
+  clear "move left" without the rest of the closing silence, which stays for what is unclear
+  or unfinished ("move ... left");
 - a closed utterance with less than ``min_speech_ms`` of windows at the onset probability is
   dropped (a click, a knock).
 
@@ -63,6 +67,8 @@ class EndpointerConfig:
     """Milliseconds of silence that close an utterance (Kaldi's shortest endpoint rule)."""
     trailing_silence_ms: int = 160
     """Milliseconds of closing silence kept in an utterance; the recognizer starts on it then."""
+    settle_silence_ms: int = 200
+    """Milliseconds of silence that close an utterance whose draft is ``complete``."""
     pre_roll_ms: int = 300
     """Milliseconds kept before the opening window."""
     max_utterance_s: float = 8.0
@@ -81,6 +87,10 @@ class EndpointerConfig:
             raise ValueError("end_silence_ms and max_utterance_s must be positive")
         if not WINDOW_MS <= self.trailing_silence_ms <= self.end_silence_ms:
             raise ValueError("trailing_silence_ms must be between one window and end_silence_ms")
+        if not self.trailing_silence_ms <= self.settle_silence_ms <= self.end_silence_ms:
+            raise ValueError(
+                "settle_silence_ms must be between trailing_silence_ms and end_silence_ms"
+            )
 
 
 @dataclass(frozen=True, slots=True)
@@ -123,6 +133,9 @@ class Endpointer:
         path: recorded in each ``Utterance`` (the file replayed), or None.
         clock: gives ``end_of_speech_at`` (``time.monotonic`` unless a test injects one) for
             blocks that do not say when they were captured (``AudioBlock.captured_at``).
+        complete: asked of a draft after ``settle_silence_ms`` of silence: True when it is a
+            whole command heard with confidence, and closes the utterance there (None: every
+            utterance waits out ``end_silence_ms``). It may block until it knows.
 
     Raises:
         AudioUnavailable: Silero VAD cannot be loaded (continuous mode needs it).
@@ -135,8 +148,10 @@ class Endpointer:
         source: Source = "microphone",
         path: str | None = None,
         clock: Callable[[], float] = time.monotonic,
+        complete: Callable[[Utterance], bool] | None = None,
     ):
         self.config = cfg = config or EndpointerConfig()
+        self._complete = complete
         self._vad = None
         if cfg.mode == "continuous":
             from assistant.speech.silero import SpeechDetector
@@ -146,6 +161,11 @@ class Endpointer:
         self._path = path
         self._clock = clock
         self._captured_at: float | None = None
+        self._at = 0.0
+        """``time.monotonic()`` of the capture of the end of the window being handled."""
+        self._speech_end_at = 0.0
+        """... of the end of the open utterance's last window heard as speech."""
+        self._draft: Utterance | None = None
         self._pending = np.zeros(0, np.int16)
         self._t = 0.0
         """Seconds of stream consumed into windows so far."""
@@ -158,7 +178,6 @@ class Endpointer:
         self._speech = 0
         """Windows of the open utterance at the onset probability or above."""
         self._silent_run = 0
-        self._drafted = False
         self._open_floor_db = SILENCE_DB
 
     # ---- push-to-talk --------------------------------------------------------------------
@@ -182,7 +201,9 @@ class Endpointer:
         data = np.concatenate([self._pending, np.asarray(block.samples, np.int16).ravel()])
         events: list[EndpointEvent] = []
         n = len(data) // WINDOW_SAMPLES
+        now = self._now()
         for i in range(n):
+            self._at = now - (len(data) - (i + 1) * WINDOW_SAMPLES) / SAMPLE_RATE_HZ
             events.extend(self._window(data[i * WINDOW_SAMPLES : (i + 1) * WINDOW_SAMPLES]))
         self._pending = data[n * WINDOW_SAMPLES :]
         return events
@@ -219,13 +240,15 @@ class Endpointer:
                 return []
             self._open()
             self._speech = 1
-            return [SpeechStarted(self._t - WINDOW_MS / 1000, self._now())]
+            self._speech_end_at = self._at
+            return [SpeechStarted(self._t - WINDOW_MS / 1000, self._at)]
         self._collected.append(window)
         self._energies.append(energy)
         self._speech += p >= cfg.onset_probability
         if p >= cfg.offset_probability:
             self._silent_run = 0
-            self._drafted = False
+            self._draft = None
+            self._speech_end_at = self._at
         else:
             self._silent_run += 1
         enough = self._speech >= _windows(cfg.min_speech_ms)
@@ -233,10 +256,18 @@ class Endpointer:
             return self._close() if enough else self._drop()
         if self._silent_run >= _windows(cfg.end_silence_ms):
             return self._close() if enough else self._drop()
-        if enough and not self._drafted and self._silent_run == _windows(cfg.trailing_silence_ms):
-            self._drafted = True
-            return [Drafted(self._utterance(np.concatenate(self._collected)))]
-        return []
+        events: list[EndpointEvent] = []
+        if enough and self._draft is None and self._silent_run == _windows(cfg.trailing_silence_ms):
+            self._draft = self._utterance(np.concatenate(self._collected))
+            events.append(Drafted(self._draft))
+        if (
+            self._draft is not None
+            and self._complete is not None
+            and self._silent_run == _windows(cfg.settle_silence_ms)
+            and self._complete(self._draft)
+        ):
+            events += self._close()
+        return events
 
     def _too_long(self) -> bool:
         assert self._collected is not None
@@ -252,7 +283,7 @@ class Endpointer:
         self._ring.clear()
         self._speech = 0
         self._silent_run = 0
-        self._drafted = False
+        self._draft = None
         self._open_floor_db = self._floor.level
 
     def _drop(self) -> list[EndpointEvent]:
@@ -297,7 +328,7 @@ class Endpointer:
             end_s=start + len(samples) / SAMPLE_RATE_HZ,
             source=self._source,
             path=self._path,
-            end_of_speech_at=self._now(),
+            end_of_speech_at=self._speech_end_at if self._vad is not None else self._now(),
             snr_db=self._snr_db(),
         )
 

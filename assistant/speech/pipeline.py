@@ -12,7 +12,9 @@ stdin), ``replay``, the benchmarks and the tests. Each stage is a small object w
 - RNNoise cleans the utterance for an engine that needs it (PocketSphinx in noise; Whisper
   hears the audio as it is);
 - the recognizer (``Recognizer``) gives an n-best list with confidences, on a worker thread that
-  starts on the draft, so only what remains of the closing silence is waited for;
+  starts on the draft, so only what remains of the closing silence is waited for; a draft
+  decided as a command to carry out at once (or a stop) closes the utterance after
+  ``settle_silence_ms``, the rest of the closing silence is left for the unclear;
 - for an engine that does not weigh "stop" on every utterance (PocketSphinx, Vosk), Whisper
   does, and its verdict is mixed in (``stopcheck.StopCheck``);
 - ``hear.decide`` turns that into what the dialogue acts on: a stop, a command to execute or to
@@ -31,6 +33,7 @@ from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
 
+from assistant.language.types import ParseKind
 from assistant.speech.endpoint import (
     Closed,
     Drafted,
@@ -97,8 +100,12 @@ class SpeechPipeline:
             self._gate = SpeechDetector()
         self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix="recognize")
         self._draft: tuple[Utterance, Future[Transcript]] | None = None
+        self._settled: Heard | None = None
+        """The draft decided when the endpointer asked ``_complete`` (the utterance it closes)."""
         self.drafts = 0
         """Utterances decoded from their draft, before they closed."""
+        self.settled = 0
+        """Utterances closed early: their draft was a command to carry out at once."""
         self._phrases_for = phrases_for
         self._taught_version = self._phrasebook_version()
         self.voice = voice
@@ -118,7 +125,7 @@ class SpeechPipeline:
     ) -> Iterator[SpeechEvent]:
         """Listen to ``stream`` to its end: yield when speech starts and what each utterance
         was heard as."""
-        endpointer = Endpointer(self.config, source=source, path=path)
+        endpointer = Endpointer(self.config, source=source, path=path, complete=self._complete)
         for item in stream:
             if item == PRESS:
                 endpointer.press()
@@ -166,22 +173,40 @@ class SpeechPipeline:
             if isinstance(event, SpeechStarted):
                 yield event
             elif isinstance(event, Drafted):
-                future = self._worker.submit(self._transcribe, event.utterance)
-                self._draft = (event.utterance, future)
+                self._drafted(event.utterance)
             elif isinstance(event, Closed):
                 yield self._closed(event.utterance)
 
+    def _drafted(self, utterance: Utterance) -> Future[Transcript]:
+        """Start decoding the draft (once: ``_complete`` may have started it already)."""
+        if self._draft is None or not _same(self._draft[0], utterance):
+            self._draft = (utterance, self._worker.submit(self._transcribe, utterance))
+        return self._draft[1]
+
+    def _complete(self, draft: Utterance) -> bool:
+        """The endpointer asks, after ``settle_silence_ms``: is the draft a command to carry out
+        at once, or a stop? Waits for its decode."""
+        heard = self._decided(draft, self._drafted(draft).result())
+        if heard.ask or heard.parse.kind is ParseKind.REJECTED:
+            return False
+        self._settled = heard
+        return True
+
     def _closed(self, utterance: Utterance) -> Heard:
         draft, self._draft = self._draft, None
-        if (
-            draft is not None
-            and draft[0].start_s == utterance.start_s
-            and len(draft[0].samples) == len(utterance.samples)
-        ):
+        settled, self._settled = self._settled, None
+        if settled is not None and _same(settled.utterance, utterance):
+            self.drafts += 1
+            self.settled += 1
+            return settled
+        if draft is not None and _same(draft[0], utterance):
             self.drafts += 1
             transcript = draft[1].result()
         else:
             transcript = self._worker.submit(self._transcribe, utterance).result()
+        return self._decided(utterance, transcript)
+
+    def _decided(self, utterance: Utterance, transcript: Transcript) -> Heard:
         if utterance.end_of_speech_at:
             latency = (time.monotonic() - utterance.end_of_speech_at) * 1e3
             transcript = dataclasses.replace(transcript, latency_ms=latency)
@@ -219,3 +244,8 @@ class SpeechPipeline:
         if self.stop_check is not None:
             transcript = self.stop_check.checked(utterance, transcript)
         return transcript
+
+
+def _same(a: Utterance, b: Utterance) -> bool:
+    """Whether two cuts of the stream hold the same audio (a draft and the utterance closed)."""
+    return a.start_s == b.start_s and len(a.samples) == len(b.samples)

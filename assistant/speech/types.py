@@ -57,8 +57,9 @@ class Utterance:
     path: str | None = None
     """The file it came from (for ``file``), else None; a saved copy may be set by the caller."""
     end_of_speech_at: float = 0.0
-    """``time.monotonic()`` when the audio that closed the utterance was captured (live sources),
-    else when the endpointer closed it: the latency clock's zero."""
+    """``time.monotonic()`` when the end of the last speech was captured (live sources; else
+    when the endpointer handled it; a push-to-talk press: its release): the latency clock's
+    zero, the person's last word."""
     snr_db: float | None = None
     """How far the speech stood above the background, in dB: the loudest tenth of the
     utterance's 30 ms frames over the noise floor of the *input* (before noise suppression).
@@ -96,7 +97,8 @@ class Transcript:
     engine: str
     """``pocketsphinx`` or ``vosk`` (with the model name after a colon for vosk)."""
     latency_ms: float
-    """Milliseconds from the end of speech (``Utterance.end_of_speech_at``) to this transcript."""
+    """Milliseconds from the end of speech (``Utterance.end_of_speech_at``: the closing silence
+    included) to this transcript."""
     rtf: float
     """Real-time factor: CPU-seconds of decoding per second of audio."""
     reason: str | None = None

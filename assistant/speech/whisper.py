@@ -383,8 +383,12 @@ class WhisperRecognizer:
         """log P(text | audio) of each text, the decoder forced through them in one batch."""
         ids = [self._tok.encode(t, add_special_tokens=False).ids for t in texts]
         batch = np.repeat(np.asarray(encoded), len(ids), axis=0)
+        # median_filter_width 1: the word timings, which nothing reads, are not smoothed
         aligned = self._model.align(
-            self._ct2.StorageView.from_array(np.ascontiguousarray(batch)), self._start, ids,
+            self._ct2.StorageView.from_array(np.ascontiguousarray(batch)),
+            self._start,
+            ids,
             n_frames,
-        )  # fmt: skip
+            median_filter_width=1,
+        )
         return [float(np.sum(np.log(np.maximum(a.text_token_probs, 1e-30)))) for a in aligned]

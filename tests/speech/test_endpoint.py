@@ -27,8 +27,10 @@ def _utts(stem: str, **cfg):
     return list(file_utterances(fixture_path(stem), config=EndpointerConfig(**cfg)))
 
 
-def _events(samples: np.ndarray, config: EndpointerConfig | None = None, block_ms: int = 30):
-    ep = Endpointer(config)
+def _events(
+    samples: np.ndarray, config: EndpointerConfig | None = None, block_ms: int = 30, **options
+):
+    ep = Endpointer(config, **options)
     out = []
     for b in blocks_of(samples, block_ms=block_ms):
         out += ep.feed(b)
@@ -122,6 +124,40 @@ def test_speech_resuming_after_a_draft_closes_a_longer_utterance():
     assert len(closed[0].samples) == len(drafts[-1].samples) > len(drafts[0].samples)
 
 
+def test_a_complete_draft_closes_after_the_settling_silence():
+    """A draft the pipeline finds complete closes at ``settle_silence_ms``, as drafted; one it
+    does not waits out ``end_silence_ms``."""
+    samples = np.concatenate([np.zeros(8000, np.int16), read_audio(person("left")),
+                              np.zeros(16000, np.int16)])  # fmt: skip
+    cfg = EndpointerConfig()
+    silence_after = {}
+    for verdict in (True, False):
+        asked: list = []
+        ep = Endpointer(cfg, complete=lambda draft, v=verdict, a=asked: a.append(draft) or v)
+        for b in blocks_of(samples):
+            found = [e for e in ep.feed(b) if isinstance(e, Closed)]
+            if found:
+                (closed,) = found
+                silence_after[verdict] = b.t_start_s + b.duration_s - closed.utterance.end_s
+                break
+        (draft,) = asked
+        assert np.array_equal(draft.samples, closed.utterance.samples)
+    kept = cfg.trailing_silence_ms / 1000
+    assert silence_after[True] == pytest.approx(cfg.settle_silence_ms / 1000 - kept, abs=0.07)
+    assert silence_after[False] == pytest.approx(cfg.end_silence_ms / 1000 - kept, abs=0.07)
+
+
+def test_speech_resuming_before_the_settling_silence_is_not_asked_about():
+    word = _speech_only(read_audio(person("left")))
+    gap = np.zeros(int(0.18 * SAMPLE_RATE_HZ), np.int16)  # past the draft, short of settling
+    asked = []
+    events = _events(np.concatenate([word, gap, word, np.zeros(16000, np.int16)]),
+                     complete=lambda d: asked.append(d) or True)  # fmt: skip
+    (closed,) = [e.utterance for e in events if isinstance(e, Closed)]
+    assert len(asked) == 1 and len(closed.samples) == len(asked[0].samples)
+    assert closed.duration_s > 2 * len(word) / SAMPLE_RATE_HZ
+
+
 def test_max_length_closes_an_endless_utterance():
     speech = read_audio(person("down"))
     samples = np.tile(speech, 12)  # 12 s of back-to-back words
@@ -157,7 +193,8 @@ def test_blocks_of_any_size_give_the_same_utterances(block_ms):
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [({"mode": "loud"}, "mode"), ({"onset_probability": 0.2, "offset_probability": 0.3}, "offset"),
-     ({"end_silence_ms": 0}, "positive"), ({"trailing_silence_ms": 900}, "trailing")],
+     ({"end_silence_ms": 0}, "positive"), ({"trailing_silence_ms": 900}, "trailing"),
+     ({"settle_silence_ms": 100}, "settle")],
 )  # fmt: skip
 def test_config_is_validated(kwargs, match):
     with pytest.raises(ValueError, match=match):
@@ -180,15 +217,20 @@ def test_no_snr_estimate_without_a_background():
     assert utt.snr_db is None
 
 
-def test_end_of_speech_is_when_the_closing_audio_was_captured():
+def test_end_of_speech_is_when_the_last_speech_was_captured():
+    """The latency clock starts at the person's last word, not at the close: the closing
+    silence counts."""
     samples = np.concatenate([read_audio(person("yes")), np.zeros(16000, np.int16)])
     ep = Endpointer()
     closed = []
     for b in blocks_of(samples):
-        block = AudioBlock(b.samples, b.sample_rate_hz, b.t_start_s, 1000.0 + b.t_start_s)
+        end = 1000.0 + b.t_start_s + b.duration_s  # when the block's last sample was captured
+        block = AudioBlock(b.samples, b.sample_rate_hz, b.t_start_s, end)
         closed += [e for e in ep.feed(block) if isinstance(e, Closed)]
     (c,) = closed
-    assert c.utterance.end_of_speech_at == pytest.approx(1000.0 + c.utterance.end_s, abs=0.6)
+    kept = EndpointerConfig().trailing_silence_ms / 1000
+    assert c.utterance.end_of_speech_at == pytest.approx(1000.0 + c.utterance.end_s - kept,
+                                                         abs=0.04)  # fmt: skip
 
 
 def test_other_rates_are_refused():

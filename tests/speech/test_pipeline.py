@@ -87,6 +87,18 @@ def test_the_recognizer_starts_on_the_draft(scripted):
     assert heard.parse.commands[0].primitive == "R"
 
 
+def test_a_sure_command_closes_sooner_than_a_question(scripted):
+    """A draft carried out at once closes the utterance after the settling silence; one to ask
+    about waits out the whole closing silence (more may come: "move ... left")."""
+    audio = _padded(person("right"))
+    ends = {}
+    for script in (["right"], [[("right", 0.6), ("left", 0.4)]]):
+        with scripted(script) as p:
+            (heard,) = p.heard(blocks_of(audio), source="microphone")
+            ends[heard.ask] = p.settled
+    assert ends == {False: 1, True: 0}
+
+
 @pytest.mark.parametrize("lead_s", [0.0, 0.8])
 def test_a_real_stop_after_any_silence_is_a_stop(pipeline, lead_s):
     for n in range(2):
