@@ -139,6 +139,10 @@ def summarize(results: list[ClipResult]) -> dict[str, Any]:
     figures["halted_instead_rate"] = len(halted) / max(1, len(commands))
     # (a stop taken where a command was said is safe, a halt, but the command is not done)
     figures["wrong_motion_rate"] = (len(wrong) - len(halted)) / max(1, len(commands))
+    for level in sorted({_level(r.entry) for r in commands}):
+        said = [r for r in commands if _level(r.entry) == level]
+        moved = [r for r in wrong if _level(r.entry) == level and r not in halted]
+        figures[f"wrong_motion_rate_{level}"] = len(moved) / len(said)
     lat = [h.latency_ms for r in results for h in r.heard]
     rtf = [h.transcript.rtf for r in results for h in r.heard]
     if lat:
