@@ -24,7 +24,8 @@ Every clip goes through the whole ``SpeechPipeline`` (endpointer, recognizer, de
 - **Live latency** (``live_*``): the real clips played in real time through the microphone path;
   from the last window heard as speech (the person's last word) to decided, median and p95, of
   all utterances and of those carried out at once (``_at_once``: the arm answers); how many
-  closed early (``live_settled``: a sure command does not wait out the whole closing silence).
+  closed early (``live_settled``: a sure command does not wait out the whole closing silence);
+  ``live_unsettled_*``: the same clips with every utterance waiting out the closing silence.
 - **Spoken stop → arm halted** (``halt_*``): the real "stop" clips played in real time while the
   arm moves; the arm halts on the pipeline's ``SpeechStarted``: milliseconds from the end of the
   speech to the halted arm (negative: halted before the word ended).
@@ -286,6 +287,22 @@ def _live(pipeline, files: list[Path]) -> dict[str, object]:
     }
 
 
+def _live_unsettled(pipeline, files: list[Path]) -> dict[str, object]:
+    """``_live`` with every utterance waiting out the whole closing silence (``settle`` at
+    ``end_silence_ms``): what the early close of a sure command saves, in the same run."""
+    import dataclasses
+
+    settled = pipeline.config
+    pipeline.config = dataclasses.replace(settled, settle_silence_ms=settled.end_silence_ms)
+    try:
+        figures = _live(pipeline, files)
+    finally:
+        pipeline.config = settled
+    keep = ("live_latency_from_speech_end_median_ms", "live_at_once_latency_median_ms",
+            "live_at_once")  # fmt: skip
+    return {k.replace("live_", "live_unsettled_", 1): figures[k] for k in keep}
+
+
 def _halt_once(arm, pipeline, clip: Path, speech_end_s: float) -> tuple[float, float] | None:
     """Play ``clip`` in real time while the arm turns; halt on ``SpeechStarted``. Returns the
     milliseconds from the end of the speech and from ``stop()`` to the halted arm."""
@@ -428,6 +445,8 @@ def run(quick: bool = False) -> dict[str, object]:
             measured.update(_words(pipeline, quick))
             measured.update(_stop_sweep(pipeline, stop_files, quick))
             measured.update(_live(pipeline, live_files[:: 3 if quick else 1]))
+            if engine == "whisper":
+                measured.update(_live_unsettled(pipeline, live_files[:: 3 if quick else 1]))
             measured.update(_halt(pipeline, stop_files))
             measured.update(rtf_figures(pipeline, real, "real"))
             measured.update(_synthetic(pipeline, synthetic))
