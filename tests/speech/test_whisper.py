@@ -71,6 +71,22 @@ def test_every_phrase_of_stop_is_weighed_on_every_utterance(whisper):
     assert {"stop", "halt", "freeze", "wait"} <= {h.text for h in t.nbest}
 
 
+def test_a_phrases_score_does_not_depend_on_the_others_scored_beside_it(whisper):
+    """Each candidate is forced through the decoder alone: in a batch, padded to the longest,
+    "stop" scored beside "move down a little" moved by up to a quarter of a nat."""
+    from assistant.speech.whisper import PAD_S, log_mel
+
+    x = read_audio(person("stop"))
+    feats = log_mel(np.concatenate([x, np.zeros(int(PAD_S * 16000), np.int16)]))
+    rec = whisper
+    encoded = rec._model.encode(rec._ct2.StorageView.from_array(np.ascontiguousarray(feats[None])))
+    texts = [" Stop.", " Move down a little.", " Left.", " Stop it."]
+    together = rec._log_probs(encoded, texts, feats.shape[1])
+    alone = [rec._log_probs(encoded, [t], feats.shape[1])[0] for t in texts]
+    assert together == alone
+    assert together[0] == max(together)
+
+
 def test_what_is_no_phrase_is_out_of_grammar(whisper):
     t = _transcript(whisper, person("go"))
     assert t.reason == "out_of_grammar" and t.text == "go"
