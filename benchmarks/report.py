@@ -4,7 +4,9 @@
 
 The page is written, not edited: each area's figures as its last run printed them, with when,
 on what machine and whether it was a ``--quick`` run, so a figure quoted anywhere can be traced
-to one run. Nothing here measures; ``python -m benchmarks [AREA]`` does.
+to one run. ``benchmarks/results/`` is not committed, so an area this machine has not run keeps
+its section of the page as it stands (a fresh clone that runs one area rewrites only that one).
+Nothing here measures; ``python -m benchmarks [AREA]`` does.
 """
 
 from __future__ import annotations
@@ -40,8 +42,26 @@ def _shown(value: object) -> str:
     return str(value).replace("|", "\\|")
 
 
-def render(results: Path = RESULTS) -> str:
-    """The page's Markdown from the results folder (an area without results is said so)."""
+def _sections(page: str) -> dict[str, str]:
+    """Each area's section of a page this module wrote, by area, below its heading."""
+    sections: dict[str, list[str]] = {}
+    area = ""
+    for line in page.splitlines():
+        if line.startswith("## "):
+            area = line[3:].split(":", 1)[0]
+            sections[area] = []
+        elif area:
+            sections[area].append(line)
+    return {area: "\n".join(body).strip("\n") for area, body in sections.items()}
+
+
+def render(results: Path = RESULTS, previous: str = "") -> str:
+    """The page's Markdown from the results folder.
+
+    An area without results keeps its section of ``previous`` (the page as it stands), or is
+    said to have none.
+    """
+    kept = _sections(previous)
     lines = [
         "# Benchmarks",
         "",
@@ -53,6 +73,9 @@ def render(results: Path = RESULTS) -> str:
     for area, what in AREAS.items():
         lines += [f"## {area}: {what}", ""]
         path = results / f"{area}.json"
+        if not path.exists() and area in kept:
+            lines += [*kept[area].splitlines(), ""]
+            continue
         if not path.exists():
             lines += [f"No results yet: `python -m benchmarks {area}`.", ""]
             continue
@@ -74,7 +97,8 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m benchmarks.report", description=__doc__)
     parser.add_argument("--out", type=Path, default=DOC)
     args = parser.parse_args(argv)
-    args.out.write_text(render(), encoding="utf-8")
+    previous = args.out.read_text(encoding="utf-8") if args.out.exists() else ""
+    args.out.write_text(render(previous=previous), encoding="utf-8")
     print(f"wrote {args.out}")
     return 0
 
