@@ -145,8 +145,7 @@ def _real(pipeline, entries: list[dict]) -> dict[str, object]:
         return any(heard_key(h) == said(r) for h in r.heard if h.ask)
 
     heard = [h for r in results for h in r.heard]
-    wrong = [r for r in commands + stops
-             if any(_is_motion(h) and heard_key(h) != said(r) for h in r.heard)]  # fmt: skip
+    wrong = [r for r in commands + stops if r.wrong_motion]
     return {
         "real_command_accuracy": sum(
             r.correct and not any(h.ask for h in r.heard) for r in commands

@@ -63,6 +63,15 @@ class ClipResult:
         return [heard_key(h) for h in self.accepted] == want
 
     @property
+    def wrong_motion(self) -> bool:
+        """A motion was carried out that was not said (a halt, a question or a stray "no" beside
+        the command said is none)."""
+        want = [expectation(s) for s in self.entry["segments"]]
+        return any(
+            h.parse.kind is ParseKind.COMMAND and heard_key(h) not in want for h in self.accepted
+        )
+
+    @property
     def false_accept(self) -> bool:
         return bool(self.accepted) and self.entry["category"] in REJECT_CATEGORIES
 
@@ -138,11 +147,10 @@ def summarize(results: list[ClipResult]) -> dict[str, Any]:
     halted = [r for r in wrong if all(heard_key(h)[2] == "stop" for h in r.accepted)]
     figures["halted_instead_rate"] = len(halted) / max(1, len(commands))
     # (a stop taken where a command was said is safe, a halt, but the command is not done)
-    figures["wrong_motion_rate"] = (len(wrong) - len(halted)) / max(1, len(commands))
+    figures["wrong_motion_rate"] = sum(r.wrong_motion for r in commands) / max(1, len(commands))
     for level in sorted({_level(r.entry) for r in commands}):
         said = [r for r in commands if _level(r.entry) == level]
-        moved = [r for r in wrong if _level(r.entry) == level and r not in halted]
-        figures[f"wrong_motion_rate_{level}"] = len(moved) / len(said)
+        figures[f"wrong_motion_rate_{level}"] = sum(r.wrong_motion for r in said) / len(said)
     lat = [h.latency_ms for r in results for h in r.heard]
     rtf = [h.transcript.rtf for r in results for h in r.heard]
     if lat:
