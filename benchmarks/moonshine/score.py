@@ -123,6 +123,11 @@ def outcome(clip: dict, actions: list[tuple[str, list | None]]) -> str:
     return "other"
 
 
+def _head(columns: list[str]) -> list[str]:
+    """A Markdown table's heading and rule, deciders down the side."""
+    return ["| decider | " + " | ".join(columns) + " |", "|---" * (len(columns) + 1) + "|"]
+
+
 def table(rows: dict[str, dict[str, Counter]], clips: list[dict], title: str) -> list[str]:
     out = [f"\n### {title}"]
     for s, label in SETS.items():
@@ -132,8 +137,7 @@ def table(rows: dict[str, dict[str, Counter]], clips: list[dict], title: str) ->
         stops = [c for c in cmd if c["want"][0][2] == "stop"]
         if cmd:
             out.append(f"\nSet {label}: command clips n={len(cmd)} (stop clips n={len(stops)})\n")
-            out.append("| decider | " + " | ".join(CMD_COLS) + " | stop recall |")
-            out.append("|---" * (len(CMD_COLS) + 2) + "|")
+            out += _head([*CMD_COLS, "stop recall"])
             for name, per in rows.items():
                 cnt = Counter(per[c["id"]] for c in cmd)
                 rec = sum(per[c["id"]] == "right_at_once" for c in stops)
@@ -144,8 +148,7 @@ def table(rows: dict[str, dict[str, Counter]], clips: list[dict], title: str) ->
                 )
         if non:
             out.append(f"\nSet {label}: not-a-command clips n={len(non)}\n")
-            out.append("| decider | " + " | ".join(NON_COLS) + " |")
-            out.append("|---" * (len(NON_COLS) + 1) + "|")
+            out += _head(NON_COLS)
             for name, per in rows.items():
                 cnt = Counter(per[c["id"]] for c in non)
                 out.append(f"| {name} | " + " | ".join(str(cnt[k]) for k in NON_COLS) + " |")
