@@ -27,13 +27,13 @@ async def until(pilot, condition, timeout: float = 10.0) -> None:
         await pilot.pause(0.02)
 
 
-async def until_now(condition, timeout: float = 30.0) -> None:
+async def until_now(condition, timeout: float = 30.0, why=lambda: "") -> None:
     """``until``, for a state that lasts only while the arm moves: it polls without waiting for
     the app to be idle (``pilot.pause`` does, and a busy machine redrawing a moving scene may be
-    idle only once the move has ended)."""
+    idle only once the move has ended). ``why()`` is said if it times out."""
     deadline = time.monotonic() + timeout
     while not condition():
-        assert time.monotonic() < deadline, "timed out"
+        assert time.monotonic() < deadline, f"timed out: {why()}"
         await asyncio.sleep(0.01)
 
 
@@ -396,7 +396,9 @@ def test_the_learners_own_move_is_announced_and_halted_by_esc_or_by_speech(app_f
                 return any(line.startswith("Heads up: I'm moving on my own") for line in lines)
 
             await until_now(announced)  # said before the arm moves on its own
-            await until_now(lambda: app.assistant.moving)
+            # (unhalted, this move lasts about 18 s: the poll cannot miss it)
+            await until_now(lambda: app.assistant.moving,
+                            why=lambda: app.query_one(Transcript).lines_written[-6:])  # fmt: skip
             if halt == "escape":
                 app.simulate_key("escape")
             else:
