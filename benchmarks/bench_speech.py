@@ -136,13 +136,8 @@ def _real(pipeline, entries: list[dict]) -> dict[str, object]:
     stops = [r for r in results if r.entry["text"] == "stop"]
     others = [r for r in results if r.entry["category"] == "noncommand"]
 
-    def said(r) -> tuple:
-        s = r.entry["segments"][0]
-        return (s["kind"], tuple((c["primitive"], c["magnitude"]) for c in s["commands"]),
-                s["meta"])  # fmt: skip
-
     def asked_right(r) -> bool:
-        return any(heard_key(h) == said(r) for h in r.heard if h.ask)
+        return any(heard_key(h) in r.expected for h in r.heard if h.ask)
 
     heard = [h for r in results for h in r.heard]
     wrong = [r for r in commands + stops if r.wrong_motion]

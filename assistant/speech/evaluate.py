@@ -57,16 +57,20 @@ class ClipResult:
         return tuple(h for h in self.heard if h.parse.kind is not ParseKind.REJECTED and not h.ask)
 
     @property
+    def expected(self) -> list[tuple]:
+        """What was said, segment by segment, in the form of ``expectation``."""
+        return [expectation(s) for s in self.entry["segments"]]
+
+    @property
     def correct(self) -> bool:
         """For a command clip: exactly the expected command(s) were accepted."""
-        want = [expectation(s) for s in self.entry["segments"]]
-        return [heard_key(h) for h in self.accepted] == want
+        return [heard_key(h) for h in self.accepted] == self.expected
 
     @property
     def wrong_motion(self) -> bool:
         """A motion was carried out that was not said (a halt, a question or a stray "no" beside
         the command said is none)."""
-        want = [expectation(s) for s in self.entry["segments"]]
+        want = self.expected
         return any(
             h.parse.kind is ParseKind.COMMAND and heard_key(h) not in want for h in self.accepted
         )
